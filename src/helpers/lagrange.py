@@ -1,0 +1,162 @@
+"""Lagrangian dynamics from the energies: M(q), c(q, qd) via Christoffel symbols, S(q, qd) and g(q).
+
+With T = 1/2 qd^T M(q) qd and a potential energy U(q), the Euler-Lagrange equations are
+
+    M(q) qdd + c(q, qd) + g(q) = u,
+
+where (De Luca's notation, Robotics 2)
+
+    c_i(q, qd)   = qd^T C_i(q) qd,     C_i = 1/2 (dM_i/dq + (dM_i/dq)^T - dM/dq_i)     (M_i: column i)
+    c_ijk        = 1/2 (dM_ij/dq_k + dM_ik/dq_j - dM_jk/dq_i)                          (Christoffel)
+    S_ij(q, qd)  = sum_k c_ijk qd_k     so that  c = S qd  and  Mdot - 2S  is skew-symmetric,
+    g(q)         = (dU/dq)^T.
+
+This module is the shared core that Exercises 1, 3 and 4 use; ``RobotModel`` bundles the symbolic
+terms with their lambdified (numpy) versions, so numeric code never calls sympy.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+import sympy as sp
+
+from .dh import DHTable, forward_kinematics
+from .moving_frames import LinkInertia
+
+
+def christoffel_symbols(M: sp.Matrix, q: tuple[sp.Symbol, ...]) -> list[list[list[sp.Expr]]]:
+    """c[i][j][k] = 1/2 (dM_ij/dq_k + dM_ik/dq_j - dM_jk/dq_i), the Christoffel symbols of the first kind."""
+    n = len(q)
+    dM = [M.diff(qk) for qk in q]  # dM[k][i, j] = dM_ij/dq_k
+    return [
+        [[sp.Rational(1, 2) * (dM[k][i, j] + dM[j][i, k] - dM[i][j, k]) for k in range(n)] for j in range(n)]
+        for i in range(n)
+    ]
+
+
+def coriolis_matrix(M: sp.Matrix, q: tuple[sp.Symbol, ...], qd: tuple[sp.Symbol, ...]) -> sp.Matrix:
+    """S(q, qd) with S_ij = sum_k c_ijk qd_k: the Christoffel factorization of the velocity terms."""
+    c = christoffel_symbols(M, q)
+    n = len(q)
+    return sp.Matrix(n, n, lambda i, j: sp.expand(sum(c[i][j][k] * qd[k] for k in range(n))))
+
+
+def coriolis_vector(M: sp.Matrix, q: tuple[sp.Symbol, ...], qd: tuple[sp.Symbol, ...]) -> sp.Matrix:
+    """c(q, qd) = S(q, qd) qd, the Coriolis and centrifugal terms."""
+    return (coriolis_matrix(M, q, qd) * sp.Matrix(qd)).applyfunc(sp.expand)
+
+
+def gravity_vector(U: sp.Expr, q: tuple[sp.Symbol, ...]) -> sp.Matrix:
+    """g(q) = (dU/dq)^T."""
+    return sp.Matrix([sp.expand(sp.diff(U, qi)) for qi in q])
+
+
+def mass_matrix_time_derivative(M: sp.Matrix, q: tuple[sp.Symbol, ...], qd: tuple[sp.Symbol, ...]) -> sp.Matrix:
+    """Mdot(q, qd) = sum_k dM/dq_k qd_k."""
+    return sum((M.diff(qk) * qdk for qk, qdk in zip(q, qd)), sp.zeros(*M.shape))
+
+
+def potential_energy_dh(table: DHTable, links: list[LinkInertia], g0: sp.Matrix) -> sp.Expr:
+    """U(q) = - sum_i m_i g0^T p_ci(q), with p_ci the CoM of link i in the base frame.
+
+    ``g0`` is the gravity acceleration vector in the base frame, e.g. (0, 0, -9.81).
+    """
+    g0 = sp.Matrix(g0)
+    U = 0
+    for T0i, link in zip(forward_kinematics(table), links):
+        p_c = T0i[:3, 3] + T0i[:3, :3] * sp.Matrix(link.r_c)
+        U -= link.m * (g0.T * p_c)[0]
+    return sp.expand(U)
+
+
+@dataclass
+class RobotModel:
+    """The terms of M(q) qdd + c(q, qd) + g(q) = u, symbolic and lambdified.
+
+    ``params`` are the symbols that stay free in the expressions (masses, lengths, ...); numeric
+    functions take them as a last argument ``values`` (a dict symbol -> number or a sequence in
+    the order of ``params``).
+    """
+
+    q: tuple[sp.Symbol, ...]
+    qd: tuple[sp.Symbol, ...]
+    M: sp.Matrix
+    c: sp.Matrix
+    g: sp.Matrix
+    S: sp.Matrix
+    params: tuple[sp.Symbol, ...] = ()
+    _numeric: dict[str, Callable] = field(default_factory=dict, repr=False)
+
+    @classmethod
+    def from_energies(cls, T: sp.Expr, U: sp.Expr, q, qd, params=()) -> "RobotModel":
+        """Derive M = Hessian of T in qd, then c and S from the Christoffel symbols, and g = dU/dq."""
+        from .moving_frames import inertia_from_kinetic_energy
+
+        q, qd = tuple(q), tuple(qd)
+        M = inertia_from_kinetic_energy(sp.expand(T), qd).applyfunc(sp.expand)
+        S = coriolis_matrix(M, q, qd)
+        c = (S * sp.Matrix(qd)).applyfunc(sp.expand)
+        g = gravity_vector(U, q)
+        return cls(q, qd, M, c, g, S, tuple(params))
+
+    @property
+    def n(self) -> int:
+        return len(self.q)
+
+    def _function(self, name: str, expr: sp.Matrix, args: tuple) -> Callable:
+        if name not in self._numeric:
+            self._numeric[name] = sp.lambdify(args, expr, modules="numpy", cse=True)
+        return self._numeric[name]
+
+    def _param_values(self, values) -> list[float]:
+        if not self.params:
+            return []
+        if values is None:
+            raise ValueError(f"this model needs values for its parameters {self.params}")
+        if isinstance(values, dict):
+            missing = [p for p in self.params if p not in values]
+            if missing:
+                raise ValueError(f"missing parameter values for {missing}")
+            values = [values[p] for p in self.params]
+        values = [float(v) for v in values]
+        if len(values) != len(self.params):
+            raise ValueError(f"expected {len(self.params)} parameter values, got {len(values)}")
+        return values
+
+    def _state(self, x, name: str) -> np.ndarray:
+        x = np.asarray(x, dtype=float).reshape(-1)
+        if x.shape != (self.n,):
+            raise ValueError(f"{name} must have {self.n} entries, got {x.shape[0]}")
+        if not np.all(np.isfinite(x)):
+            raise ValueError(f"{name} must be finite, got {x}")
+        return x
+
+    def M_num(self, q, values=None) -> np.ndarray:
+        f = self._function("M", self.M, (self.q, self.params))
+        return np.array(f(self._state(q, "q"), self._param_values(values)), dtype=float)
+
+    def c_num(self, q, qd, values=None) -> np.ndarray:
+        f = self._function("c", self.c, (self.q, self.qd, self.params))
+        return np.array(f(self._state(q, "q"), self._state(qd, "qd"), self._param_values(values)), dtype=float).reshape(-1)
+
+    def g_num(self, q, values=None) -> np.ndarray:
+        f = self._function("g", self.g, (self.q, self.params))
+        return np.array(f(self._state(q, "q"), self._param_values(values)), dtype=float).reshape(-1)
+
+    def S_num(self, q, qd, values=None) -> np.ndarray:
+        f = self._function("S", self.S, (self.q, self.qd, self.params))
+        return np.array(f(self._state(q, "q"), self._state(qd, "qd"), self._param_values(values)), dtype=float)
+
+    def forward_dynamics(self, q, qd, u, values=None) -> np.ndarray:
+        """qdd = M(q)^{-1} (u - c(q, qd) - g(q))."""
+        u = self._state(u, "u")
+        rhs = u - self.c_num(q, qd, values) - self.g_num(q, values)
+        return np.linalg.solve(self.M_num(q, values), rhs)
+
+    def subs(self, values: dict) -> "RobotModel":
+        """The same model with some parameters replaced by numbers (or other expressions)."""
+        keep = tuple(p for p in self.params if p not in values)
+        sub = lambda m: m.subs(values)  # noqa: E731
+        return RobotModel(self.q, self.qd, sub(self.M), sub(self.c), sub(self.g), sub(self.S), keep)
