@@ -1,0 +1,169 @@
+"""The generalized-momentum residual for actuator fault detection, for any ``RobotModel``.
+
+With the model M(q) qdd + c(q, qd) + g(q) = u - u_f and the generalized momentum p = M(q) qd,
+
+    pdot = u - u_f - alpha(q, qd),    alpha_i = -1/2 qd^T (dM/dq_i) qd + g_i(q),
+
+(since pdot = M qdd + Mdot qd and Mdot qd - c = (1/2 qd^T dM/dq_i qd)_i). The residual
+
+    r(t) = K ( int_0^t (u - alpha(q, qd) - r) dtau - (p(t) - p(0)) ),    r(0) = 0,          (15)
+
+with K > 0 diagonal, then obeys rdot = K (u_f - r): each r_i is u_f,i seen through a first-order
+filter of time constant 1/k_i, and it is zero when there is no fault. It needs the measured q, qd
+and the commanded u only, never the accelerations.
+
+Discrete time, as it runs on a controller: at each sample t_k (q_k, qd_k, u_k measured, dt = t_k -
+t_{k-1}) the integral is advanced by the trapezoidal rule, which makes r_k implicit but linear:
+
+    J_k = I_{k-1} + dt/2 (beta_{k-1} - r_{k-1} + beta_k),       beta = u - alpha(q, qd),
+    (1 + dt/2 K) r_k = K (J_k - p_k + p_0),                     I_k = J_k - dt/2 r_k.
+
+The momentum difference p_k - p_0 is exact, so the only discretization error is that of the
+trapezoidal rule, O(dt^2).
+"""
+from __future__ import annotations
+
+from typing import Callable
+
+import numpy as np
+import sympy as sp
+
+from .lagrange import RobotModel
+
+
+def generalized_momentum(model: RobotModel) -> sp.Matrix:
+    """p(q, qd) = M(q) qd."""
+    return (model.M * sp.Matrix(model.qd)).applyfunc(sp.expand)
+
+
+def alpha(model: RobotModel) -> sp.Matrix:
+    """alpha_i(q, qd) = -1/2 qd^T (dM/dq_i) qd + g_i(q), so that pdot = u - u_f - alpha."""
+    qd = sp.Matrix(model.qd)
+    return sp.Matrix(
+        [sp.expand(-sp.Rational(1, 2) * (qd.T * model.M.diff(qi) * qd)[0] + model.g[i]) for i, qi in enumerate(model.q)]
+    )
+
+
+def residual_rate(model: RobotModel) -> tuple[sp.Matrix, dict[str, tuple[sp.Symbol, ...]]]:
+    """rdot of (15) along the model, with diagonal K = diag(k_i): K (u - alpha - r - pdot), where
+
+    pdot = (dp/dq) qd + (dp/dqd) qdd and qdd = M^{-1} (u - u_f - c - g) from the model (14).
+    Returns the simplified rdot and the symbols used (u, u_f, r, k); the theory says K (u_f - r).
+    """
+    n = model.n
+    u, u_f, r, k = (sp.symbols(f"{name}1:{n + 1}", real=True) for name in ("u", "u_f", "r", "k"))
+    qdd = model.M.LUsolve(sp.Matrix(u) - sp.Matrix(u_f) - model.c - model.g)
+    p = generalized_momentum(model)
+    pdot = p.jacobian(model.q) * sp.Matrix(model.qd) + p.jacobian(model.qd) * qdd
+    rdot = sp.diag(*k) * (sp.Matrix(u) - alpha(model) - sp.Matrix(r) - pdot)
+    return rdot.applyfunc(sp.simplify), {"u": u, "u_f": u_f, "r": r, "k": k}
+
+
+def gain_matrix(K, n: int) -> np.ndarray:
+    """K as an n x n matrix: a scalar k (K = k I), n diagonal gains, or a full matrix; all positive."""
+    K = np.asarray(K, dtype=float)
+    if K.ndim == 0:
+        K = K * np.eye(n)
+    elif K.shape == (n,):
+        K = np.diag(K)
+    if K.shape != (n, n):
+        raise ValueError(f"K must be a scalar, {n} gains or a {n}x{n} matrix, got shape {K.shape}")
+    if not np.all(np.isfinite(K)):
+        raise ValueError("K must be finite")
+    if not np.allclose(K, K.T) or np.linalg.eigvalsh(K).min() <= 0:
+        raise ValueError(f"K must be symmetric positive definite, got {K.tolist()}")
+    return K
+
+
+class MomentumTerms:
+    """Numeric p(q, qd) and alpha(q, qd) of a model (lambdified once; numbers only afterwards)."""
+
+    def __init__(self, model: RobotModel, values=None):
+        self.n = model.n
+        self._model = model
+        self._values = model._param_values(values)
+        args = (model.q, model.qd, model.params)
+        self._p: Callable = sp.lambdify(args, generalized_momentum(model), modules="numpy", cse=True)
+        self._alpha: Callable = sp.lambdify(args, alpha(model), modules="numpy", cse=True)
+
+    def p(self, q, qd) -> np.ndarray:
+        q, qd = self._model._state(q, "q"), self._model._state(qd, "qd")
+        return np.asarray(self._p(q, qd, self._values), dtype=float).reshape(-1)
+
+    def alpha(self, q, qd) -> np.ndarray:
+        q, qd = self._model._state(q, "q"), self._model._state(qd, "qd")
+        return np.asarray(self._alpha(q, qd, self._values), dtype=float).reshape(-1)
+
+    def along(self, q, qd, u) -> tuple[np.ndarray, np.ndarray]:
+        """p_k and beta_k = u_k - alpha(q_k, qd_k) over sampled arrays of shape (N, n)."""
+        q, qd, u = (np.atleast_2d(np.asarray(x, dtype=float)) for x in (q, qd, u))
+        if not (q.shape == qd.shape == u.shape) or q.shape[1] != self.n:
+            raise ValueError(f"q, qd and u must all have shape (N, {self.n}), got {q.shape}, {qd.shape}, {u.shape}")
+        p = np.array([self.p(qk, qdk) for qk, qdk in zip(q, qd)])
+        beta = u - np.array([self.alpha(qk, qdk) for qk, qdk in zip(q, qd)])
+        return p, beta
+
+
+class MomentumResidual:
+    """The residual (15) in discrete time: ``start`` with the first sample, then ``step`` each sample."""
+
+    def __init__(self, model: RobotModel, K, values=None, terms: MomentumTerms | None = None):
+        self.terms = terms or MomentumTerms(model, values)
+        self.K = gain_matrix(K, model.n)
+        self._last = None  # (integral I, beta, r) at the previous sample
+
+    def start(self, q0, qd0, u0) -> np.ndarray:
+        """Take the sample at t = 0: store p(0), set the integral and r(0) to zero."""
+        self.p0 = self.terms.p(q0, qd0)
+        beta0 = _finite(u0, self.terms.n, "u") - self.terms.alpha(q0, qd0)
+        self._last = (np.zeros(self.terms.n), beta0, np.zeros(self.terms.n))
+        return self._last[2].copy()
+
+    def step(self, q, qd, u, dt: float) -> np.ndarray:
+        """Take the sample at t_k = t_{k-1} + dt and return r_k (trapezoidal update of the integral)."""
+        if self._last is None:
+            raise ValueError("call start(q0, qd0, u0) with the first sample before step()")
+        if not (np.isfinite(dt) and dt > 0):
+            raise ValueError(f"dt must be a positive number of seconds, got {dt}")
+        beta = _finite(u, self.terms.n, "u") - self.terms.alpha(q, qd)
+        self._last = trapezoid_update(self._last, beta, self.terms.p(q, qd) - self.p0, dt, self.K)
+        return self._last[2].copy()
+
+
+def trapezoid_update(last, beta, dp, dt, K):
+    """One sample of (15): from (I, beta, r) at t_{k-1} and beta_k, dp_k = p_k - p_0 to (I, beta, r) at t_k."""
+    integral, beta_prev, r_prev = last
+    J = integral + dt / 2 * (beta_prev - r_prev + beta)
+    r = np.linalg.solve(np.eye(len(beta)) + dt / 2 * K, K @ (J - dp))
+    return J - dt / 2 * r, beta, r
+
+
+def residual_from_momentum(t, p, beta, K) -> np.ndarray:
+    """r_k for all samples, from p_k and beta_k = u_k - alpha_k (the loop of ``MomentumResidual``)."""
+    t = np.asarray(t, dtype=float)
+    p, beta = np.asarray(p, dtype=float), np.asarray(beta, dtype=float)
+    if t.ndim != 1 or p.shape != beta.shape or p.shape[0] != t.size:
+        raise ValueError(f"t must be (N,), p and beta (N, n); got {t.shape}, {p.shape}, {beta.shape}")
+    dt = np.diff(t)
+    if not np.all(dt > 0):
+        raise ValueError("sample times must be strictly increasing")
+    K = gain_matrix(K, p.shape[1])
+    r = np.zeros_like(p)
+    last = (np.zeros(p.shape[1]), beta[0], r[0])
+    for k in range(1, t.size):
+        last = trapezoid_update(last, beta[k], p[k] - p[0], dt[k - 1], K)
+        r[k] = last[2]
+    return r
+
+
+def residual(model: RobotModel, t, q, qd, u, K, values=None) -> np.ndarray:
+    """r(t_k), shape (N, n), from sampled measured q, qd and commanded u (eq. (15), discrete time)."""
+    p, beta = MomentumTerms(model, values).along(q, qd, u)
+    return residual_from_momentum(t, p, beta, K)
+
+
+def _finite(x, n: int, name: str) -> np.ndarray:
+    x = np.asarray(x, dtype=float).reshape(-1)
+    if x.shape != (n,) or not np.all(np.isfinite(x)):
+        raise ValueError(f"{name} must be {n} finite numbers, got {x}")
+    return x
