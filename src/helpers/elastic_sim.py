@@ -1,0 +1,179 @@
+"""Simulation of the elastic-joint robot under motor PD (2)-(4), with scipy ``solve_ivp``.
+
+sympy derives once: ``ElasticSimulator`` lambdifies the closed-loop vector field xdot = f(x) of
+``elastic_pd.closed_loop`` (the very field of the proof),
+
+    qdd     = M(q)^{-1} (-S(q, qd) qd - g(q) - K (q - theta))
+    thetadd = B_m^{-1} (u - K (theta - q)),   u = K_P (theta_d - theta) - K_D theta_dot + u_0,
+
+and V(x); the right-hand side the integrator calls is numbers only. u_0 is a constant torque: the
+gravity compensation g(q_d), zero in the exam. M^{-1} is written as adj(M)/det(M), fine for the
+small n of this book.
+"""
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import sympy as sp
+from scipy.integrate import solve_ivp
+
+from .elastic import ElasticJointRobot
+from .elastic_pd import PDGains, closed_loop, lyapunov_gravity, pd_law
+
+
+def _diagonal(name: str, values, n: int) -> np.ndarray:
+    """A diagonal gain given as a scalar or n entries, checked positive definite."""
+    d = np.broadcast_to(np.asarray(values, dtype=float), (n,)).copy() if np.ndim(values) == 0 else np.asarray(values, dtype=float).reshape(-1)
+    if d.shape != (n,):
+        raise ValueError(f"{name} needs {n} diagonal entries, got {d.size}")
+    if not np.all(np.isfinite(d)) or np.any(d <= 0):
+        raise ValueError(f"{name} must be diagonal positive definite (every entry > 0), got {d}")
+    return d
+
+
+def _vector(name: str, values, n: int) -> np.ndarray:
+    v = np.asarray(values, dtype=float).reshape(-1)
+    if v.shape != (n,) or not np.all(np.isfinite(v)):
+        raise ValueError(f"{name} must be {n} finite numbers, got {values}")
+    return v
+
+
+class ElasticSimulator:
+    """The numeric closed loop of one symbolic ``ElasticJointRobot`` (lambdified once, reused for any gains)."""
+
+    def __init__(self, robot: ElasticJointRobot):
+        self.robot = robot
+        n = robot.n
+        gains = PDGains.symbolic(n)
+        u_0 = tuple(sp.symbols(f"u_0_1:{n + 1}", real=True))
+        args = (robot.state, robot.params, gains.params, u_0)
+        f = closed_loop(robot, gains, u_0)
+        V_g = lyapunov_gravity(robot, gains, robot.U, sp.Matrix(u_0))  # = V when U = 0 and u_0 = 0
+        self._f = sp.lambdify(args, list(f), modules="math", cse=True)
+        self._V = sp.lambdify(args, V_g, modules="numpy", cse=True)
+        self._g = sp.lambdify((robot.q, robot.params), list(robot.links.g), modules="math", cse=True)
+
+    def parameter_vector(self, values: dict) -> np.ndarray:
+        """The robot's parameters (link data, K, B_m) in ``robot.params`` order, from a dict by symbol or name."""
+        out = []
+        for s in self.robot.params:
+            v = values.get(s, values.get(s.name)) if isinstance(values, dict) else None
+            if v is None:
+                raise ValueError(f"missing value for the parameter {s.name}")
+            if not np.isfinite(v):
+                raise ValueError(f"parameter {s.name} must be finite, got {v}")
+            out.append(float(v))
+        p = np.array(out)
+        n = self.robot.n
+        _diagonal("K", p[-2 * n:-n], n)
+        _diagonal("B_m", p[-n:], n)
+        return p
+
+    def gravity(self, q, values: dict) -> np.ndarray:
+        """g(q) of the links, numeric."""
+        return np.array(self._g(list(_vector("q", q, self.robot.n)), list(self.parameter_vector(values))), dtype=float)
+
+    def closed_loop(self, values: dict, K_P, K_D, theta_d, u_0=None) -> "NumericClosedLoop":
+        n = self.robot.n
+        return NumericClosedLoop(
+            self, self.parameter_vector(values), _diagonal("K_P", K_P, n), _diagonal("K_D", K_D, n),
+            _vector("theta_d", theta_d, n), np.zeros(n) if u_0 is None else _vector("u_0", u_0, n),
+        )
+
+
+@dataclass
+class NumericClosedLoop:
+    """xdot = f(x) for given numbers: robot parameters p, gains K_P, K_D (diagonals), theta_d and u_0."""
+
+    sim: ElasticSimulator
+    p: np.ndarray
+    K_P: np.ndarray
+    K_D: np.ndarray
+    theta_d: np.ndarray
+    u_0: np.ndarray
+    B_m: np.ndarray = field(init=False, repr=False)
+    K: np.ndarray = field(init=False, repr=False)
+
+    def __post_init__(self):
+        n = self.sim.robot.n
+        self.K, self.B_m = self.p[-2 * n:-n], self.p[-n:]
+        self._p, self._gp, self._u = list(self.p), list(np.concatenate([self.K_P, self.K_D, self.theta_d])), list(self.u_0)
+
+    @property
+    def n(self) -> int:
+        return self.sim.robot.n
+
+    def split(self, x):
+        """(q, theta, qd, theta_dot) from x (last axis)."""
+        n = self.n
+        return x[..., :n], x[..., n:2 * n], x[..., 2 * n:3 * n], x[..., 3 * n:]
+
+    def torque(self, x) -> np.ndarray:
+        """u = K_P (theta_d - theta) - K_D theta_dot + u_0."""
+        _, theta, _, theta_dot = self.split(x)
+        return pd_law(theta, theta_dot, self.theta_d, np.diag(self.K_P), np.diag(self.K_D)) + self.u_0
+
+    def rhs(self, t, x) -> np.ndarray:
+        """f(x) = (qd, theta_dot, qdd, thetadd) of the closed loop (2)-(4)."""
+        return np.array(self.sim._f(x.tolist(), self._p, self._gp, self._u))
+
+    def V(self, x) -> np.ndarray:
+        """V(x) of the proof, plus U(q) - theta^T u_0 when there is gravity or a constant torque (V_g); x: (..., 4n)."""
+        x = np.asarray(x, dtype=float)
+        V = self.sim._V(np.moveaxis(x, -1, 0), self._p, self._gp, self._u)
+        return np.broadcast_to(np.asarray(V, dtype=float), x.shape[:-1]).copy()
+
+    def V_dot(self, x) -> np.ndarray:
+        """The proof's claim: Vdot = -theta_dot^T K_D theta_dot."""
+        _, _, _, theta_dot = self.split(np.asarray(x, dtype=float))
+        return -np.sum(self.K_D * theta_dot**2, axis=-1)
+
+
+@dataclass
+class Trajectory:
+    """A simulated motion on the grid t: the states x (len(t), 4n), V(t) and the claimed Vdot(t)."""
+
+    t: np.ndarray
+    x: np.ndarray
+    V: np.ndarray
+    V_dot: np.ndarray
+    loop: NumericClosedLoop
+
+    @property
+    def q(self):
+        return self.loop.split(self.x)[0]
+
+    @property
+    def theta(self):
+        return self.loop.split(self.x)[1]
+
+    def error(self) -> np.ndarray:
+        """max_i max(|q_i - theta_di|, |theta_i - theta_di|) at each time: the distance to x_e in positions."""
+        ref = self.loop.theta_d
+        return np.maximum(np.abs(self.q - ref).max(axis=1), np.abs(self.theta - ref).max(axis=1))
+
+
+def simulate(loop: NumericClosedLoop, x0, t_final: float, n_points: int = 2001,
+             rtol: float = 1e-9, atol: float = 1e-12, method: str = "DOP853") -> Trajectory:
+    """Integrate the closed loop from x0 over [0, t_final] with ``solve_ivp``; sample on n_points times."""
+    x0 = _vector("x0", x0, 4 * loop.n)
+    if not (t_final > 0 and math.isfinite(t_final)):
+        raise ValueError(f"t_final must be a positive number of seconds, got {t_final}")
+    t = np.linspace(0.0, t_final, n_points)
+    sol = solve_ivp(loop.rhs, (0.0, t_final), x0, method=method, t_eval=t, rtol=rtol, atol=atol)
+    if not sol.success:
+        raise ValueError(f"the integration failed: {sol.message}")
+    x = sol.y.T
+    return Trajectory(t, x, loop.V(x), loop.V_dot(x), loop)
+
+
+def settling_time(t, error, band: float) -> float:
+    """The first time after which ``error`` stays within ``band`` (inf if it is still outside at the end)."""
+    t, error = np.asarray(t, dtype=float), np.asarray(error, dtype=float)
+    if band <= 0:
+        raise ValueError(f"the settling band must be positive, got {band}")
+    outside = np.nonzero(error > band)[0]
+    if outside.size == 0:
+        return float(t[0])
+    last = outside[-1]
+    return math.inf if last == len(t) - 1 else float(t[last + 1])
