@@ -1,0 +1,219 @@
+"""Exercise 4 in the book: the printed solution against the derived model, the fault scenario, the panel.
+
+The mathematics lives in ``pr_robot`` (the model), ``residual`` (the momentum residual, any model)
+and ``pr_sim`` (the closed loop with a fault); this module only wires them to the notebook.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import ipywidgets as widgets
+import numpy as np
+import sympy as sp
+
+from .drawing import draw_pr_robot
+from .panel import Panel
+from .pr_robot import L2, QD, VALUES, I_c2, d_c2, g0, m1, m2, pr_model, q1, q2, qd1, qd2
+from .pr_sim import Fault, PDGravity, Simulation, simulate
+from .residual import MomentumTerms, alpha, generalized_momentum, residual_from_momentum, trapezoid_update
+
+# ---------------------------------------------------------------------------------------------------
+# The printed solution, transcribed as it is printed (a claim to check)
+# ---------------------------------------------------------------------------------------------------
+u1, r1, k1, t = sp.symbols("u1 r1 k1 t", real=True)
+qdd1, qdd2 = sp.symbols("qdd1 qdd2", real=True)
+c2, s2 = sp.cos(q2), sp.sin(q2)
+
+PRINTED = {
+    "M": sp.Matrix([[m1 + m2, -m2 * d_c2 * c2], [-m2 * d_c2 * c2, I_c2 + m2 * d_c2**2]]),
+    "c": sp.Matrix([m2 * d_c2 * s2 * qd2**2, 0]),
+    "g": g0 * sp.Matrix([-(m1 + m2), m2 * d_c2 * c2]),
+    "alpha_1": -(m1 + m2) * g0,
+    "p_1": (m1 + m2) * qd1 - m2 * d_c2 * c2 * qd2,
+    # (16): r1 = k1 ( int (integrand) dtau + tail ),  r1(0) = 0
+    "(16) integrand": u1 + (m1 + m2) * g0 - r1,
+    "(16) outside the integral": m2 * d_c2 * c2 * qd2 - (m1 + m2) * qd1,
+    # first line of the printed derivative of (16)
+    "d(16)/dt": k1 * ((u1 + (m1 + m2) * g0 - r1) + m2 * d_c2 * c2 * qdd2 - m2 * d_c2 * s2 * qd2**2 - (m1 + m2) * qdd1),
+    "r_1(t) for u_f1 = 2": 2 * (1 - sp.exp(-k1 * t)),
+}
+
+
+def derived() -> dict[str, sp.Expr]:
+    """The same quantities derived by code (model, alpha, p, the residual (15) and its solution)."""
+    model = pr_model()
+    alpha_1, p_1 = alpha(model)[0], generalized_momentum(model)[0]
+    outside = -p_1  # -(p_1 - p_1(0)) with the footnote's start at rest, qd(0) = 0
+    along = {qd1: qdd1, qd2: qdd2}  # d/dt of an expression in (q, qd): (d/dq) qd + (d/dqd) qdd
+    d_outside = sum(sp.diff(outside, x) * xd for x, xd in ((q1, qd1), (q2, qd2))) + sum(
+        sp.diff(outside, v) * along[v] for v in QD)
+    r = sp.Function("r")
+    response = sp.dsolve(sp.Eq(r(t).diff(t), k1 * (2 - r(t))), r(t), ics={r(0): 0}).rhs
+    return {
+        "M": model.M, "c": model.c, "g": model.g, "alpha_1": alpha_1, "p_1": p_1,
+        "(16) integrand": u1 - alpha_1 - r1,
+        "(16) outside the integral": outside,
+        "d(16)/dt": sp.expand(k1 * ((u1 - alpha_1 - r1) + d_outside)),
+        "r_1(t) for u_f1 = 2": response,
+    }
+
+
+def printed_vs_derived() -> list[tuple[str, sp.Expr, sp.Expr, bool]]:
+    """Rows (name, printed, derived, equal?), equality decided by sympy simplification of the difference."""
+    ours = derived()
+    rows = []
+    for name, printed in PRINTED.items():
+        diff = sp.simplify(sp.sympify(printed) - ours[name])
+        equal = diff == sp.zeros(*diff.shape) if isinstance(diff, sp.MatrixBase) else diff == 0
+        rows.append((name, printed, ours[name], bool(equal)))
+    return rows
+
+
+def comparison_table() -> str:
+    """The printed-vs-derived rows as a fixed-width text table."""
+    lines = [f"{'quantity':<28}{'printed = derived':<20}derived", "-" * 100]
+    for name, _printed, ours, equal in printed_vs_derived():
+        shown = sp.sstr(ours.tolist() if isinstance(ours, sp.MatrixBase) else ours)
+        lines.append(f"{name:<28}{'yes' if equal else 'NO':<20}{shown}")
+    return "\n".join(lines)
+
+
+# ---------------------------------------------------------------------------------------------------
+# The fault scenario
+# ---------------------------------------------------------------------------------------------------
+#: PD + gravity compensation moving the robot from rest at q = 0 to q_d (it keeps moving while faulty).
+CONTROL = PDGravity(q_d=(0.4, np.pi / 4), Kp=(200.0, 100.0), Kd=(40.0, 20.0))
+T_FINAL = 3.0
+RATE = 1000.0
+
+
+def simulate_fault(fault: Fault, q0=(0.0, 0.0), qd0=(0.0, 0.0), t_final: float = T_FINAL, rate: float = RATE) -> Simulation:
+    """The PR robot under ``CONTROL`` with the fault u_f subtracted from the command, sampled at ``rate``."""
+    return simulate(pr_model(), VALUES, CONTROL, fault, q0, qd0, t_final, rate)
+
+
+@lru_cache(maxsize=1)
+def momentum_terms() -> MomentumTerms:
+    """p and alpha of the PR model with the book's numbers (lambdified once)."""
+    return MomentumTerms(pr_model(), VALUES)
+
+
+def residual_of(sim: Simulation, k) -> np.ndarray:
+    """r(t_k) of (15) from the simulation's sampled q, qd, u (K = k I, or diagonal gains)."""
+    p, beta = momentum_terms().along(sim.q, sim.qd, sim.u)
+    return residual_from_momentum(sim.t, p, beta, k)
+
+
+def printed_residual_16(sim: Simulation, k: float) -> np.ndarray:
+    """r_1 by the letter of (16), r1 = k1 (int (u1 + (m1+m2) g0 - r1) + m2 d_c2 c2 qd2 - (m1+m2) qd1), no p_1(0).
+
+    Same trapezoidal discretization as ``residual``; at t = 0 it gives k1 (0 - p_1(0)), which is zero
+    only when the robot starts at rest (the printed footnote).
+    """
+    integrand = PRINTED["(16) integrand"].subs(r1, 0).subs(VALUES)  # u1 + (m1 + m2) g0
+    outside = PRINTED["(16) outside the integral"].subs(VALUES)  # the printed -p_1
+    f = sp.lambdify((q1, q2, qd1, qd2, u1), sp.Matrix([integrand, outside]), modules="numpy")
+    terms = np.array([np.asarray(f(*q, *qd, u[0]), dtype=float).ravel() for q, qd, u in zip(sim.q, sim.qd, sim.u)])
+    beta, minus_p = terms[:, :1], terms[:, 1:]
+    K = np.array([[float(k)]])
+    r = np.zeros(sim.t.size)
+    last = (np.zeros(1), beta[0], K @ minus_p[0])  # r_1(0) = k1 (0 - p_1(0))
+    r[0] = last[2][0]
+    for i in range(1, sim.t.size):
+        last = trapezoid_update(last, beta[i], -minus_p[i], sim.t[i] - sim.t[i - 1], K)
+        r[i] = last[2][0]
+    return r
+
+
+def first_order_response(fault: Fault, k: float, t) -> np.ndarray:
+    """y with ydot = k (u_f - y), y(0) = 0, in closed form for each fault shape (the theory for r_1)."""
+    t = np.asarray(t, dtype=float)
+    tau = np.maximum(t - fault.onset, 0.0)
+    a = fault.size
+    if fault.shape == "none":
+        return np.zeros_like(t)
+    if fault.shape == "step":
+        return a * (1 - np.exp(-k * tau))
+
+    if fault.shape == "ramp":
+        def ramp(s):  # response to a (t - onset)/rise, from the onset
+            return a / fault.rise * (s - (1 - np.exp(-k * s)) / k)
+        return ramp(tau) - ramp(np.maximum(tau - fault.rise, 0.0))
+    w = 2 * np.pi * fault.frequency
+    return a * k / (k**2 + w**2) * (k * np.sin(w * tau) - w * np.cos(w * tau) + w * np.exp(-k * tau))
+
+
+# ---------------------------------------------------------------------------------------------------
+# The slider panel
+# ---------------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class FaultView:
+    t: np.ndarray
+    u_f1: np.ndarray
+    r1: np.ndarray
+    r2: np.ndarray
+    theory: np.ndarray
+    k1: float
+
+
+@lru_cache(maxsize=32)
+def _signals(shape: str, size: float, onset: float):
+    sim = simulate_fault(Fault(shape, size, onset))
+    p, beta = momentum_terms().along(sim.q, sim.qd, sim.u)
+    return sim.t, p, beta, sim.u_f[:, 0]
+
+
+def compute(k1: float, size: float, onset: float, shape: str) -> FaultView:
+    """Simulate (cached per fault) and run the discrete residual with K = k1 I; numbers only."""
+    if not (np.isfinite(k1) and k1 > 0):
+        raise ValueError(f"k1 must be positive, got {k1}")
+    fault = Fault(shape, float(size), float(onset))
+    t_, p, beta, u_f1 = _signals(fault.shape, fault.size, fault.onset)
+    r = residual_from_momentum(t_, p, beta, float(k1))
+    return FaultView(t_, u_f1, r[:, 0], r[:, 1], first_order_response(fault, float(k1), t_), float(k1))
+
+
+def draw(fig, view: FaultView):
+    fig.clear()
+    ax, ax2 = fig.subplots(2, 1, sharex=True, gridspec_kw=dict(height_ratios=[3, 1]))
+    ax.plot(view.t, view.u_f1, color="0.4", ls="--", lw=1.5, label="$u_{f1}$ (the fault)")
+    ax.plot(view.t, view.r1, color="#b03a2e", lw=2.2, label="$r_1$ (from $q, \\dot q, u$)")
+    ax.plot(view.t, view.theory, color="k", ls=":", lw=1.5, label="$\\dot y = k_1(u_{f1} - y)$")
+    ax.set_ylabel("force [N]")
+    ax.legend(loc="lower right", fontsize=8)
+    ax.grid(alpha=0.3)
+    ax2.plot(view.t, view.r2, color="#1f4e79")
+    ax2.set_ylabel("$r_2$ [Nm]")
+    ax2.set_xlabel("t [s]")
+    ax2.set_ylim(-0.05, 0.05)
+    ax2.grid(alpha=0.3)
+    fig.tight_layout()
+
+
+def readout(view: FaultView) -> str:
+    return (f"k1 = {view.k1:.0f} 1/s (time constant {1000 / view.k1:.0f} ms): at t = {view.t[-1]:.1f} s, "
+            f"u_f1 = {view.u_f1[-1]:.3f} N, r1 = {view.r1[-1]:.3f} N; "
+            f"max |r1 - y| = {np.abs(view.r1 - view.theory).max():.1e} N; max |r2| = {np.abs(view.r2).max():.1e} Nm")
+
+
+def build_panel() -> Panel:
+    """Sliders for k1, the fault size, onset and shape; r1 plotted against u_f1 (and r2 below)."""
+    style = dict(continuous_update=False, style={"description_width": "initial"})
+    controls = {
+        "k1": widgets.FloatSlider(value=10.0, min=1.0, max=50.0, step=1.0, description="k1 [1/s]", **style),
+        "size": widgets.FloatSlider(value=2.0, min=-5.0, max=5.0, step=0.5, description="fault size [N]", **style),
+        "onset": widgets.FloatSlider(value=0.0, min=0.0, max=2.0, step=0.1, description="onset t0 [s]", **style),
+        "shape": widgets.Dropdown(options=["step", "ramp", "sinusoid"], value="step", description="shape"),
+    }
+    return Panel(controls, compute, draw, readout, figsize=(7.0, 4.6))
+
+
+def draw_motion(ax, sim: Simulation, every: float = 0.25, until: float = 1.0):
+    """The PR robot (Fig. 2 reconstructed) at its start, and faint poses every ``every`` s of the motion."""
+    for i in np.arange(0, int(round(until * RATE)) + 1, int(round(every * RATE)))[1:]:
+        for artist in draw_pr_robot(ax, sim.q[i], VALUES[d_c2], L2, annotate=False):
+            artist.set_alpha(0.25)
+    draw_pr_robot(ax, sim.q[0], VALUES[d_c2], L2)
+    ax.set_aspect("equal")
+    ax.axis("off")
