@@ -48,8 +48,13 @@ class PointingSimulation:
 
 def simulate_pointing(task: PointingTask, ranges: JointRanges, q0, p_t: Callable, pd_t: Callable,
                       k: float, beta: float, t_final: float, wrap: bool = True, n_samples: int = 201,
-                      damping: float = 0.0, rtol: float = 1e-9, atol: float = 1e-11) -> PointingSimulation:
-    """Integrate qd = command (10) from q(0) = q0 over [0, t_final], sampled at ``n_samples`` times."""
+                      damping: float = 0.0, rtol: float = 1e-9, atol: float = 1e-11,
+                      command: Callable = qd_feedback) -> PointingSimulation:
+    """Integrate qd = command (10) from q(0) = q0 over [0, t_final], sampled at ``n_samples`` times.
+
+    ``command`` has the signature of ``helpers.pointing.qd_feedback``; pass another one to see what
+    a different law does in the same closed loop (the error is always measured the same way).
+    """
     if not t_final > 0:
         raise ValueError(f"t_final must be > 0, got {t_final}")
     q0 = task.arm.check_q(q0)
@@ -66,8 +71,7 @@ def simulate_pointing(task: PointingTask, ranges: JointRanges, q0, p_t: Callable
     def rhs(t, x):
         q, theta = x[:n], x[n]
         target, target_velocity = p_t(t), pd_t(t)
-        qd = qd_feedback(task, ranges, q, target, target_velocity, k, beta, e_r=error(q, theta, t),
-                         damping=damping)
+        qd = command(task, ranges, q, target, target_velocity, k, beta, e_r=error(q, theta, t), damping=damping)
         theta_dot = task.J_alpha_d(q, target) @ (task.arm.J_p(q) @ qd - target_velocity)
         return np.append(qd, theta_dot)
 

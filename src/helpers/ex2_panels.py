@@ -1,0 +1,94 @@
+"""Slider panels of Exercise 2 (``helpers.panel.Panel``): the second case and the nominal case.
+
+``compute`` functions evaluate lambdified functions only (about 0.2 ms); ``draw`` redraws the arm at
+q0, a grey ghost of the arm a short time ``GHOST_DT`` later under the command, the target and the
+pointing line; ``readout`` prints the key numbers.
+"""
+from __future__ import annotations
+
+import ipywidgets as widgets
+import numpy as np
+
+from .ex2_cases import BETA, K, P_T_SECOND, PD_T, Q0, nominal_case
+from .ex2_figures import draw_pointing_scene
+from .joint_range import EXAM_RANGES
+from .panel import Panel
+from .pointing import PointingTask, qd_feedback
+
+#: The ghost arm shows q0 + qd * GHOST_DT: where the command takes the arm in a short time.
+GHOST_DT = 0.15
+
+
+def _vector(x) -> str:
+    return "(" + ", ".join(f"{round(v, 4) + 0.0:.4f}" for v in np.ravel(x)) + ")"
+
+
+def second_case_compute(task: PointingTask, beta, k, p_tx, p_ty, v_tx, v_ty, wrap=True, ranges=EXAM_RANGES):
+    """Eq. (10) at q0 for a target at (p_tx, p_ty) moving at (v_tx, v_ty)."""
+    p_t, pd_t = np.array([p_tx, p_ty]), np.array([v_tx, v_ty])
+    e_r = task.error(Q0, p_t, wrap)
+    qd = qd_feedback(task, ranges, Q0, p_t, pd_t, k, beta, e_r=e_r)
+    return dict(q=Q0, p_t=p_t, pd_t=pd_t, alpha_d=task.alpha_d(Q0, p_t), e_r=e_r, J_r=task.J_r(Q0, p_t), qd=qd,
+                e_r_dot=float(task.J_r(Q0, p_t) @ qd - task.J_alpha_d(Q0, p_t) @ pd_t), k=k)
+
+
+def nominal_compute(task: PointingTask, d, beta, ranges=EXAM_RANGES):
+    """Eq. (9) at q0 with the target pointed at, at distance d (J_alpha_d pd_t = 0 there)."""
+    p_t, feedforward, J_r, qd = nominal_case(task, d, beta, ranges)
+    return dict(q=Q0, p_t=p_t, pd_t=PD_T, J_r=J_r, qd=qd, feedforward=feedforward, d=d)
+
+
+def draw_case(arm, fig, result):
+    """Redraw the pointing scene of a panel result, with the ghost arm and the target velocity."""
+    fig.clear()
+    ax = fig.add_subplot()
+    q, p_t = result["q"], result["p_t"]
+    draw_pointing_scene(ax, arm, q, p_t, ray_length=2.0, ghost_q=q + GHOST_DT * result["qd"])
+    ax.annotate("", p_t + 0.5 * result["pd_t"], p_t, arrowprops=dict(arrowstyle="-|>", color="#e67e22", lw=1.5))
+    ax.set(xlim=(-2.2, 5.2), ylim=(-1.0, 5.0), xlabel="$x_0$ [m]", ylabel="$y_0$ [m]")
+    ax.grid(alpha=0.3)
+    ax.legend(loc="lower right", fontsize=7)
+
+
+def second_case_readout(result) -> str:
+    return (
+        f"alpha_d = {result['alpha_d']:.4f} rad, e_r = {result['e_r']:.4f} rad<br>"
+        f"J_r = {_vector(result['J_r'])}<br>"
+        f"qd = {_vector(result['qd'])} rad/s<br>"
+        f"check: e_r_dot = J_r qd - J_alpha_d pd_t = {result['e_r_dot']:.4f} = -k e_r = {-result['k'] * result['e_r']:.4f}"
+    )
+
+
+def nominal_readout(result) -> str:
+    return (
+        f"d = {result['d']:.2f} m, J_alpha_d pd_t = {round(result['feedforward'], 4) + 0.0:.4f}<br>"
+        f"J_r(d) = {_vector(result['J_r'])}<br>"
+        f"qd_H = {_vector(result['qd'])} rad/s"
+    )
+
+
+def _slider(value, lo, hi, step, label):
+    return widgets.FloatSlider(value=value, min=lo, max=hi, step=step, description=label, continuous_update=True,
+                               readout_format=".2f", layout=widgets.Layout(width="300px"))
+
+
+def second_case_panel(task: PointingTask) -> Panel:
+    """Sliders beta, k, p_tx, p_ty, the target velocity and the wrapping of e_r, for eq. (10) at q0."""
+    controls = dict(
+        beta=_slider(BETA, 0.0, 40.0, 0.5, "β"),
+        k=_slider(K, 0.0, 2.0, 0.05, "k"),
+        p_tx=_slider(P_T_SECOND[0], -2.0, 5.0, 0.05, "p_tx [m]"),
+        p_ty=_slider(P_T_SECOND[1], -1.0, 5.0, 0.05, "p_ty [m]"),
+        v_tx=_slider(PD_T[0], -2.0, 2.0, 0.1, "ṗ_tx [m/s]"),
+        v_ty=_slider(PD_T[1], -2.0, 2.0, 0.1, "ṗ_ty [m/s]"),
+        wrap=widgets.Checkbox(value=False, description="wrap e_r to (-π, π]"),
+    )
+    return Panel(controls, lambda **v: second_case_compute(task, **v), lambda fig, r: draw_case(task.arm, fig, r),
+                 second_case_readout, figsize=(5.2, 4.2), dpi=72)
+
+
+def nominal_panel(task: PointingTask) -> Panel:
+    """Sliders d and beta for the nominal case, eq. (9) at q0."""
+    controls = dict(d=_slider(1.0, 0.05, 3.0, 0.05, "d [m]"), beta=_slider(BETA, 0.0, 40.0, 0.5, "β"))
+    return Panel(controls, lambda **v: nominal_compute(task, **v), lambda fig, r: draw_case(task.arm, fig, r),
+                 nominal_readout, figsize=(5.2, 4.2), dpi=72)
