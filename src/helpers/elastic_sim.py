@@ -52,6 +52,8 @@ class ElasticSimulator:
         self._f = sp.lambdify(args, list(f), modules="math", cse=True)
         self._V = sp.lambdify(args, V_g, modules="numpy", cse=True)
         self._g = sp.lambdify((robot.q, robot.params), list(robot.links.g), modules="math", cse=True)
+        dg = robot.links.g.jacobian(robot.q)
+        self._dg = sp.lambdify((robot.q, robot.params), [dg[i, j] for i in range(n) for j in range(n)], modules="numpy", cse=True)
 
     def parameter_vector(self, values: dict) -> np.ndarray:
         """The robot's parameters (link data, K, B_m) in ``robot.params`` order, from a dict by symbol or name."""
@@ -177,3 +179,36 @@ def settling_time(t, error, band: float) -> float:
         return float(t[0])
     last = outside[-1]
     return math.inf if last == len(t) - 1 else float(t[last + 1])
+
+
+def gravity_compensated_reference(sim: ElasticSimulator, values: dict, q_d) -> tuple[np.ndarray, np.ndarray]:
+    """For a desired link position q_d under gravity: theta_d = q_d + K^{-1} g(q_d) and u_0 = g(q_d).
+
+    Then (q_d, theta_d, 0, 0) solves the equilibrium equations g(q) + K (q - theta) = 0 and
+    K (theta - q) = K_P (theta_d - theta) + u_0, whatever K_P.
+    """
+    n = sim.robot.n
+    q_d = _vector("q_d", q_d, n)
+    p = sim.parameter_vector(values)
+    g_d = sim.gravity(q_d, values)
+    return q_d + g_d / p[-2 * n:-n], g_d
+
+
+def gravity_gain_margin(sim: ElasticSimulator, values: dict, K_P, n_grid: int = 121) -> tuple[float, float]:
+    """(lambda_min(A), alpha) with A = [[K, -K], [-K, K + K_P]] and alpha = max_q ||dg/dq||_2.
+
+    When lambda_min(A) > alpha the potential part of V_g is strictly convex in (q, theta), so the
+    equilibrium of PD + constant gravity compensation is unique (Tomei, 1991). For revolute joints
+    g(q) is 2*pi-periodic, and alpha is the maximum over an n_grid^n grid of one period of the
+    spectral norm of the symbolic Jacobian dg/dq.
+    """
+    n = sim.robot.n
+    p = sim.parameter_vector(values)
+    K, K_P = np.diag(p[-2 * n:-n]), np.diag(_diagonal("K_P", K_P, n))
+    A = np.block([[K, -K], [-K, K + K_P]])
+    grid = np.meshgrid(*[np.linspace(-np.pi, np.pi, n_grid)] * n, indexing="ij")
+    q = [g.ravel() for g in grid]
+    entries = np.broadcast_arrays(*sim._dg(q, list(p)), q[0])[:-1]
+    J = np.stack(entries, axis=-1).reshape(-1, n, n)
+    alpha = np.linalg.norm(J, ord=2, axis=(1, 2)).max()
+    return float(np.linalg.eigvalsh(A)[0]), float(alpha)
