@@ -11,6 +11,7 @@ from functools import lru_cache
 import ipywidgets as widgets
 import numpy as np
 import sympy as sp
+from matplotlib.patches import FancyArrowPatch
 
 from .drawing import draw_pr_robot
 from .panel import Panel
@@ -181,7 +182,7 @@ def draw(fig, view: FaultView):
     ax.plot(view.t, view.r1, color="#b03a2e", lw=2.2, label="$r_1$ (from $q, \\dot q, u$)")
     ax.plot(view.t, view.theory, color="k", ls=":", lw=1.5, label="$\\dot y = k_1(u_{f1} - y)$")
     ax.set_ylabel("force [N]")
-    ax.legend(loc="lower right", fontsize=8)
+    ax.legend(loc="best", fontsize=8, framealpha=0.9)
     ax.grid(alpha=0.3)
     ax2.plot(view.t, view.r2, color="#1f4e79")
     ax2.set_ylabel("$r_2$ [Nm]")
@@ -209,11 +210,19 @@ def build_panel() -> Panel:
     return Panel(controls, compute, draw, readout, figsize=(7.0, 4.6))
 
 
-def draw_motion(ax, sim: Simulation, every: float = 0.25, until: float = 1.0):
-    """The PR robot (Fig. 2 reconstructed) at its start, and faint poses every ``every`` s of the motion."""
-    for i in np.arange(0, int(round(until * RATE)) + 1, int(round(every * RATE)))[1:]:
-        for artist in draw_pr_robot(ax, sim.q[i], VALUES[d_c2], L2, annotate=False):
-            artist.set_alpha(0.25)
-    draw_pr_robot(ax, sim.q[0], VALUES[d_c2], L2)
+def draw_motion(ax, sim: Simulation, every: float = 0.1, until: float = 0.6):
+    """The PR robot (Fig. 2 reconstructed): faint poses every ``every`` s up to ``until``, the last pose solid."""
+    rail = (-0.45, 1.1)
+    for i in range(0, int(round(until * RATE)) + 1, int(round(every * RATE))):
+        for artist in draw_pr_robot(ax, sim.q[i], VALUES[d_c2], L2, rail=rail, annotate=False):
+            artist.set_alpha(0.2)
+    draw_pr_robot(ax, sim.q[-1], VALUES[d_c2], L2, rail=rail, annotate=False)
+    ax.add_patch(FancyArrowPatch((-0.75, 0.3), (-0.75, -0.4), arrowstyle="-|>", mutation_scale=14, lw=1.5))
+    ax.annotate("$g_0$", (-0.7, -0.1), fontsize=12)
+    ax.annotate("$q_1$ (down)", (0.0, -sim.q[-1, 0]), xytext=(-75, -22), textcoords="offset points",
+                color="#b03a2e", fontsize=11)
+    ax.annotate(f"faint: t = 0, {every:g}, ..., {until:g} s\nsolid: t = {sim.t[-1]:g} s", (0.25, -0.95), fontsize=9)
+    ax.set_xlim(-1.0, 1.2)
+    ax.set_ylim(-1.1, 0.55)
     ax.set_aspect("equal")
     ax.axis("off")
