@@ -94,3 +94,21 @@ def inertia_from_kinetic_energy(T: sp.Expr, qd: tuple[sp.Symbol, ...]) -> sp.Mat
 
 def _expand(vector: sp.Matrix) -> sp.Matrix:
     return vector.applyfunc(sp.expand)
+
+
+def inertia_from_steps(steps: list[LinkStep], links: list[LinkInertia], qd: tuple[sp.Symbol, ...]) -> sp.Matrix:
+    """M(q) = sum_i (m_i J_ci^T J_ci + J_wi^T ^iI_ci J_wi), where ^iv_ci = J_ci qd and ^iw_i = J_wi qd.
+
+    The same matrix as ``inertia_from_kinetic_energy`` (the Hessian of T = sum_i T_i in qd), computed
+    link by link in closed form: T_i = 1/2 qd^T (m_i J_ci^T J_ci + J_wi^T I_ci J_wi) qd, since the
+    velocities of the moving-frames recursion are linear in qd. For a 6R arm this takes about a second,
+    where differentiating the expanded T twice takes 10-20 s.
+    """
+    if len(steps) != len(links):
+        raise ValueError(f"{len(steps)} recursion steps but inertial data for {len(links)} links")
+    n = len(qd)
+    M = sp.zeros(n, n)
+    for step, link in zip(steps, links):
+        J_c, J_w = step.v_c.jacobian(qd), step.omega.jacobian(qd)
+        M += link.m * (J_c.T * J_c) + J_w.T * sp.Matrix(link.I_c) * J_w
+    return M.applyfunc(sp.expand)
