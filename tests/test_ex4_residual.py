@@ -122,3 +122,12 @@ def test_panel_shows_r1_against_the_fault():
     assert "r1 = 2.000 N" in panel.text.value
     panel.update(k1=-1.0)
     assert panel.error and "k1 must be positive" in panel.text.value
+
+
+def test_animation_plays_the_fault_run(step_fault):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    anim = ex4.animate_fault(step_fault, ex4.residual_of(step_fault, K1), frames=3)
+    html = anim.to_jshtml()
+    assert html.count("data:image/png;base64") == 3

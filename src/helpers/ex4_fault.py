@@ -226,3 +226,38 @@ def draw_motion(ax, sim: Simulation, every: float = 0.1, until: float = 0.6):
     ax.set_ylim(-1.1, 0.55)
     ax.set_aspect("equal")
     ax.axis("off")
+
+
+def animate_fault(sim: Simulation, r: np.ndarray, until: float = 1.0, frames: int = 40, dpi: int = 70):
+    """A FuncAnimation: the robot moving (left) while r_1 builds up towards u_f1 (right)."""
+    import matplotlib.pyplot as plt
+    from matplotlib.animation import FuncAnimation
+
+    fig, (ax_robot, ax_r) = plt.subplots(1, 2, figsize=(8.4, 3.4), dpi=dpi, gridspec_kw=dict(width_ratios=[1, 1.4]))
+    last = int(round(until * RATE))
+    index = np.linspace(0, last, frames).round().astype(int)
+    ax_r.plot(sim.t[:last + 1], sim.u_f[:last + 1, 0], "--", color="0.4", label="$u_{f1}$")
+    (line1,) = ax_r.plot([], [], color="#b03a2e", lw=2.2, label="$r_1$")
+    (line2,) = ax_r.plot([], [], color="#1f4e79", lw=1.5, label="$r_2$")
+    ax_r.set_xlim(0, until)
+    ax_r.set_ylim(min(-0.2, sim.u_f[:, 0].min() - 0.2), max(0.2, sim.u_f[:, 0].max() + 0.3))
+    ax_r.set_xlabel("t [s]")
+    ax_r.set_ylabel("[N], [Nm]")
+    ax_r.legend(loc="center right", fontsize=8)
+    ax_r.grid(alpha=0.3)
+    fig.tight_layout()
+
+    def frame(j):
+        i = index[j]
+        ax_robot.clear()
+        draw_pr_robot(ax_robot, sim.q[i], VALUES[d_c2], L2, rail=(-0.45, 1.1), annotate=False)
+        ax_robot.set_xlim(-0.6, 1.2)
+        ax_robot.set_ylim(-1.1, 0.55)
+        ax_robot.set_aspect("equal")
+        ax_robot.axis("off")
+        ax_robot.set_title(f"t = {sim.t[i]:.2f} s", fontsize=10)
+        line1.set_data(sim.t[:i + 1], r[:i + 1, 0])
+        line2.set_data(sim.t[:i + 1], r[:i + 1, 1])
+        return line1, line2
+
+    return FuncAnimation(fig, frame, frames=frames, interval=100, blit=False)
