@@ -72,6 +72,16 @@ def lyapunov(robot: ElasticJointRobot, gains: PDGains) -> sp.Expr:
     )
 
 
+def potential_matrix(robot: ElasticJointRobot, gains: PDGains) -> sp.Matrix:
+    """The Hessian in (q, theta) of the potential part 1/2 (q-theta)^T K (q-theta) + 1/2 (theta_d-theta)^T K_P (theta_d-theta).
+
+    It is constant, [[K, -K], [-K, K + K_P]]: the potential part is 1/2 z^T A z with z = (q - theta_d, theta - theta_d).
+    """
+    e = gains.theta_d - sp.Matrix(robot.theta)
+    P = sp.Rational(1, 2) * (quadratic(robot.deflection(), robot.K) + quadratic(e, gains.K_P))
+    return sp.hessian(P, (*robot.q, *robot.theta))
+
+
 def lyapunov_gravity(robot: ElasticJointRobot, gains: PDGains, U: sp.Expr, g_d: sp.Matrix) -> sp.Expr:
     """V_g(x) = V(x) + U(q) - theta^T g(q_d): the Lyapunov function of PD + constant gravity compensation."""
     return lyapunov(robot, gains) + U - (sp.Matrix(robot.theta).T * sp.Matrix(g_d))[0]
