@@ -24,13 +24,6 @@ from .dh import DHTable
 from .moving_frames import LinkInertia
 
 
-def _number(expr, values: dict, what: str) -> float:
-    x = sp.sympify(expr).subs(values)
-    if x.free_symbols:
-        raise ValueError(f"{what} needs values for {sorted(map(str, x.free_symbols))}")
-    return float(x)
-
-
 def _rot_z(t):
     c, s = np.cos(t), np.sin(t)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
@@ -41,33 +34,62 @@ def _rot_x(t):
     return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
 
 
-def constant_part(table: DHTable, i: int, values: dict) -> pin.SE3:
-    """X_i, the part of row i of the DH table that does not move with q_i (index i from 0)."""
-    row, qi = table.rows[i], table.q[i]
-    theta = _number(row.theta - qi if row.joint == "R" else row.theta, values, f"theta_{i + 1}")
-    d = _number(row.d - qi if row.joint == "P" else row.d, values, f"d_{i + 1}")
-    a, alpha = _number(row.a, values, f"a_{i + 1}"), _number(row.alpha, values, f"alpha_{i + 1}")
+def _constant_part(theta, d, a, alpha) -> pin.SE3:
+    """Rot_z(theta) Trans_z(d) Trans_x(a) Rot_x(alpha), with numbers."""
     Rz = _rot_z(theta)
-    # Rot_z(theta) Trans_z(d) Trans_x(a) Rot_x(alpha)
     return pin.SE3(Rz @ _rot_x(alpha), Rz @ np.array([a, 0.0, 0.0]) + np.array([0.0, 0.0, d]))
+
+
+def _numbers_needed(table: DHTable, links: list[LinkInertia]) -> list[sp.Expr]:
+    """Per link: theta, d (without q_i), a, alpha, m, r_c (3), I_c (9): 17 expressions."""
+    out = []
+    for row, qi, link in zip(table.rows, table.q, links):
+        out += [row.theta - qi if row.joint == "R" else row.theta, row.d - qi if row.joint == "P" else row.d,
+                row.a, row.alpha, link.m, *sp.Matrix(link.r_c), *sp.Matrix(link.I_c)]
+    return [sp.sympify(e) for e in out]
+
+
+class PinocchioBuilder:
+    """Pinocchio models of one DH robot for many numeric parameter values (lambdified once)."""
+
+    def __init__(self, table: DHTable, links: list[LinkInertia], params):
+        if len(links) != table.n:
+            raise ValueError(f"{table.n} joints but inertial data for {len(links)} links")
+        self.table, self.params = table, tuple(params)
+        exprs = _numbers_needed(table, links)
+        free = set().union(*(e.free_symbols for e in exprs)) - set(self.params)
+        if free:
+            raise ValueError(f"the robot also depends on {sorted(map(str, free))}: add them to params")
+        self._f = sp.lambdify([self.params], exprs, modules="numpy")
+
+    def model(self, values) -> pin.Model:
+        """The model for ``values``: a dict {symbol: number} or a sequence in the order of params."""
+        if isinstance(values, dict):
+            missing = [p for p in self.params if p not in values]
+            if missing:
+                raise ValueError(f"missing parameter values for {sorted(map(str, missing))}")
+            values = [values[p] for p in self.params]
+        if len(values) != len(self.params):
+            raise ValueError(f"expected {len(self.params)} parameter values, got {len(values)}")
+        x = np.array(self._f([float(v) for v in values]), dtype=float)
+        if not np.all(np.isfinite(x)):
+            raise ValueError("the parameter values give non-finite link data")
+        model = pin.Model()
+        parent, placement = 0, pin.SE3.Identity()
+        for i, row in enumerate(self.table.rows):
+            theta, d, a, alpha, m = x[17 * i: 17 * i + 5]
+            r_c, I_c = x[17 * i + 5: 17 * i + 8], x[17 * i + 8: 17 * i + 17].reshape(3, 3)
+            joint = pin.JointModelRZ() if row.joint == "R" else pin.JointModelPZ()
+            jid = model.addJoint(parent, joint, placement, f"joint{i + 1}")
+            X = _constant_part(theta, d, a, alpha)
+            model.appendBodyToJoint(jid, pin.Inertia(m, r_c, I_c), X)
+            parent, placement = jid, X
+        return model
 
 
 def pinocchio_model(table: DHTable, links: list[LinkInertia], values: dict) -> pin.Model:
     """The DH robot with numeric link parameters ``values`` {symbol: number}, as a Pinocchio model."""
-    if len(links) != table.n:
-        raise ValueError(f"{table.n} joints but inertial data for {len(links)} links")
-    model = pin.Model()
-    parent, placement = 0, pin.SE3.Identity()
-    for i, (row, link) in enumerate(zip(table.rows, links)):
-        joint = pin.JointModelRZ() if row.joint == "R" else pin.JointModelPZ()
-        jid = model.addJoint(parent, joint, placement, f"joint{i + 1}")
-        m = _number(link.m, values, f"m of link {i + 1}")
-        r_c = np.array([_number(x, values, f"r_c of link {i + 1}") for x in sp.Matrix(link.r_c)])
-        I_c = np.array([[_number(x, values, f"I_c of link {i + 1}") for x in r] for r in sp.Matrix(link.I_c).tolist()])
-        X = constant_part(table, i, values)
-        model.appendBodyToJoint(jid, pin.Inertia(m, r_c, I_c), X)
-        parent, placement = jid, X
-    return model
+    return PinocchioBuilder(table, links, tuple(values)).model(values)
 
 
 def crba_M(model: pin.Model, q, data: pin.Data | None = None) -> np.ndarray:
@@ -85,3 +107,25 @@ def max_difference_from_pinocchio(M_num, table: DHTable, links: list[LinkInertia
     model = pinocchio_model(table, links, values)
     data = model.createData()
     return max(float(np.max(np.abs(M_num(q) - crba_M(model, q, data)))) for q in configurations)
+
+
+def coefficient_count(table: DHTable, links: list[LinkInertia], params, parameter_samples: int | None = None,
+                      seed: int = 2) -> int:
+    """The number of minimal coefficients of M(q) qdd, from Pinocchio alone (no symbolic M).
+
+    Random values in [0.2, 1] for the parameters give ``parameter_samples`` Pinocchio models; the
+    rank of their sampled inertial terms M(q) qdd (``parametrization.inertial_term_rank``) is the
+    dimension of the span of the functions M(.; params) qdd, i.e. the minimal number of coefficients.
+    """
+    from .parametrization import inertial_term_rank
+
+    params = tuple(params)
+    rng = np.random.default_rng(seed)
+    K = parameter_samples or len(params) * 2 + 10
+    build = PinocchioBuilder(table, links, params)
+    models = []
+    for _ in range(K):
+        model = build.model(rng.uniform(0.2, 1.0, len(params)))
+        models.append((model, model.createData()))
+    return inertial_term_rank(lambda q, k: crba_M(models[k][0], q, models[k][1]), table.n, K,
+                              state_samples=max(12, K // table.n + 4))

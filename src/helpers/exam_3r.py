@@ -168,3 +168,89 @@ PRINTED = {
     ]),
 }
 PRINTED["M"] = PRINTED["M_in_rho"].subs(PRINTED_RHO)
+
+
+def comparisons() -> dict[str, list]:
+    """Every printed expression against the computed one, grouped as in the printed solution.
+
+    The computed side comes from the DH table, the recursion and the parametrization; the printed
+    ρ and Y are compared by asking the code for the regressor of the printed ρ (``reparametrize``).
+    """
+    from .dh import r_prev_in_moving, r_prev_in_prev, rotation
+    from .ex1_display import compare, pretty, pretty_matrix, quadratic_form
+    from .parametrization import reparametrize
+
+    d, P = derivation(), PRINTED
+    rows = TABLE.rows
+    L = links()
+    geometry = [compare(rf"{{}}^{{{i}}}R_{{{i + 1}}}", P[f"{i}R{i + 1}"], rotation(rows[i])) for i in range(3)]
+    geometry += [compare(rf"{{}}^{{{i}}}r_{{{i}{i + 1}}}", P[f"{i}r{i}{i + 1}"], r_prev_in_prev(rows[i])) for i in range(3)]
+    geometry += [compare(rf"{{}}^{{{i + 1}}}r_{{{i}{i + 1}}}", P[f"{i + 1}r{i}{i + 1}"], r_prev_in_moving(rows[i]))
+                 for i in range(3)]
+    geometry += [compare(rf"{{}}^{{{i}}}r_{{c{i}}}", P[f"{i}rc{i}"], L[i - 1].r_c,
+                         "sign convention, T unaffected" if i == 1 else "") for i in (1, 2, 3)]
+    geometry += [compare(rf"{{}}^{{{i}}}I_{{c{i}}}", P[f"{i}Ic{i}"], L[i - 1].I_c) for i in (1, 2, 3)]
+    recursion = []
+    for i, step in enumerate(d.steps, start=1):
+        recursion += [compare(rf"{{}}^{{{i}}}\omega_{{{i}}}", P[f"w{i}"], step.omega, shown=pretty_matrix(step.omega)),
+                      compare(rf"{{}}^{{{i}}}v_{{{i}}}", P[f"v{i}"], step.v, shown=pretty_matrix(step.v)),
+                      compare(rf"{{}}^{{{i}}}v_{{c{i}}}", P[f"vc{i}"], step.v_c, shown=pretty_matrix(step.v_c)),
+                      compare(rf"T_{{{i}}}", P[f"T{i}"], step.T, shown=quadratic_form(step.T, qd))]
+    printed_basis = reparametrize(d.par, P["rho"])  # raises if the printed ρ are not a minimal set
+    model = [compare("M(q)", P["M"], d.M, shown=pretty_matrix(d.M))]
+    model += [compare(rf"Y_{{{i + 1}{j + 1}}}", P["Y"][i, j], printed_basis.Y[i, j], shown=pretty(printed_basis.Y[i, j]))
+              for i in range(3) for j in range(6) if P["Y"][i, j] != 0 or printed_basis.Y[i, j] != 0]
+    return {"geometry": geometry, "recursion": recursion, "model": model}
+
+
+# ---------------------------------------------------------------------------------------------
+# Numbers: lambdified M(q) and T(q, qd), and the slider panel (numbers only, never sympy)
+# ---------------------------------------------------------------------------------------------
+
+
+@lru_cache(maxsize=1)
+def numeric_functions():
+    """(M_num(q, values), T_num(q, qd, values), frames(q, values)): lambdified once."""
+    from .arm3d import frames_function
+
+    d = derivation()
+    T_f = sp.lambdify((q, qd, PARAMS), d.T, modules="numpy", cse=True)
+    frames = frames_function(TABLE, PARAMS)
+
+    def vector(values):
+        return [float(values[p]) for p in PARAMS]
+
+    def M_num(qv, values):
+        return d.model.M_num(qv, vector(values))
+
+    def T_num(qv, qdv, values):
+        return float(T_f(np.asarray(qv, dtype=float), np.asarray(qdv, dtype=float), vector(values)))
+
+    return M_num, T_num, lambda qv, values: frames(qv, vector(values))
+
+
+def panel_compute(q2=0.6, q3=-1.0, m1=4.0, m2=3.0, m3=2.0, a2=0.5, a3=0.4, qd1=1.0, qd2=0.5, qd3=-0.5,
+                  q1=np.pi / 6):
+    """Slider callback: M(q) and T(q, qd) for uniform cylinders (``cylinder_values``) and the frames."""
+    values = cylinder_values((m1, m2, m3), (a2, a3))
+    M_num, T_num, frames = numeric_functions()
+    qv, qdv = np.array([q1, q2, q3]), np.array([qd1, qd2, qd3])
+    M = M_num(qv, values)
+    return {"q": qv, "qd": qdv, "M": M, "T": T_num(qv, qdv, values), "frames": frames(qv, values),
+            "column": 2 * values[d_c1]}
+
+
+def panel_draw(fig, result):
+    from .arm3d import draw_dh_arm
+
+    fig.clear()
+    ax = fig.add_subplot(projection="3d")
+    draw_dh_arm(ax, result["frames"], axis_length=0.12, column=result["column"])
+    ax.view_init(elev=20, azim=-60)
+
+
+def panel_readout(result) -> str:
+    M, qdv = result["M"], result["qd"]
+    rows = "".join("<tr>" + "".join(f"<td>{x:8.4f}</td>" for x in row) + "</tr>" for row in M)
+    return (f"<b>M(q)</b> [kg m²]<table>{rows}</table>"
+            f"<b>T</b> = {result['T']:.4f} J &nbsp; (½ q̇ᵀ M q̇ = {0.5 * qdv @ M @ qdv:.4f} J)")
