@@ -12,7 +12,7 @@ import sympy as sp
 from helpers.elastic import planar_2r_elastic
 from helpers.elastic_pd import (
     PDGains, V_dot_residual, damping_power, equilibria, equilibrium_matrix, lasalle_link_rest,
-    lasalle_motor_rest, lyapunov, lyapunov_gravity, quadratic, skew_symmetry_residual,
+    lasalle_motor_rest, lyapunov, lyapunov_gravity, potential_matrix, quadratic, skew_symmetry_residual,
     velocity_terms_at_rest,
 )
 from helpers.elastic_sim import (
@@ -77,6 +77,16 @@ def test_the_equilibrium_is_unique_and_is_theta_d(robot, gains):
     k1, k2 = robot.K.diagonal()
     kp1, kp2 = gains.K_P.diagonal()
     assert sp.expand(equilibrium_matrix(robot, gains).det() - k1 * k2 * kp1 * kp2) == 0
+
+
+def test_potential_part_of_V_is_half_z_A_z_with_A_positive_definite(robot, gains):
+    k1, k2 = robot.K.diagonal()
+    kp1, kp2 = gains.K_P.diagonal()
+    A = sp.Matrix([[k1, 0, -k1, 0], [0, k2, 0, -k2], [-k1, 0, k1 + kp1, 0], [0, -k2, 0, k2 + kp2]])
+    assert potential_matrix(robot, gains) == A
+    assert equilibrium_matrix(robot, gains) == A
+    minors = [sp.factor(A[:k, :k].det()) for k in range(1, 5)]
+    assert minors == [k1, k1 * k2, kp1 * k1 * k2, kp1 * kp2 * k1 * k2]
 
 
 def test_lasalle_largest_invariant_set_in_theta_dot_zero_is_the_equilibrium(robot, gains):
