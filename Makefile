@@ -7,7 +7,7 @@ STAMP := $(VENV)/.installed
 REPO_URL ?=
 BOOK_FLAGS := -W -n --keep-going
 
-.PHONY: book book-practice test test-helpers test-notebooks test-book lab execute bench figures clean
+.PHONY: book book-practice test test-helpers test-notebooks test-book test-browser test-live vendor lab execute bench figures clean
 
 # The virtual environment, made from requirements.txt (and remade when it changes).
 $(STAMP): requirements.txt pyproject.toml
@@ -19,8 +19,28 @@ $(STAMP): requirements.txt pyproject.toml
 figures: $(STAMP)
 	$(BIN)/python scripts/make_figures.py
 
+# The book's own copies of MathJax, require.js and the widget manager, at the versions pinned in
+# assets/package-lock.json, copied into assets/dist/ (the book's html_extra_path): no page needs a CDN.
+NPM ?= npm
+NODE_STAMP := assets/node_modules/.package-lock.json
+VENDOR_STAMP := assets/dist/vendor/VERSIONS.json
+$(NODE_STAMP): assets/package.json assets/package-lock.json
+	@command -v $(NPM) >/dev/null || { echo "npm is missing: apt-get install nodejs npm"; exit 1; }
+	$(NPM) ci --prefix assets --no-audit --no-fund --ignore-scripts --loglevel=error
+	@touch $@
+$(VENDOR_STAMP): $(NODE_STAMP) scripts/vendor_assets.py $(STAMP)
+	$(BIN)/python scripts/vendor_assets.py
+vendor: $(VENDOR_STAMP)
+
+# Debian's Chromium for the browser and live tests (Playwright's own browser download fails here).
+CHROMIUM := /usr/bin/chromium
+SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+$(CHROMIUM):
+	$(SUDO) apt-get update -qq
+	DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq chromium
+
 # Build the HTML book from the stored notebook outputs (never re-executed here).
-book: $(STAMP) figures
+book: $(STAMP) figures vendor
 	@if [ -n "$(REPO_URL)" ]; then \
 	  cfg=$$($(BIN)/python scripts/book_config.py --repo-url "$(REPO_URL)"); \
 	  $(BIN)/jupyter-book build . $(BOOK_FLAGS) --config $$cfg; \
@@ -30,21 +50,30 @@ book: $(STAMP) figures
 	@echo; echo "The book is built. Open: file://$(CURDIR)/_build/html/index.html"
 
 # The same book without the solutions, for exam practice.
-book-practice: $(STAMP) figures
+book-practice: $(STAMP) figures vendor
 	cfg=$$($(BIN)/python scripts/book_config.py --practice --out _build/practice/_config.yml); \
 	$(BIN)/jupyter-book build . $(BOOK_FLAGS) --config $$cfg --path-output _build/practice
 	@echo; echo "Practice edition built. Open: file://$(CURDIR)/_build/practice/_build/html/index.html"
 
-test: test-helpers test-notebooks test-book
+# In this order: helpers, notebooks (nbval), the book build, the built book in Chromium, the live panels.
+test: test-helpers test-notebooks test-book test-browser test-live
 
 test-helpers: $(STAMP)
-	$(BIN)/python -m pytest -q tests
+	$(BIN)/python -m pytest -q tests --ignore=tests/browser --ignore=tests/live
 
 test-notebooks: $(STAMP)
 	$(BIN)/python scripts/test_notebooks.py
 
-test-book: $(STAMP) figures
+test-book: $(STAMP) figures vendor
 	$(BIN)/jupyter-book build . $(BOOK_FLAGS)
+
+# Every page of _build/html in Chromium, offline (tests/browser); failing pages: _build/browser-failures/.
+test-browser: $(STAMP) $(CHROMIUM) test-book
+	$(BIN)/python -m pytest -q -p no:cacheprovider tests/browser
+
+# JupyterLab on 127.0.0.1: every exercise notebook run, one slider of each panel moved (tests/live).
+test-live: $(STAMP) $(CHROMIUM)
+	$(BIN)/python -m pytest -q -p no:cacheprovider tests/live
 
 # Re-execute every notebook in place, storing outputs and widget state (commit the result).
 execute: $(STAMP)

@@ -3,7 +3,7 @@ title: "Robotics 2 — the June 2024 exam, worked"
 author: "The Robotics 2 worked-exam team"
 copyright: "2026"
 only_build_toc_files: true
-exclude_patterns: [_build, .venv, .pytest_cache, .git, node_modules, "**.ipynb_checkpoints", README.md, tests, src, benchmarks, scripts, "book/_errata/*"]
+exclude_patterns: [_build, .venv, .pytest_cache, .git, node_modules, assets, "**.ipynb_checkpoints", README.md, tests, src, benchmarks, scripts, "book/_errata/*"]
 
 execute:
   # The notebooks are rendered with the outputs stored in them, which `make test` has just
@@ -24,10 +24,32 @@ repository:
   branch: main
 
 sphinx:
-  extra_extensions: [sphinx_proof, sphinx_exercise]
+  # offline_book (src/offline_book): drops a CDN stylesheet link of matplotlib's animations and
+  # a duplicated sphinx-thebe script, so that every page loads only the book's own files.
+  extra_extensions: [sphinx_proof, sphinx_exercise, offline_book]
   config:
     numfig: true
     math_numfig: true
     math_eqref_format: "({number})"
     # sphinx-exercise: `make book-practice` sets this to true and builds the book without solutions.
     hide_solutions: false
+    # A self-contained book: every script, style and font comes from the book's own files.
+    # `make vendor` installs MathJax, require.js and the widget manager from the npm registry at the
+    # versions pinned in assets/package-lock.json and copies them into assets/dist/vendor/, which
+    # Sphinx copies into the book as vendor/ (html_extra_path; not _static, whose every .js/.css
+    # Jupyter Book would load on every page). Relative script paths are relative to _static/.
+    html_extra_path: [assets/dist]
+    mathjax_path: ../vendor/mathjax/tex-mml-chtml.js
+    nb_ipywidgets_js:
+      ../vendor/requirejs/require.js: {}
+      r2-widgets-setup.js: {}
+      ../vendor/html-manager/embed-amd.js:
+        # a widget module that is not bundled is looked for here (a local 404), never on a CDN
+        data-jupyter-widgets-cdn: no-widget-cdn/
+    # The static book's own small files: the kernel note next to stored sliders (r2-kernel-note).
+    html_static_path: [assets/static]
+    html_css_files: [r2-offline.css]
+    html_js_files: [r2-offline.js]
+    # pydata-sphinx-theme logs a console error on every page without a default mode: follow the reader's
+    html_context:
+      default_mode: auto

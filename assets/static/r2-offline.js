@@ -1,0 +1,53 @@
+// The static book: a slider with no kernel behind it says so next to it, and points to the animation.
+// Panels built with helpers.panel carry a hidden note (.r2-kernel-note) that r2-offline.css reveals;
+// a slider outside such a panel gets a note added here. Each note links to the page's first animation.
+(function () {
+  "use strict";
+  var GENERIC = "<b>This slider needs a live Python kernel.</b> In the static book it moves but the " +
+    "output does not change. Run the notebook live with <code>make lab</code>.";
+
+  function firstAnimation() {
+    var anim = document.querySelector(".cell_output .animation");
+    if (!anim) return null;
+    var output = anim.closest(".cell_output") || anim;
+    if (!output.id) output.id = "r2-animation";
+    return output;
+  }
+
+  function decorate() {
+    document.querySelectorAll(".widget-slider").forEach(function (slider) {
+      if (slider.closest(".r2-panel")) return;
+      var output = slider.closest(".cell_output") || slider.parentElement;
+      if (!output || output.querySelector(".r2-kernel-note-generic")) return;
+      var note = document.createElement("div");
+      note.className = "r2-kernel-note r2-kernel-note-generic";
+      note.innerHTML = GENERIC;
+      var widgets = slider.closest(".jupyter-widgets") || slider;
+      widgets.parentNode.insertBefore(note, widgets);
+    });
+    var anim = firstAnimation();
+    document.querySelectorAll(".r2-kernel-note").forEach(function (note) {
+      if (!anim || note.querySelector("a.r2-to-animation")) return;
+      var link = document.createElement("a");
+      link.className = "r2-to-animation";
+      link.href = "#" + anim.id;
+      link.textContent = "Go to the animation \u2192";
+      note.appendChild(document.createTextNode(" "));
+      note.appendChild(link);
+    });
+  }
+
+  function start() {
+    decorate();
+    // The widget manager renders the stored widgets after the page has loaded.
+    var pending = false;
+    new MutationObserver(function () {
+      if (pending) return;
+      pending = true;
+      window.requestAnimationFrame(function () { pending = false; decorate(); });
+    }).observe(document.body, { childList: true, subtree: true });
+  }
+
+  if (document.readyState === "loading") document.addEventListener("DOMContentLoaded", start);
+  else start();
+})();

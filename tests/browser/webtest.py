@@ -1,0 +1,89 @@
+"""Debian's Chromium under Playwright, on this machine's loopback only (shared by tests/browser and tests/live).
+
+Also where the built book and the failure screenshots are (R2_BOOK_HTML, R2_BROWSER_FAILURES).
+
+Playwright's own browser download does not work here; Debian's ``chromium`` (``apt-get install
+chromium``, which ``make test`` runs where it is missing) does. The flags keep Chromium from calling
+its own services (updates, sync, safe browsing), which are not the book's requests.
+"""
+from __future__ import annotations
+
+import functools
+import http.server
+import os
+import shutil
+import threading
+from pathlib import Path
+from urllib.parse import urlsplit
+
+ROOT = Path(__file__).resolve().parents[2]
+BOOK_HTML = Path(os.environ.get("R2_BOOK_HTML", ROOT / "_build" / "html")).resolve()
+FAILURES = Path(os.environ.get("R2_BROWSER_FAILURES", ROOT / "_build" / "browser-failures")).resolve()
+
+CHROMIUM = os.environ.get("R2_CHROMIUM", "/usr/bin/chromium")
+CHROMIUM_FLAGS = [
+    "--headless=new", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
+    "--disable-component-update", "--disable-sync", "--no-first-run", "--disable-quic",
+    "--disable-dev-shm-usage",
+]
+
+
+def chromium_path() -> str:
+    """The Chromium executable, or a clear error that says how to install it."""
+    path = shutil.which(CHROMIUM) or (CHROMIUM if os.access(CHROMIUM, os.X_OK) else None)
+    if not path:
+        raise RuntimeError(f"Chromium not found at {CHROMIUM}: install Debian's package "
+                           "(`apt-get install chromium`, which `make test` does) or set R2_CHROMIUM")
+    return path
+
+
+def launch(playwright):
+    return playwright.chromium.launch(executable_path=chromium_path(), args=CHROMIUM_FLAGS)
+
+
+class StaticServer:
+    """A Python http.server for one folder, on 127.0.0.1 and a free port, in a daemon thread."""
+
+    def __init__(self, folder: Path):
+        handler = functools.partial(_QuietHandler, directory=str(folder))
+        self.httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
+        self.url = f"http://127.0.0.1:{self.httpd.server_port}"
+        self.thread = threading.Thread(target=self.httpd.serve_forever, daemon=True)
+
+    def __enter__(self):
+        self.thread.start()
+        return self
+
+    def __exit__(self, *exc):
+        self.httpd.shutdown()
+        self.httpd.server_close()
+
+
+class _QuietHandler(http.server.SimpleHTTPRequestHandler):
+    def log_message(self, *args):
+        pass
+
+
+class OwnHostOnly:
+    """Route handler: let requests to the allowed origin (and data:/blob:/file: URLs) through, abort
+    every other one and record it."""
+
+    def __init__(self, allowed_origin: str | None):
+        self.allowed = urlsplit(allowed_origin).netloc if allowed_origin else None
+        self.blocked: list[str] = []
+
+    def is_own(self, url: str) -> bool:
+        parts = urlsplit(url)
+        if parts.scheme in ("data", "blob", "about"):
+            return True
+        if parts.scheme == "file":
+            return self.allowed is None
+        return parts.scheme in ("http", "https", "ws", "wss") and parts.netloc == self.allowed
+
+    def __call__(self, route):
+        url = route.request.url
+        if self.is_own(url):
+            route.continue_()
+        else:
+            self.blocked.append(url)
+            route.abort()
