@@ -121,3 +121,12 @@ def format_rows(rows) -> str:
         lines.append(f"{name:28s} printed  {fmt(printed)}")
         lines.append(f"{'':28s} computed {fmt(value)}   {verdict}")
     return "\n".join(lines)
+
+
+def qd_naive_unwrapped(task, ranges, q, p_t, pd_t, k, beta, e_r=None, wrap=False, damping=0.0):
+    """(10) with e_r recomputed at each instant as atan2(...) - sum(q), neither wrapped nor followed in time.
+
+    Only to show why the unwrapped error must be followed continuously: this e_r jumps by 2 pi
+    whenever the line of sight crosses atan2's branch cut (the negative x_0 axis).
+    """
+    return qd_feedback(task, ranges, q, p_t, pd_t, k, beta, e_r=task.error(q, p_t, wrap=False), damping=damping)

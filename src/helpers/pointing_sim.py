@@ -49,11 +49,14 @@ class PointingSimulation:
 def simulate_pointing(task: PointingTask, ranges: JointRanges, q0, p_t: Callable, pd_t: Callable,
                       k: float, beta: float, t_final: float, wrap: bool = True, n_samples: int = 201,
                       damping: float = 0.0, rtol: float = 1e-9, atol: float = 1e-11,
-                      command: Callable = qd_feedback) -> PointingSimulation:
+                      command: Callable = qd_feedback, min_distance: float = 1e-3) -> PointingSimulation:
     """Integrate qd = command (10) from q(0) = q0 over [0, t_final], sampled at ``n_samples`` times.
 
     ``command`` has the signature of ``helpers.pointing.qd_feedback``; pass another one to see what
     a different law does in the same closed loop (the error is always measured the same way).
+
+    The run stops with a ValueError if the target comes within ``min_distance`` of the end effector
+    (alpha_d is undefined there), or if J_r vanishes on the way (a singular task, see ``row_pinv``).
     """
     if not t_final > 0:
         raise ValueError(f"t_final must be > 0, got {t_final}")
@@ -75,8 +78,16 @@ def simulate_pointing(task: PointingTask, ranges: JointRanges, q0, p_t: Callable
         theta_dot = task.J_alpha_d(q, target) @ (task.arm.J_p(q) @ qd - target_velocity)
         return np.append(qd, theta_dot)
 
+    def target_distance(t, x):
+        return np.hypot(*(p_t(t) - task.arm.p(x[:n]))) - min_distance
+
+    target_distance.terminal = True
     t_eval = np.linspace(0.0, t_final, n_samples)
-    sol = solve_ivp(rhs, (0.0, t_final), np.append(q0, theta0), t_eval=t_eval, rtol=rtol, atol=atol)
+    sol = solve_ivp(rhs, (0.0, t_final), np.append(q0, theta0), t_eval=t_eval, rtol=rtol, atol=atol,
+                    events=target_distance)
+    if sol.status == 1:
+        raise ValueError(f"the target reached the end effector (within {min_distance} m) at t = "
+                         f"{sol.t_events[0][0]:.4f} s: alpha_d is undefined there")
     if not sol.success:
         raise ValueError(f"the closed-loop integration failed: {sol.message}")
     q, theta = sol.y[:n].T, sol.y[n]
