@@ -130,3 +130,21 @@ def qd_naive_unwrapped(task, ranges, q, p_t, pd_t, k, beta, e_r=None, wrap=False
     whenever the line of sight crosses atan2's branch cut (the negative x_0 axis).
     """
     return qd_feedback(task, ranges, q, p_t, pd_t, k, beta, e_r=task.error(q, p_t, wrap=False), damping=damping)
+
+
+def naive_unwrapped_run(task, ranges=EXAM_RANGES, t_final: float = 3.0, dt: float = 1e-3):
+    """Samples (t, alpha_d, e_r) of the second case under ``qd_naive_unwrapped``, by explicit Euler steps.
+
+    Fixed steps on purpose: the naive error switches by 2 pi across the branch cut and the loop
+    chatters there (a sliding motion that holds the line of sight on the negative x_0 axis), on
+    which an adaptive solver such as ``solve_ivp`` stalls; that stall is the symptom.
+    """
+    q = np.array(Q0, dtype=float)
+    steps = int(round(t_final / dt))
+    out = []
+    for i in range(steps + 1):
+        t = i * dt
+        p_t = P_T_SECOND + PD_T * t
+        out.append((t, task.alpha_d(q, p_t), task.error(q, p_t, wrap=False)))
+        q = q + dt * qd_naive_unwrapped(task, ranges, q, p_t, PD_T, K, BETA)
+    return np.array(out)
