@@ -137,6 +137,23 @@ class RobotModel:
         f = self._function("M", self.M, (self.q, self.params))
         return np.array(f(self._state(q, "q"), self._param_values(values)), dtype=float)
 
+    def M_function(self, values=None, prefer: str = "C") -> Callable[[np.ndarray], np.ndarray]:
+        """q -> M(q) with the parameter values bound: the matrix of ``M_num``, by code generated once.
+
+        A fast path for loops (simulation, benchmarks): ``codegen`` writes M after cse as C, compiled
+        with the system compiler (``prefer="C"``), or as flat ``math`` Python when there is none. A
+        q of the wrong length or not finite raises ``ValueError``, as in ``M_num``.
+        """
+        from .codegen import CompiledMatrix, fast_matrix_function
+
+        key = f"M_fast_{prefer}"
+        if key not in self._numeric:
+            self._numeric[key] = fast_matrix_function(self.M, (self.q, self.params), prefer)
+        f, p = self._numeric[key], self._param_values(values)
+        if isinstance(f, CompiledMatrix):
+            return f.bind_rest(p)  # buffers of its own, holding these parameter values
+        return lambda q: f(q, p)
+
     def c_num(self, q, qd, values=None) -> np.ndarray:
         f = self._function("c", self.c, (self.q, self.qd, self.params))
         return np.array(f(self._state(q, "q"), self._state(qd, "qd"), self._param_values(values)), dtype=float).reshape(-1)
