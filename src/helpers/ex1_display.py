@@ -85,6 +85,8 @@ def latex(expr, q) -> str:
         names[sp.Symbol(qi.name.replace("q", "qdd", 1), real=True)] = r"\ddot{q}_{%s}" % i
     if isinstance(expr, sp.MatrixBase):
         expr = expr.applyfunc(lambda e: short_trig(e, q))
+        if expr.shape[1] == 1 and expr.shape[0] > 1:  # a column vector, written as a transposed row
+            return r"\left(" + r",\ ".join(sp.latex(e, symbol_names=names) for e in expr) + r"\right)^T"
     else:
         expr = short_trig(expr, q)
     return sp.latex(expr, symbol_names=names, mat_delim="(")
@@ -108,12 +110,14 @@ def compare(name: str, printed, computed, note: str = "", shown=None) -> Compari
 
 
 def latex_table(rows: list[Comparison], q) -> str:
-    """A LaTeX array: quantity | printed | computed | verdict."""
-    lines = [r"\begin{array}{l|l|l|l}", r"& \text{printed} & \text{computed} & \\ \hline"]
+    """A LaTeX array, two lines a quantity (printed, then computed) so that it fits a page width."""
+    lines = [r"\begin{array}{lll}"]
     for row in rows:
         verdict = r"\color{green}{=}" if row.agree else r"\color{red}{\neq}"
-        note = rf"\ \text{{{row.note}}}" if row.note else ""
-        lines.append(rf"{row.name} & {latex(row.printed, q)} & {latex(row.computed if row.shown is None else row.shown, q)} & {verdict}{note} \\[4pt]")
+        note = rf"\ \text{{({row.note})}}" if row.note else ""
+        shown = row.computed if row.shown is None else row.shown
+        lines.append(rf"{row.name} & \text{{printed}} & {latex(row.printed, q)} \\")
+        lines.append(rf"{verdict}{note} & \text{{computed}} & {latex(shown, q)} \\[2pt] \hline")
     lines.append(r"\end{array}")
     return "\n".join(lines)
 

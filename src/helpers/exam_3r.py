@@ -177,7 +177,7 @@ def comparisons() -> dict[str, list]:
     ρ and Y are compared by asking the code for the regressor of the printed ρ (``reparametrize``).
     """
     from .dh import r_prev_in_moving, r_prev_in_prev, rotation
-    from .ex1_display import compare, pretty, pretty_matrix, quadratic_form
+    from .ex1_display import compare, pretty, pretty_matrix, quadratic_form  # noqa: F401
     from .parametrization import reparametrize
 
     d, P = derivation(), PRINTED
@@ -197,7 +197,8 @@ def comparisons() -> dict[str, list]:
                       compare(rf"{{}}^{{{i}}}v_{{c{i}}}", P[f"vc{i}"], step.v_c, shown=pretty_matrix(step.v_c)),
                       compare(rf"T_{{{i}}}", P[f"T{i}"], step.T, shown=quadratic_form(step.T, qd))]
     printed_basis = reparametrize(d.par, P["rho"])  # raises if the printed ρ are not a minimal set
-    model = [compare("M(q)", P["M"], d.M, shown=pretty_matrix(d.M))]
+    model = [compare(rf"M_{{{i + 1}{j + 1}}}", P["M"][i, j], d.M[i, j], shown=pretty(d.M[i, j]))
+             for i in range(3) for j in range(i, 3)]
     model += [compare(rf"Y_{{{i + 1}{j + 1}}}", P["Y"][i, j], printed_basis.Y[i, j], shown=pretty(printed_basis.Y[i, j]))
               for i in range(3) for j in range(6) if P["Y"][i, j] != 0 or printed_basis.Y[i, j] != 0]
     return {"geometry": geometry, "recursion": recursion, "model": model}
