@@ -9,6 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import sympy as sp
 
 from .joint_range import EXAM_RANGES, JointRanges
 from .planar import planar_arm
@@ -148,3 +149,19 @@ def naive_unwrapped_run(task, ranges=EXAM_RANGES, t_final: float = 3.0, dt: floa
         out.append((t, task.alpha_d(q, p_t), task.error(q, p_t, wrap=False)))
         q = q + dt * qd_naive_unwrapped(task, ranges, q, p_t, PD_T, K, BETA)
     return np.array(out)
+
+
+def nominal_J_r_symbolic(task: PointingTask, q=(0, sp.pi / 2, 0, -sp.pi / 4)):
+    """J_r(d) at q0, exactly, for the target at distance d on the pointing line: (d, J_r(d)) in sympy.
+
+    Uses J_alpha_d in terms of p and p_t with p_t - p = d (cos alpha, sin alpha), then eq. (8).
+    """
+    d = sp.Symbol("d", positive=True)
+    arm = task.arm
+    at_q = dict(zip(arm.q, q))
+    p = arm.p_sym.subs(at_q)
+    alpha = arm.alpha_sym.subs(at_q)
+    p_t = p + d * sp.Matrix([sp.cos(alpha), sp.sin(alpha)])
+    subs = {task.p_xy[0]: p[0], task.p_xy[1]: p[1], task.p_t[0]: p_t[0], task.p_t[1]: p_t[1]}
+    J_r = task.J_alpha_d_of_p.subs(subs) * arm.J_p_sym.subs(at_q) - arm.J_alpha_sym
+    return d, J_r.applyfunc(lambda e: sp.factor(sp.simplify(e)))

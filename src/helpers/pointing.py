@@ -63,7 +63,9 @@ class PointingTask:
         at_p = {p_x: arm.p_sym[0], p_y: arm.p_sym[1]}
         alpha_d_of_p = sp.atan2(delta[1], delta[0])
         # J_alpha_d = d alpha_d / d p, eq. (7), written with delta = p_t - p.
-        self.J_alpha_d_sym = sp.Matrix([[alpha_d_of_p]]).jacobian([p_x, p_y]).applyfunc(sp.simplify).subs(at_p)
+        self.p_xy = (p_x, p_y)
+        self.J_alpha_d_of_p = sp.Matrix([[alpha_d_of_p]]).jacobian([p_x, p_y]).applyfunc(sp.simplify)
+        self.J_alpha_d_sym = self.J_alpha_d_of_p.subs(at_p)
         self.alpha_d_sym = alpha_d_of_p.subs(at_p)
         # J_r by the chain rule on alpha_d(q, p_t) - alpha(q) directly (eq. (8) is checked against it).
         self.J_r_sym = sp.Matrix([[self.alpha_d_sym - arm.alpha_sym]]).jacobian(arm.q)
