@@ -28,7 +28,7 @@ def main(args):
     paths = [Path(a) for a in args] or sorted((ROOT / "notebooks").glob("*.ipynb"))
     total = 0.0
     for path in paths:
-        print(f"executing {path.relative_to(ROOT) if path.is_absolute() else path} ...", flush=True)
+        print(f"executing {path} ...", flush=True)
         seconds = execute(path.resolve())
         total += seconds
         print(f"  done in {seconds:.1f} s", flush=True)

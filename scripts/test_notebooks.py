@@ -15,7 +15,7 @@ def main(args):
     paths = [Path(a) for a in args] or sorted((ROOT / "notebooks").glob("*.ipynb"))
     failed, total = [], 0.0
     for path in paths:
-        name = path.relative_to(ROOT) if path.is_absolute() else path
+        name = path.resolve().relative_to(ROOT) if path.resolve().is_relative_to(ROOT) else path
         print(f"== nbval {name}", flush=True)
         start = time.perf_counter()
         rc = subprocess.call(
