@@ -1,0 +1,170 @@
+"""Slider latency: for every control of every panel, new value -> compute -> draw (+ PNG) -> readout.
+
+    python benchmarks/bench_sliders.py [--updates N]
+
+Each panel is built as its notebook builds it and shown once (``panel.widget()``: the lazy
+lambdify happens there, as in class). Then, for each control, N >= 50 new values are set through
+the widget (``control.value = v``, which fires ``Panel.update`` as a moved slider does); the phases
+are timed by wrapping the panel's ``compute``, ``draw`` + ``render_png`` and ``readout``, the total
+around the assignment. Float sliders walk their range on the step grid, dropdowns and checkboxes
+cycle. A compute that raises ``ValueError`` (shown as a message) counts as an update without a draw.
+"""
+from __future__ import annotations
+
+import argparse
+import ast
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from timing import percentiles_ms, timed  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+UPDATES = 50
+
+
+def _ex1_panel():
+    """Exercise 1's panel is built in its notebook: run that cell (display() stubbed out)."""
+    import nbformat
+    import numpy as np  # noqa: F401  (the cell's namespace)
+
+    from helpers import exam_3r as E
+
+    nb = nbformat.read(ROOT / "notebooks" / "ex1_moving_frames.ipynb", as_version=4)
+    cells = [c.source for c in nb.cells if c.cell_type == "code" and "Panel(" in c.source]
+    if not cells:
+        raise RuntimeError("no Panel(...) cell in notebooks/ex1_moving_frames.ipynb")
+    namespace = {"np": np, "E": E, "display": lambda *a, **k: None}
+    tree = ast.parse(cells[0])
+    exec(compile(tree, "ex1 panel cell", "exec"), namespace)
+    return namespace["panel"]
+
+
+def _ex2_task():
+    from helpers.ex2_cases import exam_task
+    return exam_task()
+
+
+def panels():
+    """(name, factory) for every slider panel of the book, as the notebooks build them."""
+    from helpers import ex3_panel, ex4_fault
+    from helpers.ex2_panels import nominal_panel, second_case_panel
+
+    task = {}
+
+    def ex2(builder):
+        return lambda: builder(task.setdefault("t", _ex2_task()))
+
+    return [
+        ("Ex1 3R M(q)", _ex1_panel),
+        ("Ex2 nominal", ex2(nominal_panel)),
+        ("Ex2 second case", ex2(second_case_panel)),
+        ("Ex3 motor PD", ex3_panel.build_panel),
+        ("Ex4 fault residual", ex4_fault.build_panel),
+    ]
+
+
+def new_values(control, n: int) -> list:
+    """n successive new values for a control (each differs from the previous one)."""
+    if hasattr(control, "options") and control.options:
+        options = [o[1] if isinstance(o, tuple) else o for o in control.options]
+        start = options.index(control.value) if control.value in options else 0
+        return [options[(start + 1 + k) % len(options)] for k in range(n)]
+    if isinstance(control.value, bool):
+        return [bool((k + (not control.value)) % 2) for k in range(n)]
+    lo, hi, step = float(control.min), float(control.max), float(control.step or (control.max - control.min) / n)
+    grid = lo + step * np.arange(int(round((hi - lo) / step)) + 1)
+    picks = grid[np.linspace(0, len(grid) - 1, n + 1).round().astype(int)]
+    values = [float(v) for v in picks if abs(v - control.value) > 1e-12][:n]
+    while len(values) < n:  # a coarse grid: go back and forth
+        values += values[-2::-1][: n - len(values)]
+    return values
+
+
+class _Timer:
+    """Wraps a panel's phases, recording the seconds of the last call of each."""
+
+    def __init__(self, panel):
+        self.last = {}
+        for phase in ("compute", "draw", "render_png", "readout"):
+            setattr(panel, phase, self._wrap(phase, getattr(panel, phase)))
+
+    def _wrap(self, phase, f):
+        if f is None:
+            return None
+
+        def timed_phase(*args, **kwargs):
+            start = time.perf_counter()
+            try:
+                return f(*args, **kwargs)
+            finally:
+                self.last[phase] = time.perf_counter() - start
+
+        return timed_phase
+
+
+def bench_panel(name, factory, updates: int) -> dict:
+    (panel, t_build) = timed(factory)
+    _, t_first = timed(panel.widget)
+    timer = _Timer(panel)
+    figures = {f"{name}: build + first draw": (t_build + t_first, "s")}
+    for control_name, control in panel.controls.items():
+        samples = {"compute": [], "draw": [], "total": []}
+        errors = 0
+        original = control.value
+        for v in new_values(control, updates):
+            timer.last.clear()
+            start = time.perf_counter()
+            control.value = v  # observe -> Panel.update -> compute, draw, render_png, readout
+            samples["total"].append(time.perf_counter() - start)
+            samples["compute"].append(timer.last.get("compute", 0.0))
+            samples["draw"].append(timer.last.get("draw", 0.0) + timer.last.get("render_png", 0.0))
+            errors += panel.error is not None
+        control.value = original
+        label = f"{name} / {control_name}"
+        for phase, values in samples.items():
+            median, p95 = percentiles_ms(values)
+            figures[f"{label}: {phase} median"] = (median, "ms")
+            figures[f"{label}: {phase} p95"] = (p95, "ms")
+        figures[f"{label}: updates"] = (len(samples["total"]), "updates")
+        figures[f"{label}: updates shown as an error message"] = (errors, "updates")
+    return figures
+
+
+def run(updates: int = UPDATES) -> dict:
+    figures = {}
+    for name, factory in panels():
+        try:
+            figures.update(bench_panel(name, factory, updates))
+        except Exception as exc:  # a panel that cannot be built is reported, not fatal
+            figures[f"{name}: FAILED ({type(exc).__name__}: {exc})"] = (float("nan"), "")
+    return figures
+
+
+def controls_of(figures: dict) -> list[str]:
+    return [k[: -len(": total p95")] for k in figures if k.endswith(": total p95")]
+
+
+def summary(figures: dict) -> str:
+    """One line per control: compute, draw and total (median / p95, ms)."""
+    lines = [f"{'panel / control':42s} {'compute ms':>15s} {'draw+png ms':>15s} {'total ms':>15s}  (median / p95)"]
+    for label in controls_of(figures):
+        cells = [f"{figures[f'{label}: {p} median'][0]:6.2f} / {figures[f'{label}: {p} p95'][0]:6.2f}"
+                 for p in ("compute", "draw", "total")]
+        lines.append(f"{label:42s} " + " ".join(f"{c:>15s}" for c in cells))
+    lines += [f"{k:42s} {v:.2f} {u}" for k, (v, u) in figures.items() if "first draw" in k or "FAILED" in k]
+    return "\n".join(lines)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--updates", type=int, default=UPDATES)
+    args = parser.parse_args(argv)
+    print(summary(run(args.updates)))
+
+
+if __name__ == "__main__":
+    main()

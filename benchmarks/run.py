@@ -1,0 +1,137 @@
+"""``make bench``: every benchmark in one run; a table on stdout and every figure in ``_build/bench.json``.
+
+    python benchmarks/run.py [--only notebooks,sliders,symbolic,mechanics,numeric] [--updates N]
+
+Sections (one module each, ``run()`` -> {figure: (value, unit)}):
+
+    notebooks  bench_notebooks   each notebook in a fresh kernel, and the total
+    sliders    bench_sliders     per control: compute, draw (+ PNG) and total, median and p95
+    symbolic   bench_symbolic    the helpers' M(q) + minimal parametrization, exam 3R and 6R (Exercise 1)
+    mechanics  bench_mechanics   2R..6R, helpers beside sympy.physics.mechanics (Kane)
+    numeric    bench_numeric     us per M(q) call: lambdified, generated C, Pinocchio CRBA, Robotics Toolbox
+
+The targets of issue 8 are checked at the end (met / missed, by how much).
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import json
+import math
+import os
+import platform
+import sys
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+sys.path.insert(0, str(HERE))
+os.environ.setdefault("MPLBACKEND", "Agg")
+
+from timing import machine  # noqa: E402
+
+SECTIONS = {
+    "notebooks": "bench_notebooks",
+    "sliders": "bench_sliders",
+    "symbolic": "bench_symbolic",
+    "mechanics": "bench_mechanics",
+    "numeric": "bench_numeric",
+}
+
+
+def _value(figures, key):
+    return figures.get(key, (math.nan, ""))[0]
+
+
+def targets(results: dict) -> list[dict]:
+    """The issue's targets against the figures: (target, measured, limit, unit, met)."""
+    rows = []
+
+    def add(target, measured, limit, unit):
+        met = bool(measured < limit) if not math.isnan(measured) else False
+        rows.append({"target": target, "measured": measured, "limit": limit, "unit": unit, "met": met,
+                     "ratio": measured / limit if limit and not math.isnan(measured) else math.nan})
+
+    if "notebooks" in results:
+        add("all notebooks execute, total", _value(results["notebooks"], "total"), 60.0, "s")
+    if "sliders" in results:
+        s = results["sliders"]
+        for label in [k[: -len(": total p95")] for k in s if k.endswith(": total p95")]:
+            add(f"slider {label}: total p95", s[f"{label}: total p95"][0], 30.0, "ms")
+            add(f"slider {label}: compute p95", s[f"{label}: compute p95"][0], 1.0, "ms")
+    if "symbolic" in results:
+        s = results["symbolic"]
+        add("exam 3R: M(q) + minimal parametrization",
+            _value(s, "exam 3R: derive M(q)") + _value(s, "exam 3R: minimal parametrization"), 2.0, "s")
+        for kind in ("simple", "generic"):
+            add(f"6R {kind} links: M(q) + minimal parametrization",
+                _value(s, f"6R {kind} links: derive M(q)") + _value(s, f"6R {kind} links: minimal parametrization"),
+                10.0, "s")
+    if "numeric" in results:
+        n = results["numeric"]
+        for robot in ("3R", "6R"):
+            pin = _value(n, f"{robot}: Pinocchio pin.crba")
+            add(f"{robot}: numeric M(q), generated C, within 2x of pin.crba",
+                _value(n, f"{robot}: generated C via ctypes (M_function)"), 2 * pin, "us")
+            add(f"{robot}: numeric M(q), lambdified M_num, within 2x of pin.crba",
+                _value(n, f"{robot}: lambdified M_num (numpy, checked)"), 2 * pin, "us")
+    return rows
+
+
+def _generic(figures: dict) -> str:
+    def text(v):
+        return f"{v:.4g}" if isinstance(v, float) else str(v)
+    return "\n".join(f"{name:66s} {text(value):>12s} {unit}" for name, (value, unit) in figures.items())
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--only", default=",".join(SECTIONS), help="comma-separated sections")
+    parser.add_argument("--updates", type=int, default=50, help="slider updates per control (>= 50 for the issue)")
+    parser.add_argument("--out", default=str(ROOT / "_build" / "bench.json"))
+    args = parser.parse_args(argv)
+    chosen = [s.strip() for s in args.only.split(",") if s.strip()]
+    unknown = set(chosen) - set(SECTIONS)
+    if unknown:
+        parser.error(f"unknown sections {sorted(unknown)}; choose from {list(SECTIONS)}")
+
+    context = {**machine(), "python": platform.python_version(), "started": time.strftime("%Y-%m-%d %H:%M:%S")}
+    print(f"bench: {context}", flush=True)
+    results, seconds, summaries = {}, {}, {}
+    for section in chosen:
+        print(f"\n== {section} ({SECTIONS[section]}) ...", flush=True)
+        start = time.perf_counter()
+        try:
+            module = importlib.import_module(SECTIONS[section])
+        except ImportError as exc:
+            print(f"   skipped: {exc}")
+            continue
+        figures = module.run(args.updates) if section == "sliders" else module.run()
+        seconds[section] = time.perf_counter() - start
+        results[section] = figures
+        summaries[section] = module.summary(figures) if hasattr(module, "summary") else _generic(figures)
+        print(summaries[section])
+        print(f"   ({section}: {seconds[section]:.0f} s)", flush=True)
+
+    rows = targets(results)
+    print("\n== targets")
+    for r in rows:
+        verdict = "met   " if r["met"] else f"MISSED ({r['ratio']:.1f}x the limit)"
+        print(f"{r['target']:72s} {r['measured']:10.3g} {r['unit']:3s} < {r['limit']:8.3g}  {verdict}")
+    print(f"\n{sum(r['met'] for r in rows)} of {len(rows)} targets met; run took {sum(seconds.values()):.0f} s")
+
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    payload = {
+        "machine": context,
+        "section_seconds": seconds,
+        "figures": {s: [{"name": k, "value": v, "unit": u} for k, (v, u) in f.items()] for s, f in results.items()},
+        "targets": rows,
+    }
+    out.write_text(json.dumps(payload, indent=1, default=float))
+    print(f"figures written to {out}")
+
+
+if __name__ == "__main__":
+    main()
