@@ -73,7 +73,7 @@ test-browser: $(STAMP) $(CHROMIUM) test-book
 
 # JupyterLab on 127.0.0.1: every exercise notebook run, one slider of each panel moved (tests/live).
 test-live: $(STAMP) $(CHROMIUM)
-	$(BIN)/python -m pytest -q -p no:cacheprovider tests/live
+	$(BIN)/python -m pytest -q -rs -p no:cacheprovider tests/live
 
 # Re-execute every notebook in place, storing outputs and widget state (commit the result).
 execute: $(STAMP)

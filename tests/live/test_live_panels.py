@@ -1,0 +1,203 @@
+"""The classroom test: each exercise notebook, run live in JupyterLab, answers its sliders.
+
+For every notebook (a scaffold with no panel yet is skipped, with the reason): JupyterLab 4 on
+127.0.0.1 opens a clean copy, runs all cells and waits for the kernel to be idle. No cell may fail.
+Each slider panel (helpers.panel.Panel) must be on the page; for each, one slider is moved one step
+with the keyboard (the first slider whose step changes the readout), and the readout (.r2-readout)
+must change to exactly what the helpers compute for the new value: the test process runs the
+notebook's own code, without a kernel, and asks its panel (panel_model.py). The figure must change
+too where the helpers' figure does, and the static book's kernel note must stay hidden.
+tests/live/demo_panel.ipynb runs as well: a panel with a known readout that proves this machinery.
+"""
+from __future__ import annotations
+
+import re
+import sys
+import time
+import warnings
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "browser"))
+
+from panel_model import first_move, live_notebooks, mentions_a_panel, run_notebook_here  # noqa: E402
+from webtest import FAILURES, OwnHostOnly  # noqa: E402
+
+NOTEBOOKS = live_notebooks()
+MOVES: list[str] = []  # one line per slider moved, printed at the end of the run (conftest.py)
+OPEN_TIMEOUT_MS = 90_000
+RUN_TIMEOUT_MS = 240_000
+ANSWER_TIMEOUT_MS = 30_000
+
+OPEN = """async (name) => {
+  const app = window.jupyterapp;
+  await app.started;
+  await app.restored;
+  const sleep = ms => new Promise(r => setTimeout(r, ms));
+  const deadline = Date.now() + %d;
+  let panel = app.shell.currentWidget;
+  while (!(panel && panel.sessionContext && panel.context && panel.context.path.endsWith(name))) {
+    if (Date.now() > deadline) throw new Error('the notebook ' + name + ' did not open');
+    await sleep(100);
+    panel = app.shell.currentWidget;
+  }
+  await panel.context.ready;
+  await panel.sessionContext.ready;
+  return panel.context.path;
+}""" % OPEN_TIMEOUT_MS
+
+KERNEL_IDLE = """() => {
+  const panel = window.jupyterapp.shell.currentWidget;
+  const kernel = panel && panel.sessionContext.session && panel.sessionContext.session.kernel;
+  return !!kernel && kernel.status === 'idle' && kernel.connectionStatus === 'connected';
+}"""
+
+RUN_ALL = """() => { window.jupyterapp.commands.execute('notebook:run-all-cells'); return true; }"""
+
+CODE_CELLS = """const codeCells = () => window.jupyterapp.shell.currentWidget.content.widgets.filter(
+  c => c.model.type === 'code' && c.model.sharedModel.getSource().trim() !== '');"""
+
+ALL_RUN = """() => { %s
+  const panel = window.jupyterapp.shell.currentWidget;
+  const kernel = panel.sessionContext.session && panel.sessionContext.session.kernel;
+  if (!kernel || kernel.status !== 'idle') return false;
+  const cells = codeCells();
+  // a failing cell stops "run all": the cells after it never run
+  if (cells.some(c => c.model.outputs.toJSON().some(o => o.output_type === 'error'))) return true;
+  return cells.every(
+    c => c.model.executionCount !== null && (c.model.executionState === undefined || c.model.executionState === 'idle'));
+}""" % CODE_CELLS
+
+CELL_ERRORS = """() => { %s
+  return codeCells().flatMap((c, i) => c.model.outputs.toJSON()
+    .filter(o => o.output_type === 'error').map(o => `code cell ${i}: ${o.ename}: ${o.evalue}`));
+}""" % CODE_CELLS
+
+PANEL_COUNT = """() => window.jupyterapp.shell.currentWidget.content.node.querySelectorAll('.r2-panel').length"""
+
+# What panel i shows; control k's handle gets data-r2-live="handle" for the keyboard.
+READ_PANEL = """([i, k, expected]) => {
+  const panel = window.jupyterapp.shell.currentWidget.content.node.querySelectorAll('.r2-panel')[i];
+  const content = panel.querySelector('.r2-readout .widget-html-content');
+  const row = panel.firstElementChild;
+  const control = row ? row.children[k] : null;
+  document.querySelectorAll('[data-r2-live]').forEach(e => e.removeAttribute('data-r2-live'));
+  const handle = control ? control.querySelector('.noUi-handle') : null;
+  if (handle) handle.setAttribute('data-r2-live', 'handle');
+  const image = panel.querySelector('img.widget-image');
+  const note = panel.querySelector('.r2-kernel-note');
+  const normal = document.createElement('div');
+  normal.innerHTML = expected;
+  return {
+    readout: content ? content.innerHTML : null,
+    expected: normal.innerHTML,
+    error: !!panel.querySelector('.r2-readout.r2-error'),
+    image: image ? image.getAttribute('src') : null,
+    handle: !!handle,
+    label: control && control.querySelector('.widget-label') ? control.querySelector('.widget-label').textContent.trim() : '',
+    sliderText: control && control.querySelector('.widget-readout') ? control.querySelector('.widget-readout').textContent.trim() : null,
+    noteShown: !!note && getComputedStyle(note).display !== 'none',
+  };
+}"""
+
+
+def fmt(value) -> str:
+    return f"{value:.6g}" if isinstance(value, (int, float)) else repr(value)
+
+
+def text_of(html: str | None) -> str:
+    return re.sub(r"\s+", " ", re.sub(r"<[^>]+>", " ", html or "")).strip()[:300]
+
+
+def move_and_check(page, index: int, panel) -> list[str]:
+    """Move one slider of panel `index` one step; the problems found (none when it answers right)."""
+    move = first_move(panel)
+    if move is None:
+        return [f"panel {index}: no slider whose one-step move changes the readout (controls: {list(panel.controls)})"]
+    where = f"{page.url.split('/')[-1].split('?')[0]} panel {index}, slider {move.name!r} {fmt(move.old)} -> {fmt(move.new)}"
+    before = page.evaluate(READ_PANEL, [index, move.index, move.readout_before])
+    problems = []
+    if before["noteShown"]:
+        problems.append(f"panel {index}: the static book's kernel note is shown in JupyterLab")
+    if not before["handle"]:
+        return problems + [f"{where}: no slider handle at position {move.index} of the panel's row"]
+    if before["readout"] != before["expected"]:
+        return problems + [f"panel {index}: before any move, JupyterLab shows {text_of(before['readout'])!r} but "
+                           f"the helpers in the test process compute {text_of(before['expected'])!r}"]
+    page.locator('[data-r2-live="handle"]').press(move.key)
+    deadline = time.monotonic() + ANSWER_TIMEOUT_MS / 1000
+    after = before
+    while time.monotonic() < deadline:
+        after = page.evaluate(READ_PANEL, [index, move.index, move.readout_after])
+        if after["readout"] != before["readout"]:
+            break
+        page.wait_for_timeout(50)
+    else:
+        return problems + [f"{where} ({move.key}): the readout did not change within {ANSWER_TIMEOUT_MS} ms "
+                           f"(still {text_of(before['readout'])!r})"]
+    MOVES.append(f"{where} ({move.key}): {text_of(before['readout'])[:70]!r} -> {text_of(after['readout'])[:70]!r}")
+    if move.slider_text is not None and after["sliderText"] != move.slider_text:
+        problems.append(f"{where}: the slider shows {after['sliderText']!r}, one step should give {move.slider_text!r}")
+    if after["readout"] != after["expected"]:
+        problems.append(f"{where}: JupyterLab shows {text_of(after['readout'])!r}, the helpers compute "
+                        f"{text_of(after['expected'])!r}")
+    if after["error"] != move.error_after:
+        problems.append(f"{where}: r2-error class is {after['error']}, expected {move.error_after}")
+    if move.image_changes:
+        for _ in range(100):  # the figure follows the readout in the same update
+            if page.evaluate(READ_PANEL, [index, move.index, ""])["image"] != before["image"]:
+                break
+            page.wait_for_timeout(50)
+        else:
+            problems.append(f"{where}: the panel's figure did not change")
+    return problems
+
+
+@pytest.mark.parametrize("notebook", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
+def test_panels_answer_their_sliders_live(notebook: Path, request):
+    if not mentions_a_panel(notebook):
+        pytest.skip(f"{notebook.name} has no slider panel yet (a scaffold): nothing to move")
+    lab = request.getfixturevalue("lab")
+    browser = request.getfixturevalue("lab_browser")
+    context = browser.new_context(viewport={"width": 1400, "height": 1000})
+    guard = OwnHostOnly(lab.url)
+    context.route("**/*", guard)
+    page = context.new_page()
+    problems: list[str] = []
+    page.on("pageerror", lambda e: problems.append(f"uncaught exception in JupyterLab: {e}"))
+    try:
+        page.goto(lab.notebook_url(notebook.name), wait_until="load", timeout=OPEN_TIMEOUT_MS)
+        page.wait_for_function("() => !!window.jupyterapp", timeout=OPEN_TIMEOUT_MS)
+        page.evaluate(OPEN, notebook.name)
+        page.wait_for_function(KERNEL_IDLE, timeout=OPEN_TIMEOUT_MS)
+        page.evaluate(RUN_ALL)
+        panels = run_notebook_here(notebook)  # the expected side, while the kernel runs the notebook
+        page.wait_for_function(ALL_RUN, timeout=RUN_TIMEOUT_MS, polling=200)
+        problems += page.evaluate(CELL_ERRORS)
+        if not panels and not problems:
+            pytest.skip(f"{notebook.name} shows no helpers.panel.Panel (no Panel.widget() call): nothing to move")
+        page.wait_for_function(f"() => ({PANEL_COUNT})() >= {len(panels)}", timeout=ANSWER_TIMEOUT_MS)
+        shown = page.evaluate(PANEL_COUNT)
+        if shown != len(panels):
+            problems.append(f"JupyterLab shows {shown} panel(s), the notebook's code shows {len(panels)}")
+        else:
+            for index, panel in enumerate(panels):
+                problems += move_and_check(page, index, panel)
+        for url in dict.fromkeys(guard.blocked):  # e.g. matplotlib's animation links Font Awesome from a CDN
+            warnings.warn(f"{notebook.name} in JupyterLab asked another host (blocked; harmless offline): {url}")
+        if problems:
+            FAILURES.mkdir(parents=True, exist_ok=True)
+            shot = FAILURES / f"live-{notebook.stem}.png"
+            page.screenshot(path=str(shot), full_page=True)
+            pytest.fail(f"{notebook.name}: {len(problems)} problem(s) (screenshot: {shot})\n  "
+                        + "\n  ".join(problems) + f"\nJupyterLab log:\n{lab.log_tail(15)}", pytrace=False)
+    finally:
+        try:
+            page.evaluate("""async () => {
+              await window.jupyterapp.shell.currentWidget.sessionContext.shutdown();
+              await window.jupyterapp.commands.execute('application:close-all');
+            }""")
+        except Exception:  # noqa: BLE001 (the kernel may be gone already)
+            pass
+        context.close()
