@@ -165,13 +165,37 @@ def _signals(shape: str, size: float, onset: float):
     return sim.t, p, beta, sim.u_f[:, 0]
 
 
+def residual_scalar_gain(t, p, beta, k: float) -> np.ndarray:
+    """``residual_from_momentum`` for K = k I and uniform samples, as one linear filter (no Python loop).
+
+    With a = dt/2, x_k = I_k - (p_k - p_0) and r_k = k x_k, the trapezoidal update of (15) reads
+
+        (1 + a k) x_k = (1 - a k) x_{k-1} + a (beta_{k-1} + beta_k) - (p_k - p_{k-1}),   x_0 = 0,
+
+    the Tustin discretization of rdot = k (beta - r - pdot); ``scipy.signal.lfilter`` runs it.
+    Non-uniform samples fall back to the loop.
+    """
+    from scipy.signal import lfilter
+
+    t, p, beta = (np.asarray(x, dtype=float) for x in (t, p, beta))
+    dt = np.diff(t)
+    if t.ndim != 1 or t.size < 2 or p.shape != beta.shape or p.shape[0] != t.size or not np.allclose(dt, dt[0], rtol=1e-9, atol=0):
+        return residual_from_momentum(t, p, beta, k)
+    if not (np.isfinite(k) and k > 0):
+        raise ValueError(f"k must be positive, got {k}")
+    a = dt.mean() / 2
+    w = np.zeros_like(p)
+    w[1:] = a * (beta[:-1] + beta[1:]) - np.diff(p, axis=0)
+    return k * lfilter([1.0], [1 + a * k, -(1 - a * k)], w, axis=0)
+
+
 def compute(k1: float, size: float, onset: float, shape: str) -> FaultView:
     """Simulate (cached per fault) and run the discrete residual with K = k1 I; numbers only."""
     if not (np.isfinite(k1) and k1 > 0):
         raise ValueError(f"k1 must be positive, got {k1}")
     fault = Fault(shape, float(size), float(onset))
     t_, p, beta, u_f1 = _signals(fault.shape, fault.size, fault.onset)
-    r = residual_from_momentum(t_, p, beta, float(k1))
+    r = residual_scalar_gain(t_, p, beta, float(k1))
     return FaultView(t_, u_f1, r[:, 0], r[:, 1], first_order_response(fault, float(k1), t_), float(k1))
 
 
