@@ -14,6 +14,16 @@
     return output;
   }
 
+  // On a page with no animation, the note's pointer to one (helpers.panel.KERNEL_NOTE) is dropped.
+  function withoutAnimation(note) {
+    var walker = document.createTreeWalker(note, NodeFilter.SHOW_TEXT);
+    for (var n = walker.nextNode(); n; n = walker.nextNode()) {
+      if (/Watch the animation on this page, or run/.test(n.textContent)) {
+        n.textContent = n.textContent.replace(/Watch the animation on this page, or run/, "Run");
+      }
+    }
+  }
+
   function decorate() {
     document.querySelectorAll(".widget-slider").forEach(function (slider) {
       if (slider.closest(".r2-panel")) return;
@@ -27,7 +37,8 @@
     });
     var anim = firstAnimation();
     document.querySelectorAll(".r2-kernel-note").forEach(function (note) {
-      if (!anim || note.querySelector("a.r2-to-animation")) return;
+      if (!anim) { withoutAnimation(note); return; }
+      if (note.querySelector("a.r2-to-animation")) return;
       var link = document.createElement("a");
       link.className = "r2-to-animation";
       link.href = "#" + anim.id;

@@ -114,7 +114,9 @@ INSPECT = """() => {
     const readout = p.querySelector('.r2-readout');
     const res = {index: i, sliders: p.querySelectorAll('.widget-slider, .widget-hslider').length,
                  readout: !!readout && visible(readout) && readout.textContent.trim().length > 0,
-                 note: !!note && visible(note), noteText: note ? note.textContent.trim().slice(0, 60) : ''};
+                 note: !!note && visible(note), noteText: note ? note.textContent.trim() : '',
+                 noteToAnimation: !!note && !!note.querySelector('a.r2-to-animation[href^="#"]') &&
+                   !!document.getElementById(note.querySelector('a.r2-to-animation').getAttribute('href').slice(1))};
     if (note && row && visible(note)) {
       const gap = note.getBoundingClientRect().top - row.getBoundingClientRect().bottom;
       res.noteNextToSliders = gap >= -1 && gap < 40;
@@ -202,8 +204,15 @@ def inspect(page) -> list[str]:
             problems.append(f"panel {panel['index']}: readout (.r2-readout) missing, hidden or empty")
         if not panel["note"]:
             problems.append(f"panel {panel['index']}: the kernel note (.r2-kernel-note) is not shown")
-        elif not panel.get("noteNextToSliders"):
-            problems.append(f"panel {panel['index']}: the kernel note is not right under the sliders")
+        else:
+            if not panel.get("noteNextToSliders"):
+                problems.append(f"panel {panel['index']}: the kernel note is not right under the sliders")
+            if "make lab" not in panel["noteText"]:
+                problems.append(f"panel {panel['index']}: the kernel note does not point to the live options (make lab)")
+            if info["animations"] and not panel["noteToAnimation"]:
+                problems.append(f"panel {panel['index']}: the kernel note does not link to the page's animation")
+            if not info["animations"] and "animation" in panel["noteText"].lower():
+                problems.append(f"panel {panel['index']}: the kernel note points to an animation, the page has none")
     problems += [f"slider {s['label']!r} outside a panel has no kernel note" for s in info["looseSliders"]
                  if not s["note"]]
     return problems, info
@@ -213,14 +222,18 @@ def check_interaction(page, info) -> list[str]:
     """The first slider's handle moves with the keyboard; the first animation advances a frame."""
     problems = []
     if info["sliders"]:
-        handle = page.locator(".widget-slider .noUi-handle, .widget-hslider .noUi-handle").first
-        before = handle.get_attribute("aria-valuenow")
-        at_max = before == handle.get_attribute("aria-valuemax")
-        handle.focus()
-        handle.press("ArrowLeft" if at_max else "ArrowRight")
-        page.wait_for_timeout(100)
-        if handle.get_attribute("aria-valuenow") == before:
-            problems.append(f"the first slider's handle does not move (value stays {before})")
+        slider = page.locator(".widget-slider, .widget-hslider").first
+        position = """s => [s.querySelector('.noUi-origin').style.transform,
+                             (s.querySelector('.widget-readout') || {}).textContent]"""
+        before = slider.evaluate(position)
+        handle = slider.locator(".noUi-handle").first
+        for key in ("ArrowRight", "ArrowLeft"):  # left when the handle is at its maximum already
+            handle.press(key)
+            page.wait_for_timeout(100)
+            if slider.evaluate(position) != before:
+                break
+        else:
+            problems.append(f"the first slider's handle does not move with the arrow keys (stays at {before})")
     if info["animations"] and info["animations"][0]["next"]:
         animation = page.locator(".animation").first
         frame = animation.locator("img").first
