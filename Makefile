@@ -71,7 +71,7 @@ test-book: $(STAMP) figures vendor
 test-browser: $(STAMP) $(CHROMIUM) test-book
 	$(BIN)/python -m pytest -q -p no:cacheprovider tests/browser
 
-# JupyterLab on 127.0.0.1: every exercise notebook run, one slider of each panel moved (tests/live).
+# JupyterLab on 127.0.0.1: every exercise notebook run, each panel's sliders moved by keyboard (tests/live).
 test-live: $(STAMP) $(CHROMIUM)
 	$(BIN)/python -m pytest -q -rs -p no:cacheprovider tests/live
 

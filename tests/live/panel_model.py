@@ -151,21 +151,29 @@ def shown(panel: Panel) -> tuple[str, bool, bytes]:
     return panel.text.value, panel.error is not None, panel.image.value
 
 
-def first_move(panel: Panel) -> Move | None:
-    """The first slider of the panel whose one-step move changes the readout, with the expected readout."""
-    panel.update()
-    before, _, image_before = shown(panel)
+def slider_moves(panel: Panel):
+    """For each slider of the panel, in order: (name, the Move of one step, or None when the step
+    does not change the readout). Each Move is computed from the panel's current values; after the
+    live check the caller applies it (`apply`), so the next one starts from the same state as the kernel."""
     for index, (name, control) in enumerate(panel.controls.items()):
         if not isinstance(control, SLIDERS) or control.disabled:
             continue
         step = one_step(control)
         if step is None:
             continue
+        panel.update()
+        before, _, image_before = shown(panel)
         key, new = step
         panel.update(**{name: new})
         after, error, image_after = shown(panel)
         panel.update()  # back to the current values
-        if after != before:
-            return Move(index, name, key, control.value, new, before, after, error,
-                        image_after != image_before, slider_text(control, new))
-    return None
+        if after == before:
+            yield name, None
+        else:
+            yield name, Move(index, name, key, control.value, new, before, after, error,
+                             image_after != image_before, slider_text(control, new))
+
+
+def apply(panel: Panel, move: Move) -> None:
+    """Set the slider to its new value in the test process too, as the live move did in the kernel."""
+    panel.controls[move.name].value = move.new

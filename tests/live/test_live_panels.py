@@ -2,15 +2,17 @@
 
 For every notebook (a scaffold with no panel yet is skipped, with the reason): JupyterLab 4 on
 127.0.0.1 opens a clean copy, runs all cells and waits for the kernel to be idle. No cell may fail.
-Each slider panel (helpers.panel.Panel) must be on the page; for each, one slider is moved one step
-with the keyboard (the first slider whose step changes the readout), and the readout (.r2-readout)
-must change to exactly what the helpers compute for the new value: the test process runs the
-notebook's own code, without a kernel, and asks its panel (panel_model.py). The figure must change
-too where the helpers' figure does, and the static book's kernel note must stay hidden.
+Each slider panel (helpers.panel.Panel) must be on the page; in each, every slider whose one step
+changes the readout is moved one step with the keyboard, in turn (only the first with
+R2_LIVE_SLIDERS=first), and the readout (.r2-readout) must change to exactly what the helpers compute
+for the new value: the test process runs the notebook's own code, without a kernel, and asks its
+panel (panel_model.py). The slider must show the new value, the figure must change too where the
+helpers' figure does, and the static book's kernel note must stay hidden.
 tests/live/demo_panel.ipynb runs as well: a panel with a known readout that proves this machinery.
 """
 from __future__ import annotations
 
+import os
 import re
 import sys
 import time
@@ -21,7 +23,7 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "browser"))
 
-from panel_model import first_move, live_notebooks, mentions_a_panel, run_notebook_here  # noqa: E402
+from panel_model import apply, live_notebooks, mentions_a_panel, run_notebook_here, slider_moves  # noqa: E402
 from webtest import FAILURES, OwnHostOnly  # noqa: E402
 
 NOTEBOOKS = live_notebooks()
@@ -29,6 +31,7 @@ MOVES: list[str] = []  # one line per slider moved, printed at the end of the ru
 OPEN_TIMEOUT_MS = 90_000
 RUN_TIMEOUT_MS = 240_000
 ANSWER_TIMEOUT_MS = 30_000
+ONLY_FIRST_SLIDER = os.environ.get("R2_LIVE_SLIDERS", "all") == "first"
 
 OPEN = """async (name) => {
   const app = window.jupyterapp;
@@ -110,12 +113,33 @@ def text_of(html: str | None) -> str:
     return re.sub(r"\s+", " ", re.sub(r"<[^>]+>", " ", html or "")).strip()[:300]
 
 
-def move_and_check(page, index: int, panel) -> list[str]:
-    """Move one slider of panel `index` one step; the problems found (none when it answers right)."""
-    move = first_move(panel)
-    if move is None:
+def check_panel(page, index: int, panel) -> list[str]:
+    """Move the sliders of panel `index` one step each (the first only, with R2_LIVE_SLIDERS=first);
+    the problems found, none when every move shows what the helpers compute."""
+    moved = 0
+    for name, move in slider_moves(panel):
+        if move is None:
+            MOVES.append(f"{page_name(page)} panel {index}, slider {name!r}: one step leaves the readout as it is; not moved")
+            continue
+        problems = move_and_check(page, index, move)
+        if problems:
+            return problems
+        apply(panel, move)
+        moved += 1
+        if ONLY_FIRST_SLIDER:
+            break
+    if not moved:
         return [f"panel {index}: no slider whose one-step move changes the readout (controls: {list(panel.controls)})"]
-    where = f"{page.url.split('/')[-1].split('?')[0]} panel {index}, slider {move.name!r} {fmt(move.old)} -> {fmt(move.new)}"
+    return []
+
+
+def page_name(page) -> str:
+    return page.url.split("/")[-1].split("?")[0]
+
+
+def move_and_check(page, index: int, move) -> list[str]:
+    """Move one slider one step; the problems found (none when the readout is what the helpers compute)."""
+    where = f"{page_name(page)} panel {index}, slider {move.name!r} {fmt(move.old)} -> {fmt(move.new)}"
     before = page.evaluate(READ_PANEL, [index, move.index, move.readout_before])
     problems = []
     if before["noteShown"]:
@@ -137,7 +161,8 @@ def move_and_check(page, index: int, panel) -> list[str]:
         return problems + [f"{where} ({move.key}): the readout did not change within {ANSWER_TIMEOUT_MS} ms "
                            f"(still {text_of(before['readout'])!r})"]
     MOVES.append(f"{where} ({move.key}): {text_of(before['readout'])[:70]!r} -> {text_of(after['readout'])[:70]!r}")
-    if move.slider_text is not None and after["sliderText"] != move.slider_text:
+    shown_text = (after["sliderText"] or "").replace("\u2212", "-")  # d3-format writes a minus sign U+2212
+    if move.slider_text is not None and shown_text != move.slider_text:
         problems.append(f"{where}: the slider shows {after['sliderText']!r}, one step should give {move.slider_text!r}")
     if after["readout"] != after["expected"]:
         problems.append(f"{where}: JupyterLab shows {text_of(after['readout'])!r}, the helpers compute "
@@ -183,7 +208,7 @@ def test_panels_answer_their_sliders_live(notebook: Path, request):
             problems.append(f"JupyterLab shows {shown} panel(s), the notebook's code shows {len(panels)}")
         else:
             for index, panel in enumerate(panels):
-                problems += move_and_check(page, index, panel)
+                problems += check_panel(page, index, panel)
         for url in dict.fromkeys(guard.blocked):  # e.g. matplotlib's animation links Font Awesome from a CDN
             warnings.warn(f"{notebook.name} in JupyterLab asked another host (blocked; harmless offline): {url}")
         if problems:
