@@ -6,8 +6,9 @@ Each panel is built as its notebook builds it and shown once (``panel.widget()``
 lambdify happens there, as in class). Then, for each control, N >= 50 new values are set through
 the widget (``control.value = v``, which fires ``Panel.update`` as a moved slider does); the phases
 are timed by wrapping the panel's ``compute``, ``draw`` + ``render_png`` and ``readout``, the total
-around the assignment. Float sliders walk their range on the step grid, dropdowns and checkboxes
-cycle. A compute that raises ``ValueError`` (shown as a message) counts as an update without a draw.
+around the assignment. Float sliders walk their step grid like a drag (neighbouring values, bouncing at the
+ends; a panel that caches its results, as Exercise 4's does per fault, gets cache hits when a value
+comes back), dropdowns and checkboxes cycle. A compute that raises ``ValueError`` (shown as a message) counts as an update without a draw.
 """
 from __future__ import annotations
 
@@ -77,10 +78,14 @@ def new_values(control, n: int) -> list:
         return [bool((k + (not control.value)) % 2) for k in range(n)]
     lo, hi, step = float(control.min), float(control.max), float(control.step or (control.max - control.min) / n)
     grid = lo + step * np.arange(int(round((hi - lo) / step)) + 1)
-    picks = grid[np.linspace(0, len(grid) - 1, n + 1).round().astype(int)]
-    values = [float(v) for v in picks if abs(v - control.value) > 1e-12][:n]
-    while len(values) < n:  # a coarse grid: go back and forth
-        values += values[-2::-1][: n - len(values)]
+    # a drag: neighbouring grid values, evenly spaced so that n moves cross the range, bouncing at the ends
+    stride = max(1, (len(grid) - 1) // n)
+    i, direction, values = int(np.abs(grid - control.value).argmin()), 1, []
+    while len(values) < n:
+        if not 0 <= i + direction * stride < len(grid):
+            direction = -direction
+        i += direction * stride
+        values.append(float(grid[i]))
     return values
 
 

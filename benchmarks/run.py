@@ -40,6 +40,18 @@ SECTIONS = {
 }
 
 
+#: Sections run in a process of their own: sympy's global cache would otherwise remember the
+#: derivations that the notebooks' panels made earlier in this process (the 3R would take 0.01 s).
+FRESH_PROCESS = ("symbolic",)
+
+
+def _in_fresh_process(section: str) -> dict:
+    import subprocess
+
+    out = subprocess.run([sys.executable, __file__, "--child", section], capture_output=True, text=True, check=True)
+    return {k: tuple(v) for k, v in json.loads(out.stdout.strip().splitlines()[-1]).items()}
+
+
 def _value(figures, key):
     return figures.get(key, (math.nan, ""))[0]
 
@@ -90,7 +102,11 @@ def main(argv=None):
     parser.add_argument("--only", default=",".join(SECTIONS), help="comma-separated sections")
     parser.add_argument("--updates", type=int, default=50, help="slider updates per control (>= 50 for the issue)")
     parser.add_argument("--out", default=str(ROOT / "_build" / "bench.json"))
+    parser.add_argument("--child", help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
+    if args.child:
+        print(json.dumps(importlib.import_module(SECTIONS[args.child]).run()))
+        return
     chosen = [s.strip() for s in args.only.split(",") if s.strip()]
     unknown = set(chosen) - set(SECTIONS)
     if unknown:
@@ -107,7 +123,10 @@ def main(argv=None):
         except ImportError as exc:
             print(f"   skipped: {exc}")
             continue
-        figures = module.run(args.updates) if section == "sliders" else module.run()
+        if section in FRESH_PROCESS:
+            figures = _in_fresh_process(section)
+        else:
+            figures = module.run(args.updates) if section == "sliders" else module.run()
         seconds[section] = time.perf_counter() - start
         results[section] = figures
         summaries[section] = module.summary(figures) if hasattr(module, "summary") else _generic(figures)
