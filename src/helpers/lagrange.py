@@ -110,7 +110,8 @@ class RobotModel:
             self._numeric[name] = sp.lambdify(args, expr, modules="numpy", cse=True)
         return self._numeric[name]
 
-    def _param_values(self, values) -> list[float]:
+    def param_values(self, values) -> list[float]:
+        """The parameter values in the order of ``params``, from a dict or a sequence; ValueError if any is missing."""
         if not self.params:
             return []
         if values is None:
@@ -125,7 +126,8 @@ class RobotModel:
             raise ValueError(f"expected {len(self.params)} parameter values, got {len(values)}")
         return values
 
-    def _state(self, x, name: str) -> np.ndarray:
+    def checked_vector(self, x, name: str) -> np.ndarray:
+        """``x`` as a float vector of n finite entries, or a ValueError that names it."""
         x = np.asarray(x, dtype=float).reshape(-1)
         if x.shape != (self.n,):
             raise ValueError(f"{name} must have {self.n} entries, got {x.shape[0]}")
@@ -135,7 +137,7 @@ class RobotModel:
 
     def M_num(self, q, values=None) -> np.ndarray:
         f = self._function("M", self.M, (self.q, self.params))
-        return np.array(f(self._state(q, "q"), self._param_values(values)), dtype=float)
+        return np.array(f(self.checked_vector(q, "q"), self.param_values(values)), dtype=float)
 
     def M_function(self, values=None, prefer: str = "C") -> Callable[[np.ndarray], np.ndarray]:
         """q -> M(q) with the parameter values bound: the matrix of ``M_num``, by code generated once.
@@ -149,26 +151,26 @@ class RobotModel:
         key = f"M_fast_{prefer}"
         if key not in self._numeric:
             self._numeric[key] = fast_matrix_function(self.M, (self.q, self.params), prefer)
-        f, p = self._numeric[key], self._param_values(values)
+        f, p = self._numeric[key], self.param_values(values)
         if isinstance(f, CompiledMatrix):
             return f.bind_rest(p)  # buffers of its own, holding these parameter values
         return lambda q: f(q, p)
 
     def c_num(self, q, qd, values=None) -> np.ndarray:
         f = self._function("c", self.c, (self.q, self.qd, self.params))
-        return np.array(f(self._state(q, "q"), self._state(qd, "qd"), self._param_values(values)), dtype=float).reshape(-1)
+        return np.array(f(self.checked_vector(q, "q"), self.checked_vector(qd, "qd"), self.param_values(values)), dtype=float).reshape(-1)
 
     def g_num(self, q, values=None) -> np.ndarray:
         f = self._function("g", self.g, (self.q, self.params))
-        return np.array(f(self._state(q, "q"), self._param_values(values)), dtype=float).reshape(-1)
+        return np.array(f(self.checked_vector(q, "q"), self.param_values(values)), dtype=float).reshape(-1)
 
     def S_num(self, q, qd, values=None) -> np.ndarray:
         f = self._function("S", self.S, (self.q, self.qd, self.params))
-        return np.array(f(self._state(q, "q"), self._state(qd, "qd"), self._param_values(values)), dtype=float)
+        return np.array(f(self.checked_vector(q, "q"), self.checked_vector(qd, "qd"), self.param_values(values)), dtype=float)
 
     def forward_dynamics(self, q, qd, u, values=None) -> np.ndarray:
         """qdd = M(q)^{-1} (u - c(q, qd) - g(q))."""
-        u = self._state(u, "u")
+        u = self.checked_vector(u, "u")
         rhs = u - self.c_num(q, qd, values) - self.g_num(q, values)
         return np.linalg.solve(self.M_num(q, values), rhs)
 

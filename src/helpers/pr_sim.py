@@ -105,7 +105,7 @@ def simulate(model: RobotModel, values, control, fault: Fault, q0, qd0, t_final:
              rtol: float = 1e-10, atol: float = 1e-12) -> Simulation:
     """Integrate M qdd + c + g = u - u_f from (q0, qd0) and sample the signals at ``rate`` Hz."""
     n = model.n
-    q0, qd0 = model._state(q0, "q0"), model._state(qd0, "qd0")
+    q0, qd0 = model.checked_vector(q0, "q0"), model.checked_vector(qd0, "qd0")
     if not (np.isfinite(t_final) and t_final > 0 and np.isfinite(rate) and rate > 0):
         raise ValueError(f"t_final and rate must be positive, got {t_final}, {rate}")
     fault.vector(0.0, n)  # checks the joint index

@@ -81,17 +81,17 @@ class MomentumTerms:
     def __init__(self, model: RobotModel, values=None):
         self.n = model.n
         self._model = model
-        self._values = model._param_values(values)
+        self._values = model.param_values(values)
         args = (model.q, model.qd, model.params)
         self._p: Callable = sp.lambdify(args, generalized_momentum(model), modules="numpy", cse=True)
         self._alpha: Callable = sp.lambdify(args, alpha(model), modules="numpy", cse=True)
 
     def p(self, q, qd) -> np.ndarray:
-        q, qd = self._model._state(q, "q"), self._model._state(qd, "qd")
+        q, qd = self._model.checked_vector(q, "q"), self._model.checked_vector(qd, "qd")
         return np.asarray(self._p(q, qd, self._values), dtype=float).reshape(-1)
 
     def alpha(self, q, qd) -> np.ndarray:
-        q, qd = self._model._state(q, "q"), self._model._state(qd, "qd")
+        q, qd = self._model.checked_vector(q, "q"), self._model.checked_vector(qd, "qd")
         return np.asarray(self._alpha(q, qd, self._values), dtype=float).reshape(-1)
 
     def along(self, q, qd, u) -> tuple[np.ndarray, np.ndarray]:
