@@ -75,8 +75,11 @@ def recording_panels():
 def run_notebook_here(path: Path) -> list[Panel]:
     """Run every code cell of the notebook in this process; return the panels it showed, in order."""
     from IPython.core.interactiveshell import InteractiveShell
+    from traitlets.config import Config
 
-    shell = InteractiveShell.instance()
+    config = Config()
+    config.HistoryManager.enabled = False  # no history database in the user's home
+    shell = InteractiveShell.instance(config=config)
     shell.enable_gui = lambda gui=None: None  # `%matplotlib inline` asks for an event loop; none is needed here
     shell.reset(new_session=False)
     cwd = os.getcwd()
