@@ -49,7 +49,6 @@ RAW_TEX = [
 ]
 
 WAIT_FOR_MATH = """async () => {
-  const mj = window.MathJax;
   if (!document.querySelector('script[src*="mathjax"]')) return 'no-mathjax';
   const start = Date.now();
   while (!(window.MathJax && window.MathJax.startup && window.MathJax.startup.promise)) {
