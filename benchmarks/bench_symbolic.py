@@ -15,6 +15,7 @@ import time
 import sympy as sp
 
 from helpers import exam_3r as E
+from helpers.ex1_display import pretty_matrix
 from helpers.ex1_robots import puma_like_6r
 from helpers.moving_frames import inertia_from_steps, moving_frames, velocity_symbols
 from helpers.parametrization import minimal_parametrization, rank_certificate
@@ -26,13 +27,20 @@ def _time(f):
     return out, time.perf_counter() - start
 
 
-def _robot(name, table, links, params):
+def _robot(name, table, links, params, printed_form=False):
     qd = velocity_symbols(table.q)
     M, t_M = _time(lambda: inertia_from_steps(moving_frames(table, links, qd), links, qd))
     par, t_par = _time(lambda: minimal_parametrization(M, table.q, params))
     cert, t_cert = _time(lambda: rank_certificate(par))
     ops = sum(sp.count_ops(x) for x in M)
-    return {
+    extra = {}
+    if printed_form:  # the 3R's M(q) simplified to the short form the notebook shows (c_2^2, c_23, ...)
+        _, t_pretty = _time(lambda: pretty_matrix(M))
+        extra = {
+            f"{name}: simplify M(q) to the printed form": (t_pretty, "s"),
+            f"{name}: M(q) + parametrization + printed form": (t_M + t_par + t_pretty, "s"),
+        }
+    return extra | {
         f"{name}: derive M(q)": (t_M, "s"),
         f"{name}: minimal parametrization": (t_par, "s"),
         f"{name}: rank certificate (lambdify + SVD)": (t_cert, "s"),
@@ -44,7 +52,7 @@ def _robot(name, table, links, params):
 
 def run() -> dict:
     """{figure name: (value, unit)} for the 3R of the exam and the PUMA-like 6R (simple and generic links)."""
-    figures = _robot("exam 3R", E.TABLE, E.links(), E.PARAMS)
+    figures = _robot("exam 3R", E.TABLE, E.links(), E.PARAMS, printed_form=True)
     for kind in ("simple", "generic"):
         robot = puma_like_6r(kind)
         figures.update(_robot(f"6R {kind} links", robot.table, robot.links, robot.params))

@@ -74,8 +74,8 @@ def targets(results: dict) -> list[dict]:
             add(f"slider {label}: compute p95", s[f"{label}: compute p95"][0], 1.0, "ms")
     if "symbolic" in results:
         s = results["symbolic"]
-        add("exam 3R: M(q) + minimal parametrization",
-            _value(s, "exam 3R: derive M(q)") + _value(s, "exam 3R: minimal parametrization"), 2.0, "s")
+        add("exam 3R: M(q) + minimal parametrization, simplified to the printed form",
+            _value(s, "exam 3R: M(q) + parametrization + printed form"), 2.0, "s")
         for kind in ("simple", "generic"):
             add(f"6R {kind} links: M(q) + minimal parametrization",
                 _value(s, f"6R {kind} links: derive M(q)") + _value(s, f"6R {kind} links: minimal parametrization"),
