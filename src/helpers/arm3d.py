@@ -42,20 +42,50 @@ def draw_frame(ax, A: np.ndarray, length: float, label: str | None = None):
         ax.text(*(o + 0.25 * length), label, fontsize=9)
 
 
-def draw_dh_arm(ax, frames: np.ndarray, axis_length: float = 0.12, column: float = 0.0):
-    """Links O_{i-1} O_i, joints, the frames, and an optional base column of height ``column`` under O_0."""
-    O = frames[:, :3, 3]
+def draw_dh_arm(ax, frames: np.ndarray, axis_length: float = 0.12, column: float = 0.0) -> dict:
+    """Links O_{i-1} O_i, joints, the frames, and an optional base column of height ``column`` under O_0.
+
+    Returns the artists that move with q (for ``update_dh_arm``). The limits hold the arm in any
+    configuration: they come from the lengths |O_{i-1} O_i|, constant for a DH arm.
+    """
     if column > 0:
         ax.plot([0, 0], [0, 0], [-column, 0], color="#7f8c8d", lw=8, solid_capstyle="butt")
-    ax.plot(O[:, 0], O[:, 1], O[:, 2], color="#1f4e79", lw=5, solid_capstyle="round")
-    ax.scatter(O[:-1, 0], O[:-1, 1], O[:-1, 2], s=40, c="white", edgecolors="#1f4e79", depthshade=False)
-    for i, A in enumerate(frames):
-        draw_frame(ax, A, axis_length, f"{i}")
-    reach = max(float(np.max(np.abs(O))), column, axis_length) * 1.15
-    ax.set_xlim(-reach, reach)
-    ax.set_ylim(-reach, reach)
-    ax.set_zlim(-max(column, 0.2 * reach), reach)
+    (links,) = ax.plot([], [], [], color="#1f4e79", lw=5, solid_capstyle="round")
+    (joints,) = ax.plot([], [], [], ls="none", marker="o", ms=6.5, mfc="white", mec="#1f4e79")
+    frame_axes = [[ax.plot([], [], [], color=color, lw=1.8)[0] for color in AXIS_COLORS] for _ in frames]
+    labels = [ax.text(0.0, 0.0, 0.0, f"{i}", fontsize=9) for i in range(len(frames))]
     ax.set_xlabel("$x_0$")
     ax.set_ylabel("$y_0$")
     ax.set_zlabel("$z_0$")
-    ax.set_box_aspect((1, 1, (reach + max(column, 0.2 * reach)) / (2 * reach)))
+    artists = dict(axes=ax, links=links, joints=joints, frame_axes=frame_axes, labels=labels, axis_length=axis_length, column=column)
+    update_dh_arm(artists, frames)
+    return artists
+
+
+def moving_artists(artists: dict) -> list:
+    """The artists of ``draw_dh_arm`` that move with q."""
+    return [artists["links"], artists["joints"], *(a for frame in artists["frame_axes"] for a in frame), *artists["labels"]]
+
+
+def update_dh_arm(artists: dict, frames: np.ndarray) -> None:
+    """Move the arm drawn by ``draw_dh_arm`` to new frames (and set limits that hold it in any configuration)."""
+    from .panel import stepped
+
+    O = frames[:, :3, 3]
+    artists["links"].set_data_3d(O[:, 0], O[:, 1], O[:, 2])
+    artists["joints"].set_data_3d(O[:-1, 0], O[:-1, 1], O[:-1, 2])
+    length, column = artists["axis_length"], artists["column"]
+    for A, lines, label in zip(frames, artists["frame_axes"], artists["labels"]):
+        o = A[:3, 3]
+        for k, line in enumerate(lines):
+            tip = o + length * A[:3, k]
+            line.set_data_3d(*zip(o, tip))
+        label.set_position_3d(o + 0.25 * length)
+    arm_length = float(np.linalg.norm(np.diff(O, axis=0), axis=1).sum())  # >= max |O_i| in any configuration
+    reach = stepped(max(arm_length + length, column), steps=(1.0, 1.25, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0))
+    ax = artists["axes"]
+    low = max(column, 0.2 * reach)
+    ax.set_xlim(-reach, reach)
+    ax.set_ylim(-reach, reach)
+    ax.set_zlim(-low, reach)
+    ax.set_box_aspect((1, 1, (reach + low) / (2 * reach)))

@@ -145,14 +145,28 @@ class CompiledMatrix:
             self.load(k, values)
         return self.evaluate_loaded()
 
-    def bind_rest(self, *rest):
-        """x -> f(x, *rest): the later argument groups fixed (in buffers of its own); the fast call."""
+    def bind_rest(self, *rest, copy: bool = True):
+        """x -> f(x, *rest): the later argument groups fixed (in buffers of its own); the fast call.
+
+        With ``copy=False`` the call returns its own output buffer (a row or column as a flat array),
+        which the next call overwrites: for a caller that copies the result at once (scipy's ``odeint``).
+        """
         if len(rest) != len(self.sizes) - 1:
             raise ValueError(f"expected {len(self.sizes) - 1} fixed argument groups, got {len(rest)}")
         f = self.copy()
         for k, values in enumerate(rest, start=1):
             f.load(k, values)
         x, n, out, call, pointers = f._inputs[0], f.sizes[0], f._out, f._f, f._pointers
+        if not copy:
+            flat = out.reshape(-1) if 1 in out.shape else out  # a view of the buffer
+
+            def evaluate_into_buffer(values) -> np.ndarray:
+                x[:] = values
+                if call(*pointers):
+                    raise ValueError(f"inputs must be finite, got {list(x)} and {[list(a) for a in f._inputs[1:]]}")
+                return flat
+
+            return evaluate_into_buffer
 
         def evaluate(values) -> np.ndarray:
             try:

@@ -9,13 +9,18 @@ sympy derives once: ``ElasticSimulator`` lambdifies the closed-loop vector field
 and V(x); the right-hand side the integrator calls is numbers only. u_0 is a constant torque: the
 gravity compensation g(q_d), zero in the exam. M^{-1} is written as adj(M)/det(M), fine for the
 small n of this book.
+
+``simulate`` (``solve_ivp``) serves the notebook's checks. ``simulate_lsoda`` is the slider panel's
+fast path for the same field: f(x) and its exact Jacobian df/dx written as C (``helpers.codegen``,
+compiled once) and LSODA run by scipy's ``odeint``, the same ODEPACK integrator as
+``solve_ivp(method="LSODA")`` without a Python loop per step.
 """
 import math
 from dataclasses import dataclass, field
 
 import numpy as np
 import sympy as sp
-from scipy.integrate import solve_ivp
+from scipy.integrate import odeint, solve_ivp
 
 from .elastic import ElasticJointRobot
 from .elastic_pd import PDGains, closed_loop, lyapunov_gravity, pd_law
@@ -54,6 +59,20 @@ class ElasticSimulator:
         self._g = sp.lambdify((robot.q, robot.params), list(robot.links.g), modules="math", cse=True)
         dg = robot.links.g.jacobian(robot.q)
         self._dg = sp.lambdify((robot.q, robot.params), [dg[i, j] for i in range(n) for j in range(n)], modules="numpy", cse=True)
+        self._field_args, self._field = args, f
+        self._compiled = None
+
+    def compiled_field(self):
+        """(f, df/dx) of the closed loop as compiled C (``codegen.CompiledMatrix``), built on first use; None without a C compiler."""
+        if self._compiled is None:
+            from .codegen import CompiledMatrix
+
+            try:
+                f = sp.Matrix(self._field)
+                self._compiled = (CompiledMatrix(f, self._field_args), CompiledMatrix(f.jacobian(self.robot.state), self._field_args))
+            except (RuntimeError, OSError):
+                self._compiled = False
+        return self._compiled or None
 
     def parameter_vector(self, values: dict) -> np.ndarray:
         """The robot's parameters (link data, K, B_m) in ``robot.params`` order, from a dict by symbol or name."""
@@ -119,6 +138,14 @@ class NumericClosedLoop:
         """f(x) = (qd, theta_dot, qdd, thetadd) of the closed loop (2)-(4)."""
         return np.array(self.sim._f(x.tolist(), self._p, self._gp, self._u))
 
+    def compiled_rhs(self):
+        """(f(x), df/dx(x)) for these numbers, by the compiled C (output buffers reused: copy before the next call); None without a compiler."""
+        compiled = self.sim.compiled_field()
+        if compiled is None:
+            return None
+        rest = (self.p, np.array(self._gp), self.u_0)
+        return tuple(g.bind_rest(*rest, copy=False) for g in compiled)
+
     def V(self, x) -> np.ndarray:
         """V(x) of the proof, plus U(q) - theta^T u_0 when there is gravity or a constant torque (V_g); x: (..., 4n)."""
         x = np.asarray(x, dtype=float)
@@ -166,6 +193,27 @@ def simulate(loop: NumericClosedLoop, x0, t_final: float, n_points: int = 2001,
     if not sol.success:
         raise ValueError(f"the integration failed: {sol.message}")
     x = sol.y.T
+    return Trajectory(t, x, loop.V(x), loop.V_dot(x), loop)
+
+
+def simulate_lsoda(loop: NumericClosedLoop, x0, t_final: float, n_points: int = 401,
+                   rtol: float = 1e-6, atol: float = 1e-8) -> Trajectory:
+    """``simulate(..., method="LSODA")``, fast: the compiled field and exact Jacobian, integrated by ``odeint``.
+
+    Without a C compiler it is ``simulate`` itself.
+    """
+    x0 = _vector("x0", x0, 4 * loop.n)
+    if not (t_final > 0 and math.isfinite(t_final)):
+        raise ValueError(f"t_final must be a positive number of seconds, got {t_final}")
+    fast = loop.compiled_rhs()
+    if fast is None:
+        return simulate(loop, x0, t_final, n_points, rtol=rtol, atol=atol, method="LSODA")
+    f, df_dx = fast
+    t = np.linspace(0.0, t_final, n_points)
+    x, info = odeint(lambda x, _t: f(x), x0, t, Dfun=lambda x, _t: df_dx(x), rtol=rtol, atol=atol,
+                     full_output=True, mxstep=100_000)
+    if info["message"] != "Integration successful.":
+        raise ValueError(f"the integration failed: {info['message']}")
     return Trajectory(t, x, loop.V(x), loop.V_dot(x), loop)
 
 

@@ -10,9 +10,10 @@ import ipywidgets as widgets
 import numpy as np
 
 from .ex2_cases import BETA, K, P_T_SECOND, PD_T, Q0, nominal_case
-from .ex2_figures import draw_pointing_scene
+from .ex2_figures import draw_pointing_scene, update_pointing_scene
 from .joint_range import EXAM_RANGES
-from .panel import Panel
+from .drawing import update_planar_arm
+from .panel import Panel, persistent_draw
 from .pointing import PointingTask, qd_feedback
 
 #: The ghost arm shows q0 + qd * GHOST_DT: where the command takes the arm in a short time.
@@ -38,16 +39,33 @@ def nominal_compute(task: PointingTask, d, beta, ranges=EXAM_RANGES):
     return dict(q=Q0, p_t=p_t, pd_t=PD_T, J_r=J_r, qd=qd, feedforward=feedforward, d=d)
 
 
-def draw_case(arm, fig, result):
-    """Redraw the pointing scene of a panel result, with the ghost arm and the target velocity."""
-    fig.clear()
+def _build_case(arm, fig, result) -> dict:
+    """The pointing scene with the ghost arm and the target velocity, on fixed axes (built once)."""
     ax = fig.add_subplot()
     q, p_t = result["q"], result["p_t"]
-    draw_pointing_scene(ax, arm, q, p_t, ray_length=2.0, ghost_q=q + GHOST_DT * result["qd"])
-    ax.annotate("", p_t + 0.5 * result["pd_t"], p_t, arrowprops=dict(arrowstyle="-|>", color="#e67e22", lw=1.5))
+    scene = draw_pointing_scene(ax, arm, q, p_t, ray_length=2.0, ghost_q=q + GHOST_DT * result["qd"])
+    velocity = ax.annotate("", p_t + 0.5 * result["pd_t"], p_t, arrowprops=dict(arrowstyle="-|>", color="#e67e22", lw=1.5))
     ax.set(xlim=(-2.2, 5.2), ylim=(-1.0, 5.0), xlabel="$x_0$ [m]", ylabel="$y_0$ [m]")
     ax.grid(alpha=0.3)
-    ax.legend(loc="lower right", fontsize=7)
+    legend = ax.legend(loc="lower right", fontsize=7)
+    moving = [*scene["arm"], *scene["ghost"], scene["ray"], scene["sight"], scene["target"], velocity, legend]
+    for artist in moving:
+        artist.set_animated(True)  # drawn over the kept axes (see Panel.render_png); the legend stays on top
+    fig.tight_layout()
+    return dict(axes=ax, scene=scene, velocity=velocity)
+
+
+def _update_case(arm, artists, result) -> None:
+    q, p_t = result["q"], result["p_t"]
+    update_pointing_scene(artists["scene"], arm, q, p_t)
+    update_planar_arm(artists["scene"]["ghost"], q + GHOST_DT * result["qd"], arm.lengths)
+    artists["velocity"].xy = p_t + 0.5 * result["pd_t"]
+    artists["velocity"].set_position(p_t)
+
+
+def case_drawing(arm):
+    """draw(fig, result) for a panel of this arm: the scene built once, then moved (``persistent_draw``)."""
+    return persistent_draw(lambda fig, r: _build_case(arm, fig, r), lambda artists, r: _update_case(arm, artists, r))
 
 
 def second_case_readout(result) -> str:
@@ -83,12 +101,12 @@ def second_case_panel(task: PointingTask) -> Panel:
         v_ty=_slider(PD_T[1], -2.0, 2.0, 0.1, "ṗ_ty [m/s]"),
         wrap=widgets.Checkbox(value=False, description="wrap e_r to (-π, π]"),
     )
-    return Panel(controls, lambda **v: second_case_compute(task, **v), lambda fig, r: draw_case(task.arm, fig, r),
+    return Panel(controls, lambda **v: second_case_compute(task, **v), case_drawing(task.arm),
                  second_case_readout, figsize=(5.2, 4.2), dpi=72)
 
 
 def nominal_panel(task: PointingTask) -> Panel:
     """Sliders d and beta for the nominal case, eq. (9) at q0."""
     controls = dict(d=_slider(1.0, 0.05, 3.0, 0.05, "d [m]"), beta=_slider(BETA, 0.0, 40.0, 0.5, "β"))
-    return Panel(controls, lambda **v: nominal_compute(task, **v), lambda fig, r: draw_case(task.arm, fig, r),
+    return Panel(controls, lambda **v: nominal_compute(task, **v), case_drawing(task.arm),
                  nominal_readout, figsize=(5.2, 4.2), dpi=72)

@@ -7,13 +7,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import ipywidgets as widgets
 import numpy as np
+from matplotlib.ticker import LogLocator, MaxNLocator, NullLocator
 
 from .elastic import planar_2r_elastic
-from .elastic_sim import ElasticSimulator, Trajectory, settling_time, simulate
-from .panel import Panel
+from .elastic_sim import ElasticSimulator, Trajectory, settling_time, simulate, simulate_lsoda
+from .panel import Panel, persistent_draw, stepped
 
 # The planar 2R of the notebook (SI units): link lengths, CoM distances, masses, inertias about the
 # CoM, joint stiffness and motor inertias.
@@ -45,35 +47,86 @@ def simulator() -> ElasticSimulator:
 
 
 def compute(K_P: float, K_D: float, K: float, theta_d1: float, theta_d2: float,
-            horizon: float = PANEL_HORIZON) -> PanelResult:
-    """Simulate from rest at q = theta = 0 with K_P I, K_D I, K I and theta_d; settling time of max |q_i - theta_di|, |theta_i - theta_di|."""
-    values = {**LINKS, "k1": K, "k2": K, "B_m1": ELASTIC["B_m1"], "B_m2": ELASTIC["B_m2"]}
-    loop = simulator().closed_loop(values, K_P, K_D, [theta_d1, theta_d2])
-    trajectory = simulate(loop, np.zeros(8), horizon, n_points=401, rtol=1e-6, atol=1e-8, method="LSODA")
+            horizon: float = PANEL_HORIZON, fast: bool = True) -> PanelResult:
+    """Simulate from rest at q = theta = 0 with K_P I, K_D I, K I and theta_d; settling time of max |q_i - theta_di|, |theta_i - theta_di|.
+
+    LSODA at rtol 1e-6, atol 1e-8 on 401 samples; ``fast`` (the panel's path) uses the compiled field and
+    exact Jacobian (``simulate_lsoda``) and keeps the last results by slider values, ``fast=False`` is
+    ``solve_ivp`` with the lambdified field (the reference the fast path is tested against).
+    """
+    args = tuple(float(v) for v in (K_P, K_D, K, theta_d1, theta_d2, horizon))
+    trajectory = _fast_trajectory(*args) if fast else _trajectory(*args, fast=False)
     step = float(np.max(np.abs([theta_d1, theta_d2])))
     band = SETTLING_BAND * step if step > 0 else 1e-3
     return PanelResult(trajectory, settling_time(trajectory.t, trajectory.error(), band), band,
                        float(np.diff(trajectory.V).max()))
 
 
-def draw(fig, result: PanelResult):
-    fig.clear()
-    tr = result.trajectory
+def _trajectory(K_P, K_D, K, theta_d1, theta_d2, horizon, fast: bool) -> Trajectory:
+    values = {**LINKS, "k1": K, "k2": K, "B_m1": ELASTIC["B_m1"], "B_m2": ELASTIC["B_m2"]}
+    loop = simulator().closed_loop(values, K_P, K_D, [theta_d1, theta_d2])
+    if fast:
+        return simulate_lsoda(loop, np.zeros(8), horizon, n_points=401, rtol=1e-6, atol=1e-8)
+    return simulate(loop, np.zeros(8), horizon, n_points=401, rtol=1e-6, atol=1e-8, method="LSODA")
+
+
+@lru_cache(maxsize=256)
+def _fast_trajectory(K_P, K_D, K, theta_d1, theta_d2, horizon) -> Trajectory:
+    return _trajectory(K_P, K_D, K, theta_d1, theta_d2, horizon, fast=True)
+
+
+COLORS = ("#1f4e79", "#b03a2e")
+LADDER = (1.0, 1.5, 2.0, 3.0, 5.0)  # the rad axis ends at one of these times 10^k
+
+
+def _build(fig, result: PanelResult) -> dict:
+    """The two axes (q, theta against theta_d; V on a log scale), their lines and the layout, made once."""
     ax, ax_V = fig.subplots(2, 1, sharex=True, gridspec_kw=dict(height_ratios=[2, 1]))
-    colors = ("#1f4e79", "#b03a2e")
-    for i, color in enumerate(colors):
-        ax.plot(tr.t, tr.q[:, i], color=color, label=f"$q_{i + 1}$")
-        ax.plot(tr.t, tr.theta[:, i], color=color, ls="--", label=rf"$\theta_{i + 1}$")
-        ax.axhline(tr.loop.theta_d[i], color=color, ls=":", lw=1)
-    if math.isfinite(result.settling):
-        ax.axvline(result.settling, color="0.4", lw=1)
-        ax_V.axvline(result.settling, color="0.4", lw=1)
+    lines = dict(q=[], theta=[], theta_d=[])
+    for i, color in enumerate(COLORS):
+        lines["q"].append(ax.plot([], [], color=color, label=f"$q_{i + 1}$")[0])
+        lines["theta"].append(ax.plot([], [], color=color, ls="--", label=rf"$\theta_{i + 1}$")[0])
+        lines["theta_d"].append(ax.axhline(0.0, color=color, ls=":", lw=1))
+    (V,) = ax_V.semilogy([], [], color="k")
+    settling = [a.axvline(0.0, color="0.4", lw=1) for a in (ax, ax_V)]
+    for artist in (*lines["q"], *lines["theta"], *lines["theta_d"], V, *settling):
+        artist.set_animated(True)  # drawn over the kept axes (see Panel.render_png)
+    ax.set_xlim(0.0, result.trajectory.t[-1])
+    ax.xaxis.set_major_locator(MaxNLocator(5, steps=[1, 2, 2.5, 5, 10]))
+    ax.yaxis.set_major_locator(MaxNLocator(5, steps=[1, 2, 2.5, 5, 10]))
+    ax_V.yaxis.set_major_locator(LogLocator(numticks=5))
+    ax_V.yaxis.set_minor_locator(NullLocator())
     ax.set_ylabel("rad")
-    ax.legend(ncol=4, fontsize=8, loc="lower right")
-    ax_V.semilogy(tr.t, np.maximum(tr.V, 1e-12), color="k")
+    ax.legend(ncol=4, fontsize=8, loc="lower right", bbox_to_anchor=(1.0, 1.0), frameon=False, borderaxespad=0.2)
     ax_V.set_ylabel("$V(t)$")
     ax_V.set_xlabel("t [s]")
+    ax.set_ylim(-1.0, 1.0)
+    ax_V.set_ylim(1e-3, 1e1)
     fig.tight_layout()
+    return dict(axes=(ax, ax_V), V=V, settling=settling, **lines)
+
+
+def _update(artists: dict, result: PanelResult) -> None:
+    """New data on the lines; limits in steps (``stepped``) so that the kept axes serve many updates."""
+    tr = result.trajectory
+    for i in range(2):
+        artists["q"][i].set_data(tr.t, tr.q[:, i])
+        artists["theta"][i].set_data(tr.t, tr.theta[:, i])
+        artists["theta_d"][i].set_ydata([tr.loop.theta_d[i]] * 2)
+    V = np.maximum(tr.V, 1e-12)
+    artists["V"].set_data(tr.t, V)
+    for line in artists["settling"]:
+        line.set_visible(math.isfinite(result.settling))
+        if math.isfinite(result.settling):
+            line.set_xdata([result.settling] * 2)
+    ax, ax_V = artists["axes"]
+    values = np.concatenate([tr.q.ravel(), tr.theta.ravel(), tr.loop.theta_d])
+    ax.set_ylim(-stepped(1.05 * max(-values.min(), 0.05), LADDER), stepped(1.05 * max(values.max(), 0.05), LADDER))
+    # V decreases from V(0): decades, the lower one in steps of three
+    ax_V.set_ylim(10.0 ** (3 * np.floor(np.log10(V.min()) / 3)), 10.0 ** np.ceil(np.log10(V.max()) + 1e-9))
+
+
+draw = persistent_draw(_build, _update)
 
 
 def readout(result: PanelResult) -> str:

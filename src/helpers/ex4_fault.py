@@ -12,11 +12,12 @@ import ipywidgets as widgets
 import numpy as np
 import sympy as sp
 from matplotlib.patches import FancyArrowPatch
+from matplotlib.ticker import MaxNLocator
 
 from .drawing import draw_pr_robot
-from .panel import Panel
+from .panel import Panel, persistent_draw, stepped
 from .pr_robot import L2, QD, VALUES, I_c2, d_c2, g0, m1, m2, pr_model, q1, q2, qd1, qd2
-from .pr_sim import Fault, PDGravity, Simulation, simulate
+from .pr_sim import Fault, PDGravity, Simulation, simulate, simulate_lsoda
 from .residual import MomentumTerms, alpha, generalized_momentum, residual_from_momentum, trapezoid_update
 
 # ---------------------------------------------------------------------------------------------------
@@ -89,9 +90,15 @@ T_FINAL = 3.0
 RATE = 1000.0
 
 
-def simulate_fault(fault: Fault, q0=(0.0, 0.0), qd0=(0.0, 0.0), t_final: float = T_FINAL, rate: float = RATE) -> Simulation:
-    """The PR robot under ``CONTROL`` with the fault u_f subtracted from the command, sampled at ``rate``."""
-    return simulate(pr_model(), VALUES, CONTROL, fault, q0, qd0, t_final, rate)
+def simulate_fault(fault: Fault, q0=(0.0, 0.0), qd0=(0.0, 0.0), t_final: float = T_FINAL, rate: float = RATE,
+                   fast: bool = False) -> Simulation:
+    """The PR robot under ``CONTROL`` with the fault u_f subtracted from the command, sampled at ``rate``.
+
+    ``fast`` (the panel's path): the compiled field integrated by LSODA (``pr_sim.simulate_lsoda``),
+    same tolerances; otherwise ``solve_ivp`` DOP853 (``pr_sim.simulate``).
+    """
+    run = simulate_lsoda if fast else simulate
+    return run(pr_model(), VALUES, CONTROL, fault, q0, qd0, t_final, rate)
 
 
 @lru_cache(maxsize=1)
@@ -158,10 +165,34 @@ class FaultView:
     k1: float
 
 
-@lru_cache(maxsize=32)
-def _signals(shape: str, size: float, onset: float):
-    sim = simulate_fault(Fault(shape, size, onset))
-    p, beta = momentum_terms().along(sim.q, sim.qd, sim.u)
+@lru_cache(maxsize=1)
+def _momentum_arrays():
+    """p(q, qd) and alpha(q, qd) of the PR model with the book's numbers, lambdified to take all samples at once."""
+    model = pr_model()
+    numbers = {s: VALUES[s] for s in model.params}
+    args = (model.q, model.qd)
+    return tuple(sp.lambdify(args, list(expr.subs(numbers)), modules="numpy", cse=True)
+                 for expr in (generalized_momentum(model), alpha(model)))
+
+
+def momentum_along(q, qd, u) -> tuple[np.ndarray, np.ndarray]:
+    """``momentum_terms().along``, vectorized: p_k and beta_k = u_k - alpha(q_k, qd_k) for arrays (N, 2)."""
+    q, qd, u = (np.asarray(x, dtype=float) for x in (q, qd, u))
+    if not (q.shape == qd.shape == u.shape) or q.ndim != 2 or q.shape[1] != 2:
+        raise ValueError(f"q, qd and u must all have shape (N, 2), got {q.shape}, {qd.shape}, {u.shape}")
+    p_f, alpha_f = _momentum_arrays()
+
+    def columns(entries):
+        return np.stack(np.broadcast_arrays(*entries, q[:, 0]), axis=1)[:, :2]
+
+    return columns(p_f(q.T, qd.T)), u - columns(alpha_f(q.T, qd.T))
+
+
+@lru_cache(maxsize=256)
+def _signals(shape: str, size: float, onset: float, fast: bool = True):
+    """t, p, beta and u_f1 of the faulty run: fast path (compiled LSODA, vectorized p and beta) or the reference."""
+    sim = simulate_fault(Fault(shape, size, onset), fast=fast)
+    p, beta = momentum_along(sim.q, sim.qd, sim.u) if fast else momentum_terms().along(sim.q, sim.qd, sim.u)
     return sim.t, p, beta, sim.u_f[:, 0]
 
 
@@ -189,31 +220,56 @@ def residual_scalar_gain(t, p, beta, k: float) -> np.ndarray:
     return k * lfilter([1.0], [1 + a * k, -(1 - a * k)], w, axis=0)
 
 
-def compute(k1: float, size: float, onset: float, shape: str) -> FaultView:
-    """Simulate (cached per fault) and run the discrete residual with K = k1 I; numbers only."""
+def compute(k1: float, size: float, onset: float, shape: str, fast: bool = True) -> FaultView:
+    """Simulate (cached per fault) and run the discrete residual with K = k1 I; numbers only.
+
+    ``fast=False`` takes the reference path (``solve_ivp`` DOP853 and the per-sample loops) that
+    the fast one is tested against.
+    """
     if not (np.isfinite(k1) and k1 > 0):
         raise ValueError(f"k1 must be positive, got {k1}")
     fault = Fault(shape, float(size), float(onset))
-    t_, p, beta, u_f1 = _signals(fault.shape, fault.size, fault.onset)
+    t_, p, beta, u_f1 = _signals(fault.shape, fault.size, fault.onset, fast)
     r = residual_scalar_gain(t_, p, beta, float(k1))
     return FaultView(t_, u_f1, r[:, 0], r[:, 1], first_order_response(fault, float(k1), t_), float(k1))
 
 
-def draw(fig, view: FaultView):
-    fig.clear()
+def _build(fig, view: FaultView) -> dict:
+    """Axes for r1 against u_f1 and the theory (top) and r2 (below), the lines and the layout, made once."""
     ax, ax2 = fig.subplots(2, 1, sharex=True, gridspec_kw=dict(height_ratios=[3, 1]))
-    ax.plot(view.t, view.u_f1, color="0.4", ls="--", lw=1.5, label="$u_{f1}$ (the fault)")
-    ax.plot(view.t, view.r1, color="#b03a2e", lw=2.2, label="$r_1$ (from $q, \\dot q, u$)")
-    ax.plot(view.t, view.theory, color="k", ls=":", lw=1.5, label="$\\dot y = k_1(u_{f1} - y)$")
+    lines = dict(
+        u_f1=ax.plot([], [], color="0.4", ls="--", lw=1.5, label="$u_{f1}$ (the fault)")[0],
+        r1=ax.plot([], [], color="#b03a2e", lw=2.2, label="$r_1$ (from $q, \\dot q, u$)")[0],
+        theory=ax.plot([], [], color="k", ls=":", lw=1.5, label="$\\dot y = k_1(u_{f1} - y)$")[0],
+        r2=ax2.plot([], [], color="#1f4e79")[0],
+    )
+    for line in lines.values():
+        line.set_animated(True)  # drawn over the kept axes (see Panel.render_png)
+    ax.set_xlim(0.0, view.t[-1])
+    ax.xaxis.set_major_locator(MaxNLocator(4, integer=True))  # few ticks: a new force axis renders fast
+    ax.yaxis.set_major_locator(MaxNLocator(4, symmetric=True))
     ax.set_ylabel("force [N]")
-    ax.legend(loc="best", fontsize=8, framealpha=0.9)
+    ax.legend(loc="lower left", bbox_to_anchor=(0.0, 1.0), ncol=3, fontsize=8, frameon=False, borderaxespad=0.2)
     ax.grid(alpha=0.3)
-    ax2.plot(view.t, view.r2, color="#1f4e79")
     ax2.set_ylabel("$r_2$ [Nm]")
     ax2.set_xlabel("t [s]")
     ax2.set_ylim(-0.05, 0.05)
     ax2.grid(alpha=0.3)
+    ax.set_ylim(-1.0, 1.0)
     fig.tight_layout()
+    return dict(axes=(ax, ax2), **lines)
+
+
+def _update(artists: dict, view: FaultView) -> None:
+    """New data on the lines; the force axis is +-span in steps (``stepped``), so that the kept axes serve many updates."""
+    for name in ("u_f1", "r1", "theory", "r2"):
+        artists[name].set_data(view.t, getattr(view, name))
+    values = np.concatenate([view.u_f1, view.r1, view.theory])
+    span = stepped(1.1 * max(np.abs(values).max(), 0.5), steps=(1.0, 2.0, 3.0, 4.0, 6.0))
+    artists["axes"][0].set_ylim(-span, span)
+
+
+draw = persistent_draw(_build, _update)
 
 
 def readout(view: FaultView) -> str:

@@ -32,6 +32,7 @@ import sympy as sp
 
 from .dh import dh_table
 from .lagrange import RobotModel
+from .panel import persistent_draw
 from .moving_frames import LinkInertia, LinkStep, inertia_from_steps, kinetic_energy, moving_frames, velocity_symbols
 from .parametrization import LinearParametrization, acceleration_symbols, minimal_parametrization
 
@@ -241,13 +242,30 @@ def panel_compute(q2=0.6, q3=-1.0, m1=4.0, m2=3.0, m3=2.0, a2=0.5, a3=0.4, qd1=1
             "column": 2 * values[d_c1]}
 
 
-def panel_draw(fig, result):
-    from .arm3d import draw_dh_arm
+def _panel_build(fig, result) -> dict:
+    """The 3D axes, the arm and its frames, made once; the moving artists drawn over the kept axes."""
+    from .arm3d import draw_dh_arm, moving_artists
 
-    fig.clear()
     ax = fig.add_subplot(projection="3d")
-    draw_dh_arm(ax, result["frames"], axis_length=0.12, column=result["column"])
+    artists = draw_dh_arm(ax, result["frames"], axis_length=0.12, column=result["column"])
     ax.view_init(elev=20, azim=-60)
+    for artist in moving_artists(artists):
+        artist.set_animated(True)  # see Panel.render_png
+    return artists
+
+
+def _panel_update(artists, result) -> None:
+    from .arm3d import update_dh_arm
+
+    update_dh_arm(artists, result["frames"])
+
+
+def panel_draw(fig, result):
+    """The arm at q with its DH frames, in 3D (built on the first draw of ``fig``, then moved)."""
+    _panel_drawing(fig, result)
+
+
+_panel_drawing = persistent_draw(_panel_build, _panel_update)
 
 
 def panel_readout(result) -> str:

@@ -11,6 +11,16 @@ case, an extreme slider value) is shown as a message in the readout, never as a 
 figure is rendered to PNG into an ``ipywidgets.Image``, so the stored widget state carries the
 picture into the static book.
 
+Fast redraws (a slider answers in a few ms; see ``benchmarks/README.md``):
+
+* ``persistent_draw(build, update)`` makes a ``draw`` that builds the axes, the artists and the layout
+  once (``build``, on the first draw of a figure) and afterwards only moves them (``update``:
+  ``set_data``, ``set_text``, new limits), with no ``fig.clear()`` and no layout per update.
+* ``Panel.render_png`` renders the figure once per update at the panel's dpi and encodes it with
+  PIL. When the draw marks the artists that move as animated (``artist.set_animated(True)``), the
+  rest of the figure (axes, ticks, labels, legend: everything that depends only on the axes limits)
+  is rendered once per set of limits, kept, and the animated artists are drawn over it.
+
 CSS classes for the book and the browser tests: ``r2-panel`` (the whole panel), ``r2-readout``
 (the text readout), ``r2-error`` (added to the readout while it shows an error), ``r2-kernel-note``
 (a note that the static book reveals: the sliders need a live kernel).
@@ -18,17 +28,76 @@ CSS classes for the book and the browser tests: ``r2-panel`` (the whole panel), 
 from __future__ import annotations
 
 import io
+import weakref
+from collections import OrderedDict
 from typing import Any, Callable
 
 import ipywidgets as widgets
+import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from PIL import Image
 
 KERNEL_NOTE = (
     "<b>These sliders need a live Python kernel.</b> In the static book they move but the output "
     "does not change; it shows the panel's first state. Watch the animation on this page, or run the "
     "notebook live: <code>make lab</code> (or a launch button, when the book has a public repository)."
 )
+
+
+BACKGROUNDS_KEPT = 12  # rendered backgrounds a panel keeps (about 0.7 MB each at 6.5 x 4.5 in, 80 dpi)
+
+
+def view_key(figure: Figure) -> tuple:
+    """What the non-animated part of a figure depends on: its size, and each axes' identity, limits and title."""
+    key = [figure.bbox.bounds]
+    for ax in figure.axes:
+        limits = ax.get_w_lims() + (ax.elev, ax.azim, ax.roll) if hasattr(ax, "get_w_lims") else tuple(ax.viewLim.bounds)
+        key.append((id(ax), tuple(float(v) for v in limits), ax.get_title(), ax.get_position().bounds))
+    return tuple(key)
+
+
+def encode_png(canvas: FigureCanvasAgg) -> bytes:
+    """PNG of the canvas as rendered last (RGB: the panel figures are opaque; fast zlib level)."""
+    width, height = canvas.get_width_height()
+    image = Image.frombuffer("RGBA", (width, height), canvas.buffer_rgba(), "raw", "RGBA", 0, 1).convert("RGB")
+    buffer = io.BytesIO()
+    image.save(buffer, format="png", compress_level=1)
+    return buffer.getvalue()
+
+
+def persistent_draw(build: Callable[[Figure, Any], Any], update: Callable[[Any, Any], None]) -> Callable[[Figure, Any], None]:
+    """draw(fig, result): ``build(fig, result) -> artists`` on the first draw of ``fig`` (axes, artists and
+    layout, done once), then ``update(artists, result)`` on every draw (data, texts and limits only)."""
+    built: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+    def draw(fig: Figure, result) -> None:
+        artists = built.get(fig)
+        if artists is None or any(ax not in fig.axes for ax in artists_axes(artists)):
+            fig.clear()
+            artists = built[fig] = build(fig, result)
+        update(artists, result)
+
+    return draw
+
+
+def stepped(x: float, steps=(1.0, 2.0, 5.0)) -> float:
+    """The smallest m * 10**k >= x with m in ``steps`` (x > 0): an axis limit that changes in a few steps
+    while a slider moves, so that a kept background serves many updates."""
+    if not (x > 0 and np.isfinite(x)):
+        raise ValueError(f"stepped needs a positive finite number, got {x}")
+    k = np.floor(np.log10(x))
+    for decade in (k - 1, k, k + 1):
+        for m in steps:
+            if m * 10.0**decade >= x * (1 - 1e-12):
+                return float(m * 10.0**decade)
+    return float(steps[0] * 10.0 ** (k + 2))
+
+
+def artists_axes(artists) -> list:
+    """The axes kept in a ``build`` result (a dict with an ``"axes"`` entry), to notice a figure cleared since."""
+    axes = artists.get("axes", ()) if isinstance(artists, dict) else ()
+    return list(axes) if isinstance(axes, (list, tuple)) else [axes]
 
 
 class Panel:
@@ -56,6 +125,8 @@ class Panel:
         self.note = widgets.HTML(KERNEL_NOTE, layout=widgets.Layout(display="none")).add_class("r2-kernel-note")
         self.result = None
         self.error: str | None = None
+        # view_key -> (the rendered figure without its animated artists, those artists in drawing order)
+        self._backgrounds: OrderedDict = OrderedDict()
         for control in controls.values():
             control.observe(self._on_change, names="value")
 
@@ -82,9 +153,29 @@ class Panel:
         return result
 
     def render_png(self) -> bytes:
-        buffer = io.BytesIO()
-        self.figure.savefig(buffer, format="png", dpi=self.dpi)
-        return buffer.getvalue()
+        """The figure as PNG: one Agg render (or a kept background plus the animated artists), PIL encoding."""
+        figure, canvas = self.figure, self.figure.canvas
+        key = view_key(figure)
+        kept = self._backgrounds.get(key)
+        if kept is None:
+            animated = sorted((a for a in figure.findobj() if a.get_animated()), key=lambda a: a.get_zorder())
+            canvas.draw()  # skips the animated artists
+            if animated:
+                kept = self._backgrounds[key] = (canvas.copy_from_bbox(figure.bbox), animated)
+                if len(self._backgrounds) > BACKGROUNDS_KEPT:
+                    self._backgrounds.popitem(last=False)
+        else:
+            self._backgrounds.move_to_end(key)
+            canvas.restore_region(kept[0])
+        if kept is not None:
+            for ax in figure.axes:  # 3D axes: the projection of the current limits (set by a full draw only)
+                if hasattr(ax, "get_proj"):
+                    ax.M = ax.get_proj()
+                    ax.invM = np.linalg.inv(ax.M)
+            for artist in kept[1]:
+                if artist.get_visible():
+                    figure.draw_artist(artist)
+        return encode_png(canvas)
 
     def _on_change(self, _change):
         self.update()

@@ -9,13 +9,20 @@ modelled as continuous (much faster than the dynamics); the measurements q, qd a
 are *sampled* (1 kHz by default), as the residual of ``helpers.residual`` would receive them.
 ``scipy.integrate.solve_ivp`` integrates piecewise between the fault's corners (onset, end of a
 ramp), so the integration never steps across a discontinuity.
+
+``simulate_lsoda`` is the slider panel's fast path for the same closed loop (PD + gravity
+compensation): the vector field and its Jacobian written as C once (``helpers.codegen``), LSODA
+run by scipy's ``odeint`` on the same segments and at the same tolerances, and the sampled
+command evaluated on all samples at once.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import solve_ivp
+import sympy as sp
+from scipy.integrate import odeint, solve_ivp
 
 from .lagrange import RobotModel
 
@@ -61,6 +68,17 @@ class Fault:
         else:
             shape = np.sin(2 * np.pi * self.frequency * tau)
         return np.where(on, self.size * shape, 0.0)
+
+    def value_at(self, t: float) -> float:
+        """``value`` for one time t, with ``math`` (the integrator's inner loop)."""
+        tau = t - self.onset
+        if self.shape == "none" or tau < 0:
+            return 0.0
+        if self.shape == "step":
+            return self.size
+        if self.shape == "ramp":
+            return self.size * min(tau / self.rise, 1.0)
+        return self.size * math.sin(2 * math.pi * self.frequency * tau)
 
     def vector(self, t, n: int) -> np.ndarray:
         """u_f(t) as an n-vector (nonzero only on ``joint``)."""
@@ -130,3 +148,108 @@ def simulate(model: RobotModel, values, control, fault: Fault, q0, qd0, t_final:
     u = np.array([control(model, values, qk, qdk) for qk, qdk in zip(q, qd)])
     u_f = np.array([fault.vector(tk, n) for tk in t])
     return Simulation(t, q, qd, u, u_f)
+
+
+# ---------------------------------------------------------------------------------------------------
+# The fast path of the slider panel: the same closed loop, compiled, integrated by odeint (LSODA)
+# ---------------------------------------------------------------------------------------------------
+def pd_gravity_field(model: RobotModel) -> tuple[sp.Matrix, tuple, tuple]:
+    """xdot = (qd, M^{-1}(u - u_f - c - g)) with u = K_P (q_d - q) - K_D qd + g(q) (``PDGravity``), symbolic.
+
+    Returns f and its arguments: (q, qd, u_f) (what changes in time) and (params, K_P, K_D, q_d).
+    """
+    n = model.n
+    u_f, Kp, Kd, q_d = (sp.symbols(f"{name}1:{n + 1}", real=True) for name in ("u_f", "K_P", "K_D", "q_d"))
+    q, qd = sp.Matrix(model.q), sp.Matrix(model.qd)
+    u = sp.diag(*Kp) * (sp.Matrix(q_d) - q) - sp.diag(*Kd) * qd + model.g
+    qdd = model.M.LUsolve(u - sp.Matrix(u_f) - model.c - model.g)
+    f = sp.Matrix([*qd, *qdd])
+    return f, (*model.q, *model.qd, *u_f), (*model.params, *Kp, *Kd, *q_d)
+
+
+_BUILT: dict[tuple[str, int], tuple[RobotModel, object]] = {}  # (what, id(model)) -> (model, numeric function)
+
+
+def _once(what: str, model: RobotModel, build):
+    """build(model), made once per model (RobotModel is not hashable: kept by identity)."""
+    key = (what, id(model))
+    if key not in _BUILT or _BUILT[key][0] is not model:
+        _BUILT[key] = (model, build(model))
+    return _BUILT[key][1]
+
+
+def _compiled_pd_gravity(model: RobotModel):
+    """(f, df/dx) of ``pd_gravity_field`` as compiled C (codegen), or None without a C compiler."""
+    from .codegen import CompiledMatrix
+
+    def build(model):
+        f, moving, fixed = pd_gravity_field(model)
+        x = moving[:2 * model.n]
+        try:
+            return CompiledMatrix(f, (moving, fixed)), CompiledMatrix(f.jacobian(x), (moving, fixed))
+        except (RuntimeError, OSError):
+            return None
+
+    return _once("pd_gravity", model, build)
+
+
+def _vectorized_g(model: RobotModel):
+    return _once("g", model, lambda m: sp.lambdify((m.q, m.params), list(m.g), modules="numpy", cse=True))
+
+
+def command_along(model: RobotModel, values, control: PDGravity, q, qd) -> np.ndarray:
+    """u_k = K_P (q_d - q_k) - K_D qd_k + g(q_k) on all samples at once (q, qd of shape (N, n))."""
+    q, qd = np.asarray(q, dtype=float), np.asarray(qd, dtype=float)
+    g = _vectorized_g(model)(q.T, model.param_values(values))
+    g = np.stack(np.broadcast_arrays(*g, q[:, 0]), axis=1)[:, :model.n]
+    q_d, Kp, Kd = (np.asarray(v, dtype=float) for v in (control.q_d, control.Kp, control.Kd))
+    return Kp * (q_d - q) - Kd * qd + g
+
+
+def simulate_lsoda(model: RobotModel, values, control: PDGravity, fault: Fault, q0, qd0, t_final: float,
+                   rate: float = 1000.0, rtol: float = 1e-10, atol: float = 1e-12) -> Simulation:
+    """``simulate`` for ``PDGravity`` control, fast: compiled field and Jacobian, ``odeint`` between the corners.
+
+    Same model, segments, samples and tolerances as ``simulate`` (which runs DOP853); without a C
+    compiler, or for another control law, it is ``simulate`` itself.
+    """
+    compiled = _compiled_pd_gravity(model) if isinstance(control, PDGravity) else None
+    if compiled is None:
+        return simulate(model, values, control, fault, q0, qd0, t_final, rate, rtol, atol)
+    n = model.n
+    q0, qd0 = model.checked_vector(q0, "q0"), model.checked_vector(qd0, "qd0")
+    if not (np.isfinite(t_final) and t_final > 0 and np.isfinite(rate) and rate > 0):
+        raise ValueError(f"t_final and rate must be positive, got {t_final}, {rate}")
+    fault.vector(0.0, n)  # checks the joint index
+    t = np.arange(int(round(t_final * rate)) + 1) / rate
+    fixed = [*model.param_values(values), *control.Kp, *control.Kd, *control.q_d]
+    f, df = (m.bind_rest(fixed, copy=False) for m in compiled)
+    moving = np.zeros(3 * n)  # (q, qd, u_f) at the time of the call
+    fault_index, value_at = 2 * n + fault.joint, fault.value_at
+
+    def field(x, tk):
+        moving[:2 * n] = x
+        moving[fault_index] = value_at(tk)
+        return f(moving)
+
+    def jacobian(x, tk):
+        moving[:2 * n] = x
+        moving[fault_index] = value_at(tk)
+        return df(moving)
+
+    edges = [0.0] + [c for c in fault.corners() if 0.0 < c < t[-1]] + [t[-1]]
+    x = np.concatenate([q0, qd0])
+    states = [x[None, :]]
+    for a, b in zip(edges[:-1], edges[1:]):
+        inside = t[(t > a) & (t <= b)]
+        times = np.concatenate([[a], inside]) if inside.size == 0 or inside[-1] == b else np.concatenate([[a], inside, [b]])
+        X, info = odeint(field, x, times, Dfun=jacobian, rtol=rtol, atol=atol, full_output=True, mxstep=100_000, tcrit=[b])
+        if info["message"] != "Integration successful.":
+            raise ValueError(f"the simulation failed: {info['message']}")
+        x = X[-1]
+        states.append(X[1:1 + inside.size])
+    X = np.concatenate(states, axis=0)
+    q, qd = X[:, :n], X[:, n:]
+    u_f = np.zeros((t.size, n))
+    u_f[:, fault.joint] = fault.value(t)
+    return Simulation(t, q, qd, command_along(model, values, control, q, qd), u_f)
