@@ -60,6 +60,7 @@ class ElasticSimulator:
         dg = robot.links.g.jacobian(robot.q)
         self._dg = sp.lambdify((robot.q, robot.params), [dg[i, j] for i in range(n) for j in range(n)], modules="numpy", cse=True)
         self._field_args, self._field = args, f
+        self._params = tuple(robot.params)  # built by sympy: once, not per slider move
         self._compiled = None
 
     def compiled_field(self):
@@ -77,7 +78,7 @@ class ElasticSimulator:
     def parameter_vector(self, values: dict) -> np.ndarray:
         """The robot's parameters (link data, K, B_m) in ``robot.params`` order, from a dict by symbol or name."""
         out = []
-        for s in self.robot.params:
+        for s in self._params:
             v = values.get(s, values.get(s.name)) if isinstance(values, dict) else None
             if v is None:
                 raise ValueError(f"missing value for the parameter {s.name}")
