@@ -76,7 +76,7 @@ def _fast_trajectory(K_P, K_D, K, theta_d1, theta_d2, horizon) -> Trajectory:
 
 
 COLORS = ("#1f4e79", "#b03a2e")
-LADDER = (1.0, 2.0, 3.0, 5.0)  # the rad axis ends at one of these times 10^k
+LADDER = (1.0, 2.0, 5.0)  # the rad axis ends at one of these times 10^k
 
 
 def _build(fig, result: PanelResult) -> dict:
@@ -122,8 +122,8 @@ def _update(artists: dict, result: PanelResult) -> None:
     ax, ax_V = artists["axes"]
     values = np.concatenate([tr.q.ravel(), tr.theta.ravel(), tr.loop.theta_d])
     ax.set_ylim(-stepped(1.05 * max(-values.min(), 0.05), LADDER), stepped(1.05 * max(values.max(), 0.05), LADDER))
-    # V decreases from V(0): decades, the lower one in steps of four
-    ax_V.set_ylim(10.0 ** (4 * np.floor(np.log10(V.min()) / 4)), 10.0 ** np.ceil(np.log10(V.max()) + 1e-9))
+    # V decreases from V(0): powers of ten in steps of four decades (lower end) and two (upper end)
+    ax_V.set_ylim(10.0 ** (4 * np.floor(np.log10(V.min()) / 4)), 10.0 ** (2 * np.ceil(np.log10(V.max()) / 2 + 1e-9)))
 
 
 draw = persistent_draw(_build, _update)

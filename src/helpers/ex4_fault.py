@@ -265,7 +265,7 @@ def _update(artists: dict, view: FaultView) -> None:
     for name in ("u_f1", "r1", "theory", "r2"):
         artists[name].set_data(view.t, getattr(view, name))
     values = np.concatenate([view.u_f1, view.r1, view.theory])
-    span = stepped(1.1 * max(np.abs(values).max(), 0.5), steps=(1.0, 2.0, 3.0, 4.0, 6.0))
+    span = stepped(1.1 * max(np.abs(values).max(), 0.5), steps=(1.0, 3.0, 6.0))
     artists["axes"][0].set_ylim(-span, span)
 
 
