@@ -77,6 +77,7 @@ def _fast_trajectory(K_P, K_D, K, theta_d1, theta_d2, horizon) -> Trajectory:
 
 COLORS = ("#1f4e79", "#b03a2e")
 LADDER = (1.0, 2.0, 5.0)  # the rad axis ends at one of these times 10^k
+V_RANGE = (1e-12, 1e4)  # J, the V axis
 
 
 def _build(fig, result: PanelResult) -> dict:
@@ -101,7 +102,7 @@ def _build(fig, result: PanelResult) -> dict:
     ax_V.set_ylabel("$V(t)$")
     ax_V.set_xlabel("t [s]")
     ax.set_ylim(-1.0, 1.0)
-    ax_V.set_ylim(1e-3, 1e1)
+    ax_V.set_ylim(*V_RANGE)
     fig.tight_layout()
     return dict(axes=(ax, ax_V), V=V, settling=settling, **lines)
 
@@ -113,7 +114,7 @@ def _update(artists: dict, result: PanelResult) -> None:
         artists["q"][i].set_data(tr.t, tr.q[:, i])
         artists["theta"][i].set_data(tr.t, tr.theta[:, i])
         artists["theta_d"][i].set_ydata([tr.loop.theta_d[i]] * 2)
-    V = np.maximum(tr.V, 1e-12)
+    V = np.maximum(tr.V, V_RANGE[0])
     artists["V"].set_data(tr.t, V)
     for line in artists["settling"]:
         line.set_visible(math.isfinite(result.settling))
@@ -121,9 +122,12 @@ def _update(artists: dict, result: PanelResult) -> None:
             line.set_xdata([result.settling] * 2)
     ax, ax_V = artists["axes"]
     values = np.concatenate([tr.q.ravel(), tr.theta.ravel(), tr.loop.theta_d])
-    ax.set_ylim(-stepped(1.05 * max(-values.min(), 0.05), LADDER), stepped(1.05 * max(values.max(), 0.05), LADDER))
-    # V decreases from V(0): powers of ten in steps of four decades (lower end) and two (upper end)
-    ax_V.set_ylim(10.0 ** (4 * np.floor(np.log10(V.min()) / 4)), 10.0 ** (2 * np.ceil(np.log10(V.max()) / 2 + 1e-9)))
+    top = stepped(1.05 * max(values.max(), 0.05), LADDER)
+    bottom = stepped(1.05 * max(-values.min(), 0.05, 0.2 * top), LADDER)  # at least a fifth of the top: no tiny steps near 0
+    ax.set_ylim(-bottom, top)
+    # V on fixed decades: from the 1e-12 floor of the plot to above the largest V(0) of the sliders
+    # (1/2 K_P |theta_d|^2 <= 1/2 100 (2 pi^2) < 1e3), so that decays compare across slider values
+    ax_V.set_ylim(V_RANGE[0], max(V_RANGE[1], 10.0 ** np.ceil(np.log10(V.max()))))
 
 
 draw = persistent_draw(_build, _update)
