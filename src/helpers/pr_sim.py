@@ -119,15 +119,20 @@ class Simulation:
     u_f: np.ndarray
 
 
+
+def _checked_run(model: RobotModel, fault: Fault, q0, qd0, t_final: float, rate: float):
+    """The checked initial state and the sample times 0, 1/rate, ..., t_final of a simulation."""
+    q0, qd0 = model.checked_vector(q0, "q0"), model.checked_vector(qd0, "qd0")
+    if not (np.isfinite(t_final) and t_final > 0 and np.isfinite(rate) and rate > 0):
+        raise ValueError(f"t_final and rate must be positive, got {t_final}, {rate}")
+    fault.vector(0.0, model.n)  # checks the joint index
+    return q0, qd0, np.arange(int(round(t_final * rate)) + 1) / rate
+
 def simulate(model: RobotModel, values, control, fault: Fault, q0, qd0, t_final: float, rate: float = 1000.0,
              rtol: float = 1e-10, atol: float = 1e-12) -> Simulation:
     """Integrate M qdd + c + g = u - u_f from (q0, qd0) and sample the signals at ``rate`` Hz."""
     n = model.n
-    q0, qd0 = model.checked_vector(q0, "q0"), model.checked_vector(qd0, "qd0")
-    if not (np.isfinite(t_final) and t_final > 0 and np.isfinite(rate) and rate > 0):
-        raise ValueError(f"t_final and rate must be positive, got {t_final}, {rate}")
-    fault.vector(0.0, n)  # checks the joint index
-    t = np.arange(int(round(t_final * rate)) + 1) / rate
+    q0, qd0, t = _checked_run(model, fault, q0, qd0, t_final, rate)
 
     def qdd(tk, x):
         q, qd = x[:n], x[n:]
@@ -217,11 +222,7 @@ def simulate_lsoda(model: RobotModel, values, control: PDGravity, fault: Fault, 
     if compiled is None:
         return simulate(model, values, control, fault, q0, qd0, t_final, rate, rtol, atol)
     n = model.n
-    q0, qd0 = model.checked_vector(q0, "q0"), model.checked_vector(qd0, "qd0")
-    if not (np.isfinite(t_final) and t_final > 0 and np.isfinite(rate) and rate > 0):
-        raise ValueError(f"t_final and rate must be positive, got {t_final}, {rate}")
-    fault.vector(0.0, n)  # checks the joint index
-    t = np.arange(int(round(t_final * rate)) + 1) / rate
+    q0, qd0, t = _checked_run(model, fault, q0, qd0, t_final, rate)
     fixed = [*model.param_values(values), *control.Kp, *control.Kd, *control.q_d]
     f, df = (m.bind_rest(fixed, copy=False) for m in compiled)
     moving = np.zeros(3 * n)  # (q, qd, u_f) at the time of the call
