@@ -23,3 +23,17 @@ def test_short_names_and_same():
     assert short_trig(sp.cos(E.q2 + E.q3), E.q) == sp.Symbol("c_{23}")
     assert "c_{23}" in latex(sp.cos(E.q2 + E.q3) * E.qd1, E.q) and r"\dot{q}_{1}" in latex(E.qd1, E.q)
     assert same(sp.sin(E.q2) ** 2, 1 - sp.cos(E.q2) ** 2) and not same(sp.sin(E.q2), sp.cos(E.q2))
+
+
+def test_multiline_and_column_latex_keep_every_term():
+    import sympy as sp
+
+    from helpers.ex1_display import column_latex, multiline_latex
+
+    q = sp.symbols("q1:4", real=True)
+    a, b, c = sp.symbols("a b c")
+    block = multiline_latex("T", a + b - c, q, per_line=2)
+    assert block.count(r"\\") == 1 and all(s in block for s in "abc")
+    assert "- c" in block and "+ -" not in block
+    col = column_latex(sp.Matrix([a, sp.cos(q[1] + q[2]), 0]), q)
+    assert col.startswith(r"\begin{pmatrix}") and col.count(r"\\") == 2 and "c_{23}" in col

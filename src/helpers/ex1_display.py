@@ -127,3 +127,16 @@ def verdict_lines(rows: list[Comparison]) -> str:
     plain = lambda s: re.sub(r"[\\{}]|\^|mathbf|boldsymbol", "", s)  # noqa: E731
     return "\n".join(f"{plain(r.name):<12} {'agrees' if r.agree else 'DIFFERS'}{'  (' + r.note + ')' if r.note else ''}"
                      for r in rows)
+
+
+def column_latex(vector, q) -> str:
+    """A 3-vector as a LaTeX column (pmatrix), with the book's shorthand, as the printed solution writes it."""
+    return r"\begin{pmatrix}" + r" \\ ".join(latex(e, q) for e in sp.Matrix(vector)) + r"\end{pmatrix}"
+
+
+def multiline_latex(lhs: str, expr, q, per_line: int = 2) -> str:
+    """``lhs = expr`` as an aligned block, ``per_line`` terms of the sum on each line, so it fits a page."""
+    terms = [latex(t, q) for t in sp.Add.make_args(sp.sympify(expr))]
+    lines = [" + ".join(terms[k:k + per_line]) for k in range(0, len(terms), per_line)]
+    body = r" \\ &\quad + ".join(lines).replace("+ -", "- ")
+    return rf"\begin{{aligned}} {lhs} &= {body} \end{{aligned}}"
