@@ -138,5 +138,5 @@ def multiline_latex(lhs: str, expr, q, per_line: int = 2) -> str:
     """``lhs = expr`` as an aligned block, ``per_line`` terms of the sum on each line, so it fits a page."""
     terms = [latex(t, q) for t in sp.Add.make_args(sp.sympify(expr))]
     lines = [" + ".join(terms[k:k + per_line]) for k in range(0, len(terms), per_line)]
-    body = r" \\ &\quad + ".join(lines).replace("+ -", "- ")
+    body = r" \\ &\quad + ".join(lines).replace("+ -", "-")
     return rf"\begin{{aligned}} {lhs} &= {body} \end{{aligned}}"
