@@ -5,7 +5,7 @@ from pathlib import Path
 
 import pytest
 
-from webtest import BOOK_HTML, FAILURES, StaticServer, launch
+from webtest import BOOK_HTML, FAILURES, StaticServer, chromium_browser
 
 
 @pytest.fixture(scope="session")
@@ -23,12 +23,8 @@ def book_server(book_html):
 
 @pytest.fixture(scope="session")
 def browser():
-    from playwright.sync_api import sync_playwright
-
-    with sync_playwright() as playwright:
-        chromium = launch(playwright)
+    with chromium_browser() as chromium:
         yield chromium
-        chromium.close()
 
 
 @pytest.fixture(scope="session")

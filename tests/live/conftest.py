@@ -21,7 +21,7 @@ import pytest
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "browser"))
 
 from panel_model import clean_copy, live_notebooks  # noqa: E402
-from webtest import launch  # noqa: E402
+from webtest import chromium_browser  # noqa: E402
 
 LAB_START_TIMEOUT_S = 90
 
@@ -121,12 +121,8 @@ def lab(tmp_path_factory):
 
 @pytest.fixture(scope="session")
 def lab_browser():
-    from playwright.sync_api import sync_playwright
-
-    with sync_playwright() as playwright:
-        chromium = launch(playwright)
+    with chromium_browser() as chromium:
         yield chromium
-        chromium.close()
 
 
 def pytest_terminal_summary(terminalreporter):
