@@ -11,20 +11,12 @@ import sympy as sp
 from helpers.drawing import planar_joint_positions
 from helpers.joint_range import EXAM_RANGES, JointRanges
 from helpers.planar import PlanarArm, planar_arm
+from finite_differences import central_difference
 
 Q0 = np.array([0.0, np.pi / 2, 0.0, -np.pi / 4])
 R2 = np.sqrt(2) / 2
 rng = np.random.default_rng(2024)
 
-
-def central_difference(f, x, h=1e-6):
-    x = np.asarray(x, dtype=float)
-    cols = []
-    for i in range(x.size):
-        e = np.zeros_like(x)
-        e[i] = h
-        cols.append((np.asarray(f(x + e)) - np.asarray(f(x - e))) / (2 * h))
-    return np.stack(cols, axis=-1)
 
 
 def test_p_and_J_p_at_q0_are_the_hand_derived_values():

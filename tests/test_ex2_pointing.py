@@ -17,6 +17,7 @@ from helpers.ex2_panels import nominal_compute, nominal_panel, second_case_compu
 from helpers.joint_range import EXAM_RANGES
 from helpers.pointing import PointingTask, qd_feedback, qd_projected_gradient, row_pinv, wrap_angle
 from helpers.planar import PlanarArm
+from finite_differences import central_difference
 
 TASK = exam_task()
 rng = np.random.default_rng(12)
@@ -33,15 +34,6 @@ def geometric_J_r(q, p_t, lengths=None):
     delta = np.asarray(p_t) - p
     return np.array([-(delta @ (p - o)) / (delta @ delta) - 1 for o in pts[:-1]])
 
-
-def central_difference(f, x, h=1e-6):
-    x = np.asarray(x, dtype=float)
-    out = []
-    for i in range(x.size):
-        e = np.zeros_like(x)
-        e[i] = h
-        out.append((f(x + e) - f(x - e)) / (2 * h))
-    return np.array(out)
 
 
 def kkt_command(J_r, b, beta_grad_H):
