@@ -7,14 +7,21 @@ STAMP := $(VENV)/.installed
 REPO_URL ?=
 BOOK_FLAGS := -W -n --keep-going
 
-.PHONY: book book-practice test test-helpers test-notebooks test-book test-browser test-live vendor lab execute bench figures clean
+.PHONY: lock book book-practice test test-layers test-helpers test-notebooks test-book test-browser test-live vendor lab execute bench figures clean
 
-# The virtual environment, made from requirements.txt (and remade when it changes).
+# The virtual environment, made from the lock requirements.txt (every transitive version pinned; remade
+# when it changes), then the project's own package on top, without dependencies of its own.
 $(STAMP): requirements.txt pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -r requirements.txt
+	$(BIN)/python -m pip install --quiet --no-deps -e .
 	@touch $(STAMP)
+
+# Recompile the lock from the direct pins in requirements.in (kept versions stay unless a pin moves);
+# `make lock UPGRADE=1` moves every transitive version to the newest that fits. Commit both files.
+lock: $(STAMP)
+	$(BIN)/pip-compile --quiet $(if $(UPGRADE),--upgrade) --allow-unsafe --strip-extras --no-emit-find-links \
+	  --no-emit-index-url --no-emit-trusted-host --output-file=requirements.txt requirements.in
 
 figures: $(STAMP)
 	$(BIN)/python scripts/make_figures.py
@@ -55,8 +62,13 @@ book-practice: $(STAMP) figures vendor
 	$(BIN)/jupyter-book build . $(BOOK_FLAGS) --config $$cfg --path-output _build/practice
 	@echo; echo "Practice edition built. Open: file://$(CURDIR)/_build/practice/_build/html/index.html"
 
-# In this order: helpers, notebooks (nbval), the book build, the built book in Chromium, the live panels.
-test: test-helpers test-notebooks test-book test-browser test-live
+# In this order: the layer contract, helpers, notebooks (nbval), the book build, the built book in Chromium,
+# the live panels.
+test: test-layers test-helpers test-notebooks test-book test-browser test-live
+
+# A lower layer of src/helpers never imports a higher one (.importlinter).
+test-layers: $(STAMP)
+	$(BIN)/lint-imports --no-cache
 
 test-helpers: $(STAMP)
 	$(BIN)/python -m pytest -q tests --ignore=tests/browser --ignore=tests/live

@@ -35,9 +35,9 @@ TIMEOUT = 90.0
 
 def robot(name: str):
     """(table, links, params) of one robot of the series."""
-    from helpers import exam_3r as E
-    from helpers.dh import DHTable
-    from helpers.ex1_robots import planar_2r, puma_like_6r
+    from helpers.exams.june2024 import ex1 as E
+    from helpers.robots.dh import DHTable
+    from helpers.robots.catalog import planar_2r, puma_like_6r
 
     if name == "2R":
         r = planar_2r()
@@ -54,7 +54,7 @@ def robot(name: str):
 
 
 def helpers_M(table, links):
-    from helpers.moving_frames import inertia_from_steps, moving_frames, velocity_symbols
+    from helpers.robots.moving_frames import inertia_from_steps, moving_frames, velocity_symbols
 
     qd = velocity_symbols(table.q)
     return inertia_from_steps(moving_frames(table, links, qd), links, qd)
@@ -92,7 +92,7 @@ def mechanics_M(table, links):
 
 def one(robot_name: str, tool: str) -> dict:
     """Figures of one robot and one tool (run in a subprocess)."""
-    from helpers.parametrization import minimal_parametrization
+    from helpers.robots.parametrization import minimal_parametrization
 
     table, links, params = robot(robot_name)
     start = time.perf_counter()

@@ -25,11 +25,11 @@ import sympy as sp
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from timing import per_call_interleaved, timed  # noqa: E402
 
-from helpers import exam_3r as E  # noqa: E402
-from helpers.ex1_pinocchio import pinocchio_model  # noqa: E402
-from helpers.ex1_robots import puma_like_6r  # noqa: E402
-from helpers.lagrange import RobotModel  # noqa: E402
-from helpers.moving_frames import velocity_symbols  # noqa: E402
+from helpers.exams.june2024 import ex1 as E  # noqa: E402
+from helpers.robots.pinocchio_model import pinocchio_model  # noqa: E402
+from helpers.robots.catalog import puma_like_6r  # noqa: E402
+from helpers.robots.lagrange import RobotModel  # noqa: E402
+from helpers.robots.moving_frames import velocity_symbols  # noqa: E402
 
 
 def robot_toolbox_model(table, links, values):
@@ -81,7 +81,7 @@ def run() -> dict:
     import os
     import tempfile
 
-    from helpers import codegen
+    from helpers.robots import codegen
 
     os.environ[codegen.CACHE_ENV] = tempfile.mkdtemp(prefix="bench-codegen-")  # time a real compile
     figures = {}

@@ -32,7 +32,7 @@ def _ex1_panel():
     import nbformat
     import numpy as np  # noqa: F401  (the cell's namespace)
 
-    from helpers import exam_3r as E
+    from helpers.exams.june2024 import ex1 as E
 
     nb = nbformat.read(ROOT / "notebooks" / "ex1_moving_frames.ipynb", as_version=4)
     cells = [c.source for c in nb.cells if c.cell_type == "code" and "Panel(" in c.source]
@@ -45,14 +45,15 @@ def _ex1_panel():
 
 
 def _ex2_task():
-    from helpers.ex2_cases import exam_task
+    from helpers.exams.june2024.ex2 import exam_task
     return exam_task()
 
 
 def panels():
     """(name, factory) for every slider panel of the book, as the notebooks build them."""
-    from helpers import ex3_panel, ex4_fault
-    from helpers.ex2_panels import nominal_panel, second_case_panel
+    from helpers.exams.june2024 import ex3_panel
+    from helpers.exams.june2024 import ex4 as ex4_fault
+    from helpers.exams.june2024.ex2_panels import nominal_panel, second_case_panel
 
     task = {}
 

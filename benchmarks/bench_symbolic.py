@@ -14,11 +14,11 @@ import time
 
 import sympy as sp
 
-from helpers import exam_3r as E
-from helpers.ex1_display import pretty_matrix
-from helpers.ex1_robots import puma_like_6r
-from helpers.moving_frames import inertia_from_steps, moving_frames, velocity_symbols
-from helpers.parametrization import minimal_parametrization, rank_certificate
+from helpers.exams.june2024 import ex1 as E
+from helpers.ui.latex import pretty_matrix
+from helpers.robots.catalog import puma_like_6r
+from helpers.robots.moving_frames import inertia_from_steps, moving_frames, velocity_symbols
+from helpers.robots.parametrization import minimal_parametrization, rank_certificate
 
 
 def _time(f):

@@ -7,7 +7,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from helpers.drawing import (  # noqa: E402
+from helpers.ui.drawing import (  # noqa: E402
     draw_angle, draw_axes_arrows, draw_base, draw_planar_arm, draw_pr_robot, planar_joint_positions,
 )
 

@@ -2,9 +2,9 @@
 import numpy as np
 import pytest
 
-from helpers import ex4_fault as ex4
-from helpers.pr_sim import Fault
-from helpers.residual import residual_from_momentum
+from helpers.exams.june2024 import ex4
+from helpers.control.fault_sim import Fault
+from helpers.control.residual import residual_from_momentum, residual_scalar_gain
 
 
 @pytest.fixture(scope="module")
@@ -15,7 +15,7 @@ def signals():
 @pytest.mark.parametrize("k", [1.0, 10.0, 50.0])
 def test_the_filter_equals_the_trapezoidal_loop(signals, k):
     t, p, beta, _ = signals
-    fast = ex4.residual_scalar_gain(t, p, beta, k)
+    fast = residual_scalar_gain(t, p, beta, k)
     loop = residual_from_momentum(t, p, beta, k)
     assert fast.shape == loop.shape
     np.testing.assert_allclose(fast, loop, rtol=0, atol=1e-10 * np.abs(loop).max())
@@ -25,7 +25,7 @@ def test_non_uniform_samples_fall_back_to_the_loop():
     rng = np.random.default_rng(3)
     t = np.cumsum(rng.uniform(0.5e-3, 1.5e-3, 200))
     p, beta = rng.normal(size=(200, 2)), rng.normal(size=(200, 2))
-    np.testing.assert_allclose(ex4.residual_scalar_gain(t, p, beta, 5.0), residual_from_momentum(t, p, beta, 5.0))
+    np.testing.assert_allclose(residual_scalar_gain(t, p, beta, 5.0), residual_from_momentum(t, p, beta, 5.0))
 
 
 def test_the_panel_result_still_follows_the_first_order_theory():
@@ -39,4 +39,4 @@ def test_the_panel_result_still_follows_the_first_order_theory():
 def test_bad_gain_is_a_value_error(signals, k):
     t, p, beta, _ = signals
     with pytest.raises(ValueError):
-        ex4.residual_scalar_gain(t, p, beta, k)
+        residual_scalar_gain(t, p, beta, k)

@@ -3,11 +3,11 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from helpers import codegen
-from helpers import exam_3r as E
-from helpers.ex1_robots import planar_2r, planar_2r_textbook_M
-from helpers.lagrange import RobotModel
-from helpers.moving_frames import velocity_symbols
+from helpers.robots import codegen
+from helpers.exams.june2024 import ex1 as E
+from helpers.robots.catalog import planar_2r, planar_2r_textbook_M
+from helpers.robots.lagrange import RobotModel
+from helpers.robots.moving_frames import velocity_symbols
 
 RNG = np.random.default_rng(8)
 

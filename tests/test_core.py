@@ -3,9 +3,9 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from helpers.dh import dh_table, forward_kinematics
-from helpers.lagrange import RobotModel, mass_matrix_time_derivative, potential_energy_dh
-from helpers.moving_frames import LinkInertia, kinetic_energy, moving_frames, velocity_symbols
+from helpers.robots.dh import dh_table, forward_kinematics
+from helpers.robots.lagrange import RobotModel, mass_matrix_time_derivative, potential_energy_dh
+from helpers.robots.moving_frames import LinkInertia, kinetic_energy, moving_frames, velocity_symbols
 
 l1, l2, d1, d2, m1, m2, I1, I2, g0 = sp.symbols("l1 l2 d1 d2 m1 m2 I1 I2 g0", positive=True)
 

@@ -1,8 +1,8 @@
 """Exercise 1: the printed-against-computed table finds exactly the three differences found by hand."""
 import sympy as sp
 
-from helpers import exam_3r as E
-from helpers.ex1_display import latex, pretty, same, short_trig
+from helpers.exams.june2024 import ex1 as E
+from helpers.ui.latex import latex, pretty, same, short_trig
 
 
 def test_comparisons_flag_exactly_the_hand_found_differences():
@@ -28,7 +28,7 @@ def test_short_names_and_same():
 def test_multiline_and_column_latex_keep_every_term():
     import sympy as sp
 
-    from helpers.ex1_display import column_latex, multiline_latex
+    from helpers.ui.latex import column_latex, multiline_latex
 
     q = sp.symbols("q1:4", real=True)
     a, b, c = sp.symbols("a b c")

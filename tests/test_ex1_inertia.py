@@ -3,11 +3,11 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from helpers import exam_3r as E
-from helpers.ex1_pinocchio import PinocchioBuilder, crba_M, max_difference_from_pinocchio
-from helpers.ex1_robots import planar_2r, planar_2r_textbook_M, puma_like_6r
-from helpers.lagrange import RobotModel
-from helpers.moving_frames import inertia_from_kinetic_energy, inertia_from_steps, moving_frames, velocity_symbols
+from helpers.exams.june2024 import ex1 as E
+from helpers.robots.pinocchio_model import PinocchioBuilder, crba_M, max_difference_from_pinocchio
+from helpers.robots.catalog import planar_2r, planar_2r_textbook_M, puma_like_6r
+from helpers.robots.lagrange import RobotModel
+from helpers.robots.moving_frames import inertia_from_kinetic_energy, inertia_from_steps, moving_frames, velocity_symbols
 
 RNG = np.random.default_rng(20240612)
 

@@ -3,11 +3,11 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from helpers import exam_3r as E
-from helpers.ex1_pinocchio import coefficient_count
-from helpers.ex1_robots import planar_2r, puma_like_6r
-from helpers.moving_frames import LinkInertia
-from helpers.parametrization import (LinearParametrization, minimal_parametrization, rank_certificate,
+from helpers.exams.june2024 import ex1 as E
+from helpers.robots.pinocchio_model import coefficient_count
+from helpers.robots.catalog import planar_2r, puma_like_6r
+from helpers.robots.moving_frames import LinkInertia
+from helpers.robots.parametrization import (LinearParametrization, minimal_parametrization, rank_certificate,
                                      reparametrize)
 
 
@@ -52,7 +52,7 @@ def test_generic_3r_inertias_give_thirteen_coefficients():
         I = sp.Matrix(3, 3, lambda j, k: sp.Symbol(f"I{i}_{min(j, k)}{max(j, k)}", real=True))
         links.append(LinkInertia(m, r, I))
         params += [m, *r, *[I[j, k] for j in range(3) for k in range(j, 3)]]
-    from helpers.moving_frames import inertia_from_steps, moving_frames
+    from helpers.robots.moving_frames import inertia_from_steps, moving_frames
 
     M = inertia_from_steps(moving_frames(E.TABLE, links, E.qd), links, E.qd)
     par = minimal_parametrization(M, E.q, params)
@@ -64,7 +64,7 @@ def test_planar_2r_has_the_three_textbook_coefficients():
     robot = planar_2r()
     par = minimal_parametrization(robot.inertia_matrix(), robot.table.q, robot.params)
     assert par.n_coefficients == 3 == rank_certificate(par)["rank"]
-    from helpers.ex1_robots import I1z, I2z, d1, d2, l1, m1, m2
+    from helpers.robots.catalog import I1z, I2z, d1, d2, l1, m1, m2
 
     textbook = [I1z + I2z + m1 * d1**2 + m2 * (l1**2 + d2**2), m2 * l1 * d2, I2z + m2 * d2**2]
     other = reparametrize(par, textbook)

@@ -8,9 +8,10 @@ import pinocchio as pin
 import pytest
 import sympy as sp
 
-from helpers.drawing import planar_joint_positions
-from helpers.joint_range import EXAM_RANGES, JointRanges
-from helpers.planar import PlanarArm, planar_arm
+from helpers.ui.drawing import planar_joint_positions
+from helpers.control.joint_range import JointRanges
+from helpers.exams.june2024.ex2 import EXAM_RANGES
+from helpers.robots.planar import PlanarArm, planar_arm
 from finite_differences import central_difference
 
 Q0 = np.array([0.0, np.pi / 2, 0.0, -np.pi / 4])

@@ -1,6 +1,6 @@
 """The pointing task, eqs. (7)-(10), against independent references.
 
-References: numpy's arctan2 on positions from ``helpers.drawing`` (no sympy) with central finite
+References: numpy's arctan2 on positions from ``helpers.ui.drawing`` (no sympy) with central finite
 differences; the hand-derived geometric row J_r,i = -(p_t - p).(p - o_{i-1}) / r^2 - 1 (o_{i-1}: joint
 i); the command (10) solved as an equality-constrained least-squares problem through its KKT system;
 hand-derived exact values of the nominal case; the printed numbers that agree.
@@ -10,13 +10,13 @@ import timeit
 import numpy as np
 import pytest
 
-from helpers.drawing import planar_joint_positions
-from helpers.ex2_cases import BETA, K, P_T_SECOND, PD_T, PRINTED, Q0, exam_task, nominal_case, qd_as_printed, \
+from helpers.ui.drawing import planar_joint_positions
+from helpers.exams.june2024.ex2 import BETA, K, P_T_SECOND, PD_T, PRINTED, Q0, exam_task, nominal_case, qd_as_printed, \
     second_case
-from helpers.ex2_panels import nominal_compute, nominal_panel, second_case_compute, second_case_panel
-from helpers.joint_range import EXAM_RANGES
-from helpers.pointing import PointingTask, qd_feedback, qd_projected_gradient, row_pinv, wrap_angle
-from helpers.planar import PlanarArm
+from helpers.exams.june2024.ex2_panels import nominal_compute, nominal_panel, second_case_compute, second_case_panel
+from helpers.exams.june2024.ex2 import EXAM_RANGES
+from helpers.control.pointing import PointingTask, qd_feedback, qd_projected_gradient, row_pinv, wrap_angle
+from helpers.robots.planar import PlanarArm
 from finite_differences import central_difference
 
 TASK = exam_task()

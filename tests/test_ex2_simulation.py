@@ -1,17 +1,17 @@
 """Closed loop: with command (10), e_r(t) = e_r(0) e^{-kt} while the target moves.
 
 The error is re-measured from the simulated q(t) and p_t(t) by geometry alone (numpy arctan2 on the
-positions of ``helpers.drawing``, unwrapped in time), not by the simulator's own bookkeeping.
+positions of ``helpers.ui.drawing``, unwrapped in time), not by the simulator's own bookkeeping.
 """
 import numpy as np
 import pytest
 
-from helpers.drawing import planar_joint_positions
-from helpers.ex2_cases import BETA, K, P_T_SECOND, PD_T, Q0, exam_task, qd_as_printed
-from helpers.ex2_figures import plot_simulation, pointing_animation
-from helpers.joint_range import EXAM_RANGES
-from helpers.pointing import nominal_target
-from helpers.pointing_sim import linear_target, simulate_pointing
+from helpers.ui.drawing import planar_joint_positions
+from helpers.exams.june2024.ex2 import BETA, K, P_T_SECOND, PD_T, Q0, exam_task, qd_as_printed
+from helpers.exams.june2024.ex2_figures import plot_simulation, pointing_animation
+from helpers.exams.june2024.ex2 import EXAM_RANGES
+from helpers.control.pointing import nominal_target
+from helpers.control.pointing_sim import linear_target, simulate_pointing
 
 TASK = exam_task()
 

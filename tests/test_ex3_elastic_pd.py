@@ -9,16 +9,16 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from helpers.elastic import planar_2r_elastic
-from helpers.elastic_pd import (
+from helpers.robots.elastic import planar_2r_elastic
+from helpers.control.elastic_pd import (
     PDGains, V_dot_residual, damping_power, equilibria, equilibrium_matrix, lasalle_link_rest,
     lasalle_motor_rest, lyapunov, lyapunov_gravity, potential_matrix, quadratic, skew_symmetry_residual,
     velocity_terms_at_rest,
 )
-from helpers.elastic_sim import (
+from helpers.control.elastic_sim import (
     ElasticSimulator, gravity_compensated_reference, gravity_gain_margin, settling_time, simulate,
 )
-from helpers.ex3_printed import check_printed_V_dot, derived_motor_equation_12, printed_motor_equation_12
+from helpers.exams.june2024.ex3 import check_printed_V_dot, derived_motor_equation_12, printed_motor_equation_12
 
 VALUES = dict(l1=0.5, l2=0.4, d1=0.25, d2=0.2, m1=2.0, m2=1.5, I1=0.04, I2=0.02, k1=50.0, k2=30.0, B_m1=0.2, B_m2=0.1)
 THETA_D = np.array([math.pi / 4, -math.pi / 6])

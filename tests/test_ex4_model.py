@@ -4,13 +4,14 @@ import pytest
 import sympy as sp
 import sympy.physics.mechanics as me
 
-from helpers.dh import dh_table
-from helpers.ex4_fault import printed_vs_derived
-from helpers.lagrange import RobotModel, potential_energy_dh
-from helpers.moving_frames import LinkInertia, kinetic_energy, moving_frames, velocity_symbols
-from helpers.pr_robot import PARAMS, QD, VALUES, Q, I_c2, d_c2, g0, m1, m2, pr_model
-from helpers.pr_sim import Fault, simulate
-from helpers.residual import residual_rate
+from helpers.robots.dh import dh_table
+from helpers.exams.june2024.ex4 import printed_vs_derived
+from helpers.robots.lagrange import RobotModel, potential_energy_dh
+from helpers.robots.moving_frames import LinkInertia, kinetic_energy, moving_frames, velocity_symbols
+from helpers.robots.pr_robot import PARAMS, QD, Q, I_c2, d_c2, g0, m1, m2, pr_model
+from helpers.exams.june2024.ex4 import VALUES
+from helpers.control.fault_sim import Fault, simulate
+from helpers.control.residual import residual_rate
 
 NUM = [VALUES[p] for p in PARAMS]
 
@@ -99,7 +100,7 @@ def test_printed_model_and_residual_agree_with_the_derivation():
 
 def test_a_wrong_printed_sign_would_be_caught():
     """The comparison is not vacuous: a flipped sign of g_2 is reported as different."""
-    import helpers.ex4_fault as ex4
+    import helpers.exams.june2024.ex4 as ex4
 
     saved = ex4.PRINTED["g"]
     ex4.PRINTED["g"] = g0 * sp.Matrix([-(m1 + m2), -m2 * d_c2 * sp.cos(Q[1])])

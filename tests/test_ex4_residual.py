@@ -3,10 +3,11 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from helpers import ex4_fault as ex4
-from helpers.pr_robot import PARAMS, VALUES, d_c2, m1, m2, pr_model
-from helpers.pr_sim import Fault, PDGravity, simulate
-from helpers.residual import MomentumResidual, residual, residual_from_momentum
+from helpers.exams.june2024 import ex4
+from helpers.robots.pr_robot import PARAMS, d_c2, m1, m2, pr_model
+from helpers.exams.june2024.ex4 import VALUES
+from helpers.control.fault_sim import Fault, PDGravity, simulate
+from helpers.control.residual import MomentumResidual, residual, residual_from_momentum
 from test_ex4_model import planar_2r_under_gravity
 
 K1 = 10.0

@@ -1,7 +1,7 @@
 """The shared slider panel: compute -> draw -> readout, and errors shown as messages."""
 import ipywidgets as widgets
 
-from helpers.panel import Panel
+from helpers.ui.panel import Panel
 
 
 def square_root(x):

@@ -16,12 +16,14 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from helpers import ex3_panel, ex4_fault
-from helpers.codegen import compiler
-from helpers.elastic_sim import simulate
-from helpers.panel import Panel, persistent_draw, stepped
-from helpers.pr_robot import VALUES, pr_model
-from helpers.pr_sim import Fault, simulate as simulate_dop853, simulate_lsoda
+from helpers.exams.june2024 import ex3_panel
+from helpers.exams.june2024 import ex4 as ex4_fault
+from helpers.robots.codegen import compiler
+from helpers.control.elastic_sim import simulate
+from helpers.ui.panel import Panel, persistent_draw, stepped
+from helpers.robots.pr_robot import pr_model
+from helpers.exams.june2024.ex4 import VALUES
+from helpers.control.fault_sim import Fault, simulate as simulate_dop853, simulate_lsoda
 
 needs_cc = pytest.mark.skipif(compiler() is None, reason="no C compiler: the fast paths fall back to the slow ones")
 
@@ -163,12 +165,13 @@ def test_ex4_fast_panel_result_matches_the_reference_path(args):
 
 def test_ex4_vectorized_momentum_terms_equal_the_loop():
     sim = ex4_fault.simulate_fault(Fault("sinusoid", 3.0, 0.5), t_final=0.5)
-    p, beta = ex4_fault.momentum_along(sim.q, sim.qd, sim.u)
-    p_loop, beta_loop = ex4_fault.momentum_terms().along(sim.q, sim.qd, sim.u)
+    terms = ex4_fault.momentum_terms()
+    p, beta = terms.along_vectorized(sim.q, sim.qd, sim.u)
+    p_loop, beta_loop = terms.along(sim.q, sim.qd, sim.u)
     np.testing.assert_allclose(p, p_loop, rtol=1e-13, atol=1e-13)
     np.testing.assert_allclose(beta, beta_loop, rtol=1e-13, atol=1e-12)
     with pytest.raises(ValueError, match="shape"):
-        ex4_fault.momentum_along(sim.q, sim.qd, sim.u[:-1])
+        terms.along_vectorized(sim.q, sim.qd, sim.u[:-1])
 
 
 @pytest.mark.parametrize("fault", FAULTS + [Fault("ramp", 2.0, 0.5, rise=0.3), Fault("sinusoid", -1.0, 0.2, frequency=3.0)])
@@ -181,7 +184,7 @@ def test_fault_value_at_equals_value(fault):
 def test_codegen_bind_rest_without_copy_returns_its_buffer():
     import sympy as sp
 
-    from helpers.codegen import CompiledMatrix
+    from helpers.robots.codegen import CompiledMatrix
 
     x, y, a = sp.symbols("x y a")
     f = CompiledMatrix(sp.Matrix([a * x + y, x * y]), ((x, y), (a,)))

@@ -1,7 +1,7 @@
 """The expected side of the live test: a notebook's slider panels, rebuilt in the test process.
 
 The notebook's code cells run here in an IPython shell with no kernel and no frontend, exactly as
-written, and every ``helpers.panel.Panel`` whose ``widget()`` is called is recorded, in the order the
+written, and every ``helpers.ui.panel.Panel`` whose ``widget()`` is called is recorded, in the order the
 notebook shows them. The live test then asks such a panel what it shows for a new slider value:
 ``panel.update(name=value)`` runs the panel's own compute and readout (the helpers), and
 ``panel.text.value`` is the readout HTML that JupyterLab must show after the same slider move.
@@ -19,7 +19,7 @@ import nbformat
 
 os.environ.setdefault("MPLBACKEND", "Agg")
 
-from helpers.panel import Panel  # noqa: E402
+from helpers.ui.panel import Panel  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 DEMO = Path(__file__).resolve().parent / "demo_panel.ipynb"

@@ -2,7 +2,7 @@
 
 For every notebook (a scaffold with no panel yet is skipped, with the reason): JupyterLab 4 on
 127.0.0.1 opens a clean copy, runs all cells and waits for the kernel to be idle. No cell may fail.
-Each slider panel (helpers.panel.Panel) must be on the page; in each, every slider whose one step
+Each slider panel (helpers.ui.panel.Panel) must be on the page; in each, every slider whose one step
 changes the readout is moved one step with the keyboard, in turn (only the first with
 R2_LIVE_SLIDERS=first), and the readout (.r2-readout) must change to exactly what the helpers compute
 for the new value: the test process runs the notebook's own code, without a kernel, and asks its
@@ -201,7 +201,7 @@ def test_panels_answer_their_sliders_live(notebook: Path, request):
         page.wait_for_function(ALL_RUN, timeout=RUN_TIMEOUT_MS, polling=200)
         problems += page.evaluate(CELL_ERRORS)
         if not panels and not problems:
-            pytest.skip(f"{notebook.name} shows no helpers.panel.Panel (no Panel.widget() call): nothing to move")
+            pytest.skip(f"{notebook.name} shows no helpers.ui.panel.Panel (no Panel.widget() call): nothing to move")
         page.wait_for_function(f"() => ({PANEL_COUNT})() >= {len(panels)}", timeout=ANSWER_TIMEOUT_MS)
         shown = page.evaluate(PANEL_COUNT)
         if shown != len(panels):

@@ -12,7 +12,7 @@ from typing import Callable
 import numpy as np
 import sympy as sp
 
-from .dh import DHTable, forward_kinematics
+from helpers.robots.dh import DHTable, forward_kinematics
 
 AXIS_COLORS = ("#c0392b", "#27ae60", "#2e6fd8")
 
@@ -69,7 +69,7 @@ def moving_artists(artists: dict) -> list:
 
 def update_dh_arm(artists: dict, frames: np.ndarray) -> None:
     """Move the arm drawn by ``draw_dh_arm`` to new frames (and set limits that hold it in any configuration)."""
-    from .panel import stepped
+    from helpers.ui.panel import stepped
 
     O = frames[:, :3, 3]
     artists["links"].set_data_3d(O[:, 0], O[:, 1], O[:, 2])

@@ -11,7 +11,7 @@ gravity compensation g(q_d), zero in the exam. M^{-1} is written as adj(M)/det(M
 small n of this book.
 
 ``simulate`` (``solve_ivp``) serves the notebook's checks. ``simulate_lsoda`` is the slider panel's
-fast path for the same field: f(x) and its exact Jacobian df/dx written as C (``helpers.codegen``,
+fast path for the same field: f(x) and its exact Jacobian df/dx written as C (``helpers.robots.codegen``,
 compiled once) and LSODA run by scipy's ``odeint``, the same ODEPACK integrator as
 ``solve_ivp(method="LSODA")`` without a Python loop per step.
 """
@@ -22,8 +22,8 @@ import numpy as np
 import sympy as sp
 from scipy.integrate import odeint, solve_ivp
 
-from .elastic import ElasticJointRobot
-from .elastic_pd import PDGains, closed_loop, lyapunov_gravity, pd_law
+from helpers.robots.elastic import ElasticJointRobot
+from helpers.control.elastic_pd import PDGains, closed_loop, lyapunov_gravity, pd_law
 
 
 def _diagonal(name: str, values, n: int) -> np.ndarray:
@@ -66,7 +66,7 @@ class ElasticSimulator:
     def compiled_field(self):
         """(f, df/dx) of the closed loop as compiled C (``codegen.CompiledMatrix``), built on first use; None without a C compiler."""
         if self._compiled is None:
-            from .codegen import CompiledMatrix
+            from helpers.robots.codegen import CompiledMatrix
 
             try:
                 f = sp.Matrix(self._field)

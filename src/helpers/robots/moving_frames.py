@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from .dh import DHTable, r_prev_in_moving, rotation
+from helpers.robots.dh import DHTable, r_prev_in_moving, rotation
 
 Z = sp.Matrix([0, 0, 1])
 

@@ -22,8 +22,8 @@ from typing import Callable
 import numpy as np
 import sympy as sp
 
-from .dh import DHTable, forward_kinematics
-from .moving_frames import LinkInertia
+from helpers.robots.dh import DHTable, forward_kinematics
+from helpers.robots.moving_frames import LinkInertia
 
 
 def christoffel_symbols(M: sp.Matrix, q: tuple[sp.Symbol, ...]) -> list[list[list[sp.Expr]]]:
@@ -92,7 +92,7 @@ class RobotModel:
     @classmethod
     def from_energies(cls, T: sp.Expr, U: sp.Expr, q, qd, params=()) -> "RobotModel":
         """Derive M = Hessian of T in qd, then c and S from the Christoffel symbols, and g = dU/dq."""
-        from .moving_frames import inertia_from_kinetic_energy
+        from helpers.robots.moving_frames import inertia_from_kinetic_energy
 
         q, qd = tuple(q), tuple(qd)
         M = inertia_from_kinetic_energy(sp.expand(T), qd).applyfunc(sp.expand)
@@ -146,7 +146,7 @@ class RobotModel:
         with the system compiler (``prefer="C"``), or as flat ``math`` Python when there is none. A
         q of the wrong length or not finite raises ``ValueError``, as in ``M_num``.
         """
-        from .codegen import CompiledMatrix, fast_matrix_function
+        from helpers.robots.codegen import CompiledMatrix, fast_matrix_function
 
         key = f"M_fast_{prefer}"
         if key not in self._numeric:

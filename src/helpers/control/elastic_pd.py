@@ -18,9 +18,9 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from .dh import joint_symbols
-from .elastic import ElasticJointRobot, diagonal_symbols
-from .lagrange import mass_matrix_time_derivative
+from helpers.robots.dh import joint_symbols
+from helpers.robots.elastic import ElasticJointRobot, diagonal_symbols
+from helpers.robots.lagrange import mass_matrix_time_derivative
 
 
 @dataclass

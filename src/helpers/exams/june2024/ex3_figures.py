@@ -5,8 +5,8 @@ import numpy as np
 from matplotlib import animation
 from matplotlib.figure import Figure
 
-from .drawing import draw_base, draw_planar_arm, update_planar_arm
-from .elastic_sim import Trajectory
+from helpers.ui.drawing import draw_base, draw_planar_arm, update_planar_arm
+from helpers.control.elastic_sim import Trajectory
 
 COLORS = ("#1f4e79", "#b03a2e", "#2e7d32", "#6a1b9a")
 

@@ -31,15 +31,15 @@ Wrapping of e_r. e_r is an angle, defined modulo 2 pi. ``wrap=True`` (the defaul
 wherever |e_r| < pi, which (10) never leaves once inside. ``wrap=False`` takes alpha_d from atan2
 in (-pi, pi] and alpha = q_1 + ... + q_n as they are, as the printed solution does
 (e_r = -3.8063 rad): the arm turns the long way round, and in closed loop the value must be followed
-continuously in time (``helpers.pointing_sim`` does), since atan2 jumps by 2 pi across its branch cut.
+continuously in time (``helpers.control.pointing_sim`` does), since atan2 jumps by 2 pi across its branch cut.
 """
 from __future__ import annotations
 
 import numpy as np
 import sympy as sp
 
-from .joint_range import JointRanges
-from .planar import PlanarArm
+from helpers.control.joint_range import JointRanges
+from helpers.robots.planar import PlanarArm
 
 #: Below this distance |p_t - p| [m] the target is taken as being at the end effector.
 TARGET_TOL = 1e-9

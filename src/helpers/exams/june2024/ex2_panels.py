@@ -1,4 +1,4 @@
-"""Slider panels of Exercise 2 (``helpers.panel.Panel``): the second case and the nominal case.
+"""Slider panels of Exercise 2 (``helpers.ui.panel.Panel``): the second case and the nominal case.
 
 ``compute`` functions evaluate lambdified functions only (about 0.2 ms); ``draw`` redraws the arm at
 q0, a grey ghost of the arm a short time ``GHOST_DT`` later under the command, the target and the
@@ -9,12 +9,12 @@ from __future__ import annotations
 import ipywidgets as widgets
 import numpy as np
 
-from .ex2_cases import BETA, K, P_T_SECOND, PD_T, Q0, nominal_case
-from .ex2_figures import draw_pointing_scene, update_pointing_scene
-from .joint_range import EXAM_RANGES
-from .drawing import update_planar_arm
-from .panel import Panel, persistent_draw
-from .pointing import PointingTask, qd_feedback
+from helpers.exams.june2024.ex2 import BETA, K, P_T_SECOND, PD_T, Q0, nominal_case
+from helpers.exams.june2024.ex2_figures import draw_pointing_scene, update_pointing_scene
+from helpers.exams.june2024.ex2 import EXAM_RANGES
+from helpers.ui.drawing import update_planar_arm
+from helpers.ui.panel import Panel, persistent_draw
+from helpers.control.pointing import PointingTask, qd_feedback
 
 #: The ghost arm shows q0 + qd * GHOST_DT: where the command takes the arm in a short time.
 GHOST_DT = 0.15

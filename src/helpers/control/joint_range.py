@@ -6,7 +6,8 @@ For ranges [q_m,i, q_M,i], i = 1..N, with midpoints qbar_i = (q_m,i + q_M,i)/2,
     grad H(q) = (dH/dq)^T = 1/N ((q_i - qbar_i) / (q_M,i - q_m,i)^2)_i
 
 H = 0 at mid-range and H = 1/(8N) per joint sitting at a limit. The ranges are data
-(``JointRanges``); ``EXAM_RANGES`` holds those of the exam's eq. (1).
+(``JointRanges``); the exam's own ranges are
+exam data (``helpers.exams.june2024.ex2.EXAM_RANGES``).
 """
 from __future__ import annotations
 
@@ -63,10 +64,3 @@ class JointRanges:
     def grad_H(self, q) -> np.ndarray:
         """grad H(q) = 1/N (q_i - qbar_i)/(q_M,i - q_m,i)^2, shape (N,)."""
         return (self._check(q) - self.q_mid) / self.width**2 / self.N
-
-
-#: The exam's eq. (1): q1 in [-pi/2, pi/2], q2 in [0, pi/2], q3, q4 in [-pi/4, pi/4].
-EXAM_RANGES = JointRanges(
-    q_min=(-np.pi / 2, 0.0, -np.pi / 4, -np.pi / 4),
-    q_max=(np.pi / 2, np.pi / 2, np.pi / 4, np.pi / 4),
-)

@@ -30,11 +30,11 @@ from functools import lru_cache
 import numpy as np
 import sympy as sp
 
-from .dh import dh_table
-from .lagrange import RobotModel
-from .panel import persistent_draw
-from .moving_frames import LinkInertia, LinkStep, inertia_from_steps, kinetic_energy, moving_frames, velocity_symbols
-from .parametrization import LinearParametrization, acceleration_symbols, minimal_parametrization
+from helpers.robots.dh import dh_table
+from helpers.robots.lagrange import RobotModel
+from helpers.ui.panel import persistent_draw
+from helpers.robots.moving_frames import LinkInertia, LinkStep, inertia_from_steps, kinetic_energy, moving_frames, velocity_symbols
+from helpers.robots.parametrization import LinearParametrization, acceleration_symbols, minimal_parametrization
 
 TABLE = dh_table([(sp.pi / 2, 0, 0, None), (0, sp.Symbol("a2", positive=True), 0, None),
                   (0, sp.Symbol("a3", positive=True), 0, None)], "RRR")
@@ -177,9 +177,9 @@ def comparisons() -> dict[str, list]:
     The computed side comes from the DH table, the recursion and the parametrization; the printed
     ρ and Y are compared by asking the code for the regressor of the printed ρ (``reparametrize``).
     """
-    from .dh import r_prev_in_moving, r_prev_in_prev, rotation
-    from .ex1_display import compare, pretty, pretty_matrix, quadratic_form  # noqa: F401
-    from .parametrization import reparametrize
+    from helpers.robots.dh import r_prev_in_moving, r_prev_in_prev, rotation
+    from helpers.ui.latex import compare, pretty, pretty_matrix, quadratic_form  # noqa: F401
+    from helpers.robots.parametrization import reparametrize
 
     d, P = derivation(), PRINTED
     rows = TABLE.rows
@@ -213,7 +213,7 @@ def comparisons() -> dict[str, list]:
 @lru_cache(maxsize=1)
 def numeric_functions():
     """(M_num(q, values), T_num(q, qd, values), frames(q, values)): lambdified once."""
-    from .arm3d import frames_function
+    from helpers.ui.arm3d import frames_function
 
     d = derivation()
     T_f = sp.lambdify((q, qd, PARAMS), d.T, modules="numpy", cse=True)
@@ -244,7 +244,7 @@ def panel_compute(q2=0.6, q3=-1.0, m1=4.0, m2=3.0, m3=2.0, a2=0.5, a3=0.4, qd1=1
 
 def _panel_build(fig, result) -> dict:
     """The 3D axes, the arm and its frames, made once; the moving artists drawn over the kept axes."""
-    from .arm3d import draw_dh_arm, moving_artists
+    from helpers.ui.arm3d import draw_dh_arm, moving_artists
 
     ax = fig.add_subplot(projection="3d")
     artists = draw_dh_arm(ax, result["frames"], axis_length=0.12, column=result["column"])
@@ -255,7 +255,7 @@ def _panel_build(fig, result) -> dict:
 
 
 def _panel_update(artists, result) -> None:
-    from .arm3d import update_dh_arm
+    from helpers.ui.arm3d import update_dh_arm
 
     update_dh_arm(artists, result["frames"])
 

@@ -11,9 +11,16 @@ from dataclasses import dataclass
 import numpy as np
 import sympy as sp
 
-from .joint_range import EXAM_RANGES, JointRanges
-from .planar import planar_arm
-from .pointing import PointingTask, null_space_projector, nominal_target, qd_feedback, row_pinv
+from helpers.control.joint_range import JointRanges
+from helpers.robots.planar import planar_arm
+from helpers.control.pointing import PointingTask, null_space_projector, nominal_target, qd_feedback, row_pinv
+
+#: The exam's eq. (1): q1 in [-pi/2, pi/2], q2 in [0, pi/2], q3, q4 in [-pi/4, pi/4].
+EXAM_RANGES = JointRanges(
+    q_min=(-np.pi / 2, 0.0, -np.pi / 4, -np.pi / 4),
+    q_max=(np.pi / 2, np.pi / 2, np.pi / 4, np.pi / 4),
+)
+
 
 Q0 = np.array([0.0, np.pi / 2, 0.0, -np.pi / 4])
 PD_T = np.array([-1.0, -1.0])

@@ -22,16 +22,12 @@ from functools import lru_cache
 
 import sympy as sp
 
-from .lagrange import RobotModel
+from helpers.robots.lagrange import RobotModel
 
 q1, q2 = Q = sp.symbols("q1 q2", real=True)
 qd1, qd2 = QD = sp.symbols("qd1 qd2", real=True)
 m1, m2, d_c2, I_c2, g0 = PARAMS = sp.symbols("m1 m2 d_c2 I_c2 g0", positive=True)
 
-#: Numbers used by the simulations of the book (the exam gives none): a 1 m rod of 3 kg as link 2.
-VALUES = {m1: 5.0, m2: 3.0, d_c2: 0.5, I_c2: 0.25, g0: 9.81}
-#: Length of link 2 for the drawings (it does not enter the dynamics).
-L2 = 1.0
 
 
 def com_positions() -> tuple[sp.Matrix, sp.Matrix]:

@@ -18,8 +18,8 @@ from typing import Callable
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from .joint_range import JointRanges
-from .pointing import PointingTask, qd_feedback, wrap_angle
+from helpers.control.joint_range import JointRanges
+from helpers.control.pointing import PointingTask, qd_feedback, wrap_angle
 
 
 def linear_target(p_t0, pd_t) -> tuple[Callable, Callable]:
@@ -52,7 +52,7 @@ def simulate_pointing(task: PointingTask, ranges: JointRanges, q0, p_t: Callable
                       command: Callable = qd_feedback, min_distance: float = 1e-3) -> PointingSimulation:
     """Integrate qd = command (10) from q(0) = q0 over [0, t_final], sampled at ``n_samples`` times.
 
-    ``command`` has the signature of ``helpers.pointing.qd_feedback``; pass another one to see what
+    ``command`` has the signature of ``helpers.control.pointing.qd_feedback``; pass another one to see what
     a different law does in the same closed loop (the error is always measured the same way).
 
     The run stops with a ValueError if the target comes within ``min_distance`` of the end effector

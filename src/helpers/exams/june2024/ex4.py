@@ -14,11 +14,18 @@ import sympy as sp
 from matplotlib.patches import FancyArrowPatch
 from matplotlib.ticker import MaxNLocator
 
-from .drawing import draw_pr_robot
-from .panel import Panel, persistent_draw, stepped
-from .pr_robot import L2, QD, VALUES, I_c2, d_c2, g0, m1, m2, pr_model, q1, q2, qd1, qd2
-from .pr_sim import Fault, PDGravity, Simulation, simulate, simulate_lsoda
-from .residual import MomentumTerms, alpha, generalized_momentum, residual_from_momentum, trapezoid_update
+from helpers.ui.drawing import draw_pr_robot
+from helpers.ui.panel import Panel, persistent_draw, stepped
+from helpers.robots.pr_robot import QD, I_c2, d_c2, g0, m1, m2, pr_model, q1, q2, qd1, qd2
+from helpers.control.fault_sim import Fault, PDGravity, Simulation, simulate, simulate_lsoda
+from helpers.control.residual import (MomentumTerms, alpha, generalized_momentum, residual_from_momentum,
+                                      residual_scalar_gain, trapezoid_update)
+
+#: Numbers used by the simulations of the book (the exam gives none): a 1 m rod of 3 kg as link 2.
+VALUES = {m1: 5.0, m2: 3.0, d_c2: 0.5, I_c2: 0.25, g0: 9.81}
+#: Length of link 2 for the drawings (it does not enter the dynamics).
+L2 = 1.0
+
 
 # ---------------------------------------------------------------------------------------------------
 # The printed solution, transcribed as it is printed (a claim to check)
@@ -165,59 +172,13 @@ class FaultView:
     k1: float
 
 
-@lru_cache(maxsize=1)
-def _momentum_arrays():
-    """p(q, qd) and alpha(q, qd) of the PR model with the book's numbers, lambdified to take all samples at once."""
-    model = pr_model()
-    numbers = {s: VALUES[s] for s in model.params}
-    args = (model.q, model.qd)
-    return tuple(sp.lambdify(args, list(expr.subs(numbers)), modules="numpy", cse=True)
-                 for expr in (generalized_momentum(model), alpha(model)))
-
-
-def momentum_along(q, qd, u) -> tuple[np.ndarray, np.ndarray]:
-    """``momentum_terms().along``, vectorized: p_k and beta_k = u_k - alpha(q_k, qd_k) for arrays (N, 2)."""
-    q, qd, u = (np.asarray(x, dtype=float) for x in (q, qd, u))
-    if not (q.shape == qd.shape == u.shape) or q.ndim != 2 or q.shape[1] != 2:
-        raise ValueError(f"q, qd and u must all have shape (N, 2), got {q.shape}, {qd.shape}, {u.shape}")
-    p_f, alpha_f = _momentum_arrays()
-
-    def columns(entries):
-        return np.stack(np.broadcast_arrays(*entries, q[:, 0]), axis=1)[:, :2]
-
-    return columns(p_f(q.T, qd.T)), u - columns(alpha_f(q.T, qd.T))
-
-
 @lru_cache(maxsize=256)
 def _signals(shape: str, size: float, onset: float, fast: bool = True):
     """t, p, beta and u_f1 of the faulty run: fast path (compiled LSODA, vectorized p and beta) or the reference."""
     sim = simulate_fault(Fault(shape, size, onset), fast=fast)
-    p, beta = momentum_along(sim.q, sim.qd, sim.u) if fast else momentum_terms().along(sim.q, sim.qd, sim.u)
+    terms = momentum_terms()
+    p, beta = terms.along_vectorized(sim.q, sim.qd, sim.u) if fast else terms.along(sim.q, sim.qd, sim.u)
     return sim.t, p, beta, sim.u_f[:, 0]
-
-
-def residual_scalar_gain(t, p, beta, k: float) -> np.ndarray:
-    """``residual_from_momentum`` for K = k I and uniform samples, as one linear filter (no Python loop).
-
-    With a = dt/2, x_k = I_k - (p_k - p_0) and r_k = k x_k, the trapezoidal update of (15) reads
-
-        (1 + a k) x_k = (1 - a k) x_{k-1} + a (beta_{k-1} + beta_k) - (p_k - p_{k-1}),   x_0 = 0,
-
-    the Tustin discretization of rdot = k (beta - r - pdot); ``scipy.signal.lfilter`` runs it.
-    Non-uniform samples fall back to the loop.
-    """
-    from scipy.signal import lfilter
-
-    t, p, beta = (np.asarray(x, dtype=float) for x in (t, p, beta))
-    dt = np.diff(t)
-    if t.ndim != 1 or t.size < 2 or p.shape != beta.shape or p.shape[0] != t.size or not np.allclose(dt, dt[0], rtol=1e-9, atol=0):
-        return residual_from_momentum(t, p, beta, k)
-    if not (np.isfinite(k) and k > 0):
-        raise ValueError(f"k must be positive, got {k}")
-    a = dt.mean() / 2
-    w = np.zeros_like(p)
-    w[1:] = a * (beta[:-1] + beta[1:]) - np.diff(p, axis=0)
-    return k * lfilter([1.0], [1 + a * k, -(1 - a * k)], w, axis=0)
 
 
 def compute(k1: float, size: float, onset: float, shape: str, fast: bool = True) -> FaultView:

@@ -14,9 +14,9 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from .dh import dh_table, joint_symbols
-from .lagrange import RobotModel, potential_energy_dh
-from .moving_frames import LinkInertia, kinetic_energy, moving_frames, velocity_symbols
+from helpers.robots.dh import dh_table, joint_symbols
+from helpers.robots.lagrange import RobotModel, potential_energy_dh
+from helpers.robots.moving_frames import LinkInertia, kinetic_energy, moving_frames, velocity_symbols
 
 
 @dataclass

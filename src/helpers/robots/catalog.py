@@ -30,8 +30,8 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from .dh import DHTable, dh_table
-from .moving_frames import LinkInertia, inertia_from_steps, moving_frames, velocity_symbols
+from helpers.robots.dh import DHTable, dh_table
+from helpers.robots.moving_frames import LinkInertia, inertia_from_steps, moving_frames, velocity_symbols
 
 
 @dataclass(frozen=True)

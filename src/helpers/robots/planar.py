@@ -6,7 +6,7 @@ The arm is the DH chain with rows (alpha_i, a_i, d_i, theta_i) = (0, l_i, 0, q_i
     alpha(q) = q_1 + ... + q_n                                              (f_alpha: last link's angle)
     J_p(q)   = dp/dq  (2 x n),        J_alpha = dalpha/dq = (1 ... 1)       (eqs. (6) and (5))
 
-The expressions are derived once with sympy from the shared DH core (``helpers.dh``) and
+The expressions are derived once with sympy from the shared DH core (``helpers.robots.dh``) and
 lambdified; every numeric method evaluates the lambdified functions only.
 """
 from __future__ import annotations
@@ -17,7 +17,7 @@ import numpy as np
 import sympy as sp
 from sympy.simplify.fu import TR10i
 
-from .dh import dh_table, rotation, r_prev_in_moving
+from helpers.robots.dh import dh_table, rotation, r_prev_in_moving
 
 
 def planar_dh_position(table) -> tuple[sp.Matrix, sp.Expr]:

@@ -6,12 +6,12 @@ The plant is the model (14) with the fault subtracted from the commanded force,
 
 under PD control with gravity compensation, u = K_P (q_d - q) - K_D qd + g(q). The controller is
 modelled as continuous (much faster than the dynamics); the measurements q, qd and the command u
-are *sampled* (1 kHz by default), as the residual of ``helpers.residual`` would receive them.
+are *sampled* (1 kHz by default), as the residual of ``helpers.control.residual`` would receive them.
 ``scipy.integrate.solve_ivp`` integrates piecewise between the fault's corners (onset, end of a
 ramp), so the integration never steps across a discontinuity.
 
 ``simulate_lsoda`` is the slider panel's fast path for the same closed loop (PD + gravity
-compensation): the vector field and its Jacobian written as C once (``helpers.codegen``), LSODA
+compensation): the vector field and its Jacobian written as C once (``helpers.robots.codegen``), LSODA
 run by scipy's ``odeint`` on the same segments and at the same tolerances, and the sampled
 command evaluated on all samples at once.
 """
@@ -24,7 +24,7 @@ import numpy as np
 import sympy as sp
 from scipy.integrate import odeint, solve_ivp
 
-from .lagrange import RobotModel
+from helpers.robots.lagrange import RobotModel
 
 SHAPES = ("none", "step", "ramp", "sinusoid")
 
@@ -185,7 +185,7 @@ def _once(what: str, model: RobotModel, build):
 
 def _compiled_pd_gravity(model: RobotModel):
     """(f, df/dx) of ``pd_gravity_field`` as compiled C (codegen), or None without a C compiler."""
-    from .codegen import CompiledMatrix
+    from helpers.robots.codegen import CompiledMatrix
 
     def build(model):
         f, moving, fixed = pd_gravity_field(model)

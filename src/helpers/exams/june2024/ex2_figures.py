@@ -1,6 +1,6 @@
 """Figures of Exercise 2: the pointing scene, the simulation plots and the animation.
 
-The scene is the arm (``helpers.drawing``), the target, the pointing ray along alpha from the end
+The scene is the arm (``helpers.ui.drawing``), the target, the pointing ray along alpha from the end
 effector, and the dashed line of sight along alpha_d from the end effector to the target.
 """
 from __future__ import annotations
@@ -9,9 +9,9 @@ import numpy as np
 from matplotlib import animation
 from matplotlib.figure import Figure
 
-from .drawing import draw_base, draw_planar_arm, planar_joint_positions, update_planar_arm
-from .joint_range import JointRanges
-from .planar import PlanarArm
+from helpers.ui.drawing import draw_base, draw_planar_arm, planar_joint_positions, update_planar_arm
+from helpers.control.joint_range import JointRanges
+from helpers.robots.planar import PlanarArm
 
 RAY = dict(color="#b03a2e", lw=1.8, zorder=2)
 SIGHT = dict(color="0.35", lw=1.2, ls="--", zorder=2)

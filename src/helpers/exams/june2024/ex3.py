@@ -19,10 +19,10 @@ from __future__ import annotations
 
 import sympy as sp
 
-from .dh import joint_symbols
-from .elastic import ElasticJointRobot
-from .elastic_pd import PDGains, lyapunov, pd_torque, quadratic, simplify_rational, time_derivative_along
-from .lagrange import mass_matrix_time_derivative
+from helpers.robots.dh import joint_symbols
+from helpers.robots.elastic import ElasticJointRobot
+from helpers.control.elastic_pd import PDGains, lyapunov, pd_torque, quadratic, simplify_rational, time_derivative_along
+from helpers.robots.lagrange import mass_matrix_time_derivative
 
 
 def acceleration_symbols(robot: ElasticJointRobot):

@@ -13,9 +13,9 @@ import ipywidgets as widgets
 import numpy as np
 from matplotlib.ticker import LogLocator, MaxNLocator, NullLocator
 
-from .elastic import planar_2r_elastic
-from .elastic_sim import ElasticSimulator, Trajectory, settling_time, simulate, simulate_lsoda
-from .panel import Panel, persistent_draw, stepped
+from helpers.robots.elastic import planar_2r_elastic
+from helpers.control.elastic_sim import ElasticSimulator, Trajectory, settling_time, simulate, simulate_lsoda
+from helpers.ui.panel import Panel, persistent_draw, stepped
 
 # The planar 2R of the notebook (SI units): link lengths, CoM distances, masses, inertias about the
 # CoM, joint stiffness and motor inertias.

@@ -20,8 +20,8 @@ import numpy as np
 import pinocchio as pin
 import sympy as sp
 
-from .dh import DHTable
-from .moving_frames import LinkInertia
+from helpers.robots.dh import DHTable
+from helpers.robots.moving_frames import LinkInertia
 
 
 def _rot_z(t):
@@ -117,7 +117,7 @@ def coefficient_count(table: DHTable, links: list[LinkInertia], params, paramete
     rank of their sampled inertial terms M(q) qdd (``parametrization.inertial_term_rank``) is the
     dimension of the span of the functions M(.; params) qdd, i.e. the minimal number of coefficients.
     """
-    from .parametrization import inertial_term_rank
+    from helpers.robots.parametrization import inertial_term_rank
 
     params = tuple(params)
     rng = np.random.default_rng(seed)

@@ -27,8 +27,9 @@ from typing import Callable
 
 import numpy as np
 import sympy as sp
+from scipy.signal import lfilter
 
-from .lagrange import RobotModel
+from helpers.robots.lagrange import RobotModel
 
 
 def generalized_momentum(model: RobotModel) -> sp.Matrix:
@@ -85,6 +86,7 @@ class MomentumTerms:
         args = (model.q, model.qd, model.params)
         self._p: Callable = sp.lambdify(args, generalized_momentum(model), modules="numpy", cse=True)
         self._alpha: Callable = sp.lambdify(args, alpha(model), modules="numpy", cse=True)
+        self._columns = None  # the vectorized p and alpha, lambdified on first use
 
     def p(self, q, qd) -> np.ndarray:
         q, qd = self._model.checked_vector(q, "q"), self._model.checked_vector(qd, "qd")
@@ -102,6 +104,22 @@ class MomentumTerms:
         p = np.array([self.p(qk, qdk) for qk, qdk in zip(q, qd)])
         beta = u - np.array([self.alpha(qk, qdk) for qk, qdk in zip(q, qd)])
         return p, beta
+
+    def along_vectorized(self, q, qd, u) -> tuple[np.ndarray, np.ndarray]:
+        """``along`` with every sample at once: p(q, qd) and alpha(q, qd) evaluated on whole columns."""
+        q, qd, u = (np.atleast_2d(np.asarray(x, dtype=float)) for x in (q, qd, u))
+        if not (q.shape == qd.shape == u.shape) or q.shape[1] != self.n:
+            raise ValueError(f"q, qd and u must all have shape (N, {self.n}), got {q.shape}, {qd.shape}, {u.shape}")
+        if self._columns is None:
+            args = (self._model.q, self._model.qd, self._model.params)
+            self._columns = tuple(sp.lambdify(args, list(expr), modules="numpy", cse=True)
+                                  for expr in (generalized_momentum(self._model), alpha(self._model)))
+        p_f, alpha_f = self._columns
+
+        def columns(entries):  # a constant entry comes back as a scalar: broadcast it to N samples
+            return np.stack(np.broadcast_arrays(*entries, q[:, 0]), axis=1)[:, :self.n]
+
+        return columns(p_f(q.T, qd.T, self._values)), u - columns(alpha_f(q.T, qd.T, self._values))
 
 
 class MomentumResidual:
@@ -160,6 +178,28 @@ def residual(model: RobotModel, t, q, qd, u, K, values=None) -> np.ndarray:
     """r(t_k), shape (N, n), from sampled measured q, qd and commanded u (eq. (15), discrete time)."""
     p, beta = MomentumTerms(model, values).along(q, qd, u)
     return residual_from_momentum(t, p, beta, K)
+
+
+def residual_scalar_gain(t, p, beta, k: float) -> np.ndarray:
+    """``residual_from_momentum`` for K = k I and uniform samples, as one linear filter (no Python loop).
+
+    With a = dt/2, x_k = I_k - (p_k - p_0) and r_k = k x_k, the trapezoidal update of (15) reads
+
+        (1 + a k) x_k = (1 - a k) x_{k-1} + a (beta_{k-1} + beta_k) - (p_k - p_{k-1}),   x_0 = 0,
+
+    the Tustin discretization of rdot = k (beta - r - pdot); ``scipy.signal.lfilter`` runs it.
+    Non-uniform samples fall back to the loop.
+    """
+    t, p, beta = (np.asarray(x, dtype=float) for x in (t, p, beta))
+    dt = np.diff(t)
+    if t.ndim != 1 or t.size < 2 or p.shape != beta.shape or p.shape[0] != t.size or not np.allclose(dt, dt[0], rtol=1e-9, atol=0):
+        return residual_from_momentum(t, p, beta, k)
+    if not (np.isfinite(k) and k > 0):
+        raise ValueError(f"k must be positive, got {k}")
+    a = dt.mean() / 2
+    w = np.zeros_like(p)
+    w[1:] = a * (beta[:-1] + beta[1:]) - np.diff(p, axis=0)
+    return k * lfilter([1.0], [1 + a * k, -(1 - a * k)], w, axis=0)
 
 
 def _finite(x, n: int, name: str) -> np.ndarray:

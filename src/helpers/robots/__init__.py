@@ -1,0 +1,9 @@
+"""The robot library: models and algorithms that work for any robot, with nothing of one exam in them.
+
+``dh`` (DH table -> rotations, transforms, offsets), ``moving_frames`` (the standard-DH velocity
+recursion, T_i and M(q)), ``lagrange`` (Christoffel symbols, S, c = S qd, g = dU/dq and the
+``RobotModel``), ``parametrization`` (a minimal linear parametrization M(q) qdd = Y(q, qdd) rho),
+``codegen`` (numeric M(q) as C or flat Python), ``planar`` (planar nR kinematics), ``elastic``
+(elastic-joint robots), ``catalog`` (a planar 2R, a PUMA-like 6R), ``pr_robot`` (the PR robot under
+gravity) and ``pinocchio_model`` (the same DH robot in Pinocchio, an independent check of M(q)).
+"""

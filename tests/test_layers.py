@@ -1,0 +1,40 @@
+"""The layer rule of src/helpers: robots <- control <- ui <- exams, and no UI toolkit below ui.
+
+The contract is ``.importlinter`` at the root (run by ``make test-layers``). These tests run it on the
+real package, and on a copy with one upward import added, to show that the contract can fail.
+"""
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+LINT = Path(sys.executable).with_name("lint-imports")
+
+
+def lint(src: Path) -> subprocess.CompletedProcess:
+    env = {"PYTHONPATH": str(src), "PATH": str(LINT.parent)}
+    return subprocess.run([str(LINT), "--no-cache", "--config", str(ROOT / ".importlinter")],
+                          cwd=ROOT, env=env, capture_output=True, text=True)
+
+
+def test_the_package_keeps_its_layers():
+    result = lint(ROOT / "src")
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert "2 kept, 0 broken" in result.stdout
+
+
+@pytest.mark.parametrize("module, line", [
+    ("robots/dh.py", "from helpers.control import pointing  # upward"),
+    ("control/residual.py", "import matplotlib  # a UI toolkit below ui"),
+    ("robots/lagrange.py", "from helpers.exams.june2024 import ex1  # an exam in the library"),
+])
+def test_an_upward_import_breaks_the_contract(tmp_path, module, line):
+    shutil.copytree(ROOT / "src" / "helpers", tmp_path / "helpers", ignore=shutil.ignore_patterns("__pycache__"))
+    target = tmp_path / "helpers" / module
+    target.write_text(target.read_text() + "\n" + line + "\n")
+    result = lint(tmp_path)
+    assert result.returncode != 0
+    assert "BROKEN" in result.stdout
