@@ -1,0 +1,211 @@
+"""What a generated exercise is: its data, its solution, the answers asked of a student, and the
+record of its independent verification. One pipeline for every family (``generate``).
+
+An ``Answer`` is one quantity a student types:
+
+- ``number``: ``value`` is a float, accepted when |x - value| <= atol + rtol |value|;
+- ``vector``: ``value`` is a tuple of floats, each entry checked the same way;
+- ``expression``: ``expression`` is the correct expression in plain syntax (``^`` for powers,
+  ``sin``/``cos``, names such as ``q2``, ``qd1``, ``m3``, ``d_c3``, ``I_c3z``); ``variables`` lists
+  the symbols it may use; ``points`` are sample points of those variables and ``values`` the correct
+  expression's values there, so that a page can check a typed expression with no CAS: evaluate it at
+  each point and compare with the same tolerance.
+"""
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import asdict, dataclass, field
+from typing import Any, Callable, Literal, Protocol, Sequence
+
+import numpy as np
+import sympy as sp
+
+KINDS = ("number", "vector", "expression")
+#: How many sample points an expression answer stores.
+N_POINTS = 5
+#: How many draws a family may reject before ``generate`` gives up on a seed.
+MAX_DRAWS = 200
+
+
+@dataclass(frozen=True)
+class Answer:
+    name: str                      # key, unique within a variant: "M11", "qd_feedback", "r1_steady"
+    label: str                     # LaTeX shown before the answer field, e.g. r"M_{11}(\boldsymbol q)"
+    kind: Literal["number", "vector", "expression"]
+    unit: str = ""                 # SI unit ("" when dimensionless), e.g. "rad/s", "kg m^2"
+    value: float | tuple[float, ...] | None = None
+    expression: str | None = None
+    variables: tuple[str, ...] = ()
+    points: tuple[dict[str, float], ...] = ()
+    values: tuple[float, ...] = ()
+    rtol: float = 1e-3
+    atol: float = 1e-6
+    note: str = ""                 # what the statement fixes, e.g. "the basis of rho named in the statement"
+
+    def __post_init__(self):
+        if self.kind not in KINDS:
+            raise ValueError(f"kind must be one of {KINDS}, got {self.kind!r}")
+        if self.kind == "expression":
+            if not self.expression or len(self.points) != len(self.values) or not self.points:
+                raise ValueError(f"answer {self.name!r}: an expression needs its text, points and values")
+        elif self.value is None:
+            raise ValueError(f"answer {self.name!r}: a {self.kind} needs its value")
+
+    def to_json(self) -> dict:
+        d = asdict(self)
+        d["points"] = [dict(p) for p in self.points]
+        d["values"] = list(self.values)
+        d["variables"] = list(self.variables)
+        if isinstance(self.value, tuple):
+            d["value"] = list(self.value)
+        return d
+
+
+@dataclass(frozen=True)
+class Check:
+    """One independent verification: what was compared, whether it passed, and by how much."""
+    name: str                      # e.g. "M vs Pinocchio CRBA"
+    passed: bool
+    detail: str                    # e.g. "max |M - M_pin| = 3e-16 at 5 random points (bound 1e-9)"
+    error: float | None = None     # the measured discrepancy, when there is one
+    bound: float | None = None
+
+
+@dataclass
+class Variant:
+    family: str                    # "ex1" ... "ex4"
+    seed: int
+    title: str
+    data: dict[str, Any]           # statement data, JSON-able, SI units
+    statement: str                 # Markdown with $...$ / $$...$$ math (MyST-compatible), no solution in it
+    solution: str                  # Markdown: the worked solution
+    answers: tuple[Answer, ...]
+    checks: tuple[Check, ...]
+    draw_figure: Callable | None = field(default=None, repr=False, compare=False)  # draw_figure(fig) -> None
+
+    @property
+    def verified(self) -> bool:
+        return bool(self.checks) and all(c.passed for c in self.checks)
+
+    def to_json(self) -> dict:
+        return {"family": self.family, "seed": self.seed, "title": self.title, "data": self.data,
+                "answers": [a.to_json() for a in self.answers],
+                "checks": [asdict(c) for c in self.checks]}
+
+    def dumps(self) -> str:
+        """Canonical JSON text (sorted keys, fixed float format): the same seed gives the same bytes."""
+        return json.dumps(self.to_json(), sort_keys=True, indent=1, ensure_ascii=False) + "\n"
+
+
+class Family(Protocol):
+    key: str                       # "ex1" ...
+    title: str
+
+    def draw(self, rng: np.random.Generator) -> Any: ...
+    def reject(self, params: Any) -> str | None: ...     # a reason when the draw is degenerate, else None
+    def solve(self, params: Any) -> Any: ...
+    def verify(self, params: Any, solution: Any) -> Sequence[Check]: ...
+    def variant(self, seed: int, params: Any, solution: Any, checks: Sequence[Check]) -> Variant: ...
+
+
+class UnverifiedVariant(RuntimeError):
+    """A variant whose independent check failed: it is never shown."""
+
+
+def seed_value(seed) -> int:
+    """The seed as a non-negative int (``ValueError`` naming it otherwise)."""
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
+        try:
+            seed = int(str(seed), 10)
+        except ValueError:
+            raise ValueError(f"seed must be a non-negative integer, got {seed!r}") from None
+    if seed < 0:
+        raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
+    return int(seed)
+
+
+def generate(name: str, seed) -> Variant:
+    """Draw, solve and verify one variant of family ``name`` from ``seed`` (deterministic).
+
+    Degenerate draws are redrawn from the same generator, so a seed always gives the same variant.
+    """
+    from helpers.practice.families import family
+
+    fam, seed = family(name), seed_value(seed)
+    return run(fam, seed, np.random.default_rng(seed))
+
+
+def run(fam: Family, seed: int, rng: np.random.Generator | None = None, params=None) -> Variant:
+    """The pipeline for given ``params`` (the exam's own data) or for draws from ``rng``."""
+    if params is None:
+        for _ in range(MAX_DRAWS):
+            params = fam.draw(rng)
+            if fam.reject(params) is None:
+                break
+        else:
+            raise RuntimeError(f"family {fam.key}: no well-posed draw in {MAX_DRAWS} tries for seed {seed}")
+    elif (reason := fam.reject(params)) is not None:
+        raise ValueError(f"params: {reason}")
+    solution = fam.solve(params)
+    checks = tuple(fam.verify(params, solution))
+    v = fam.variant(seed, params, solution, checks)
+    if not v.verified:
+        failed = "; ".join(f"{c.name}: {c.detail}" for c in checks if not c.passed) or "no check ran"
+        raise UnverifiedVariant(f"{fam.key} seed {seed}: {failed}")
+    return v
+
+
+# ---------------------------------------------------------------------------------------------------
+# Answers from library results
+# ---------------------------------------------------------------------------------------------------
+def plain(expr: sp.Expr) -> str:
+    """An expression in the plain syntax a student types: ``^`` for powers, ``sin``/``cos``, ``*``."""
+    return sp.sstr(expr, order="lex").replace("**", "^")
+
+
+def number_answer(name: str, label: str, value: float, unit: str = "", rtol: float = 1e-3,
+                  atol: float = 1e-4, note: str = "") -> Answer:
+    value = float(value)
+    if not math.isfinite(value):
+        raise ValueError(f"answer {name!r}: value must be finite, got {value}")
+    return Answer(name, label, "number", unit, value=round(value, 12), rtol=rtol, atol=atol, note=note)
+
+
+def vector_answer(name: str, label: str, value, unit: str = "", rtol: float = 1e-3,
+                  atol: float = 1e-4, note: str = "") -> Answer:
+    v = tuple(round(float(x), 12) for x in np.asarray(value, dtype=float).reshape(-1))
+    if not all(math.isfinite(x) for x in v):
+        raise ValueError(f"answer {name!r}: value must be finite, got {v}")
+    return Answer(name, label, "vector", unit, value=v, rtol=rtol, atol=atol, note=note)
+
+
+def sample_point(symbols: Sequence[sp.Symbol], rng: np.random.Generator) -> dict[str, float]:
+    """A random point: joint angles and rates in [-pi, pi] and [-2, 2], positive parameters in [0.5, 2]."""
+    point = {}
+    for s in symbols:
+        if s.is_positive:
+            point[s.name] = round(float(rng.uniform(0.5, 2.0)), 6)
+        else:
+            point[s.name] = round(float(rng.uniform(-math.pi, math.pi)), 6)
+    return point
+
+
+def expression_answer(name: str, label: str, expr: sp.Expr, rng: np.random.Generator, unit: str = "",
+                      rtol: float = 1e-6, atol: float = 1e-9, note: str = "",
+                      variables: Sequence[sp.Symbol] | None = None) -> Answer:
+    """An expression answer with ``N_POINTS`` sample points drawn from ``rng`` and the values there.
+
+    ``variables`` are the symbols a student may use (default: those of ``expr``, sorted by name).
+    """
+    expr = sp.sympify(expr)
+    symbols = sorted(variables if variables is not None else expr.free_symbols, key=lambda s: s.name)
+    missing = expr.free_symbols - set(symbols)
+    if missing:
+        raise ValueError(f"answer {name!r}: expression uses {sorted(map(str, missing))} beyond its variables")
+    f = sp.lambdify(symbols, expr, modules="math")
+    points = tuple(sample_point(symbols, rng) for _ in range(N_POINTS))
+    values = tuple(round(float(f(*(p[s.name] for s in symbols))), 12) for p in points)
+    return Answer(name, label, "expression", unit, expression=plain(expr),
+                  variables=tuple(s.name for s in symbols), points=points, values=values,
+                  rtol=rtol, atol=atol, note=note)
