@@ -7,7 +7,7 @@ STAMP := $(VENV)/.installed
 REPO_URL ?=
 BOOK_FLAGS := -W -n --keep-going
 
-.PHONY: lock book book-practice test test-layers test-helpers test-notebooks test-book test-browser test-live vendor lab execute bench figures clean
+.PHONY: lock book book-practice test test-layers test-helpers test-notebooks test-book test-practice test-browser test-live vendor lab execute bench figures clean
 
 # The virtual environment, made from the lock requirements.txt (every transitive version pinned; remade
 # when it changes), then the project's own package on top, without dependencies of its own.
@@ -56,28 +56,35 @@ book: $(STAMP) figures vendor
 	fi
 	@echo; echo "The book is built. Open: file://$(CURDIR)/_build/html/index.html"
 
-# The same book without the solutions, for exam practice.
+# The book without the solutions, for exam practice: no solution dropdowns, and a table of contents
+# without the worked notebooks and the corrections (scripts/book_config.py). PRACTICE_DIR: where to.
+PRACTICE_DIR ?= _build/practice
 book-practice: $(STAMP) figures vendor
-	cfg=$$($(BIN)/python scripts/book_config.py --practice --out _build/practice/_config.yml); \
-	$(BIN)/jupyter-book build . $(BOOK_FLAGS) --config $$cfg --path-output _build/practice
-	@echo; echo "Practice edition built. Open: file://$(CURDIR)/_build/practice/_build/html/index.html"
+	cfg=$$($(BIN)/python scripts/book_config.py --practice --out $(PRACTICE_DIR)/_config.yml); \
+	$(BIN)/jupyter-book build . $(BOOK_FLAGS) --config $$cfg --toc $$(dirname $$cfg)/_toc.yml \
+	  --path-output $(PRACTICE_DIR)
+	@echo; echo "Practice edition built. Open: file://$(abspath $(PRACTICE_DIR))/_build/html/index.html"
 
-# In this order: the layer contract, helpers, notebooks (nbval), the book build, the built book in Chromium,
-# the live panels.
-test: test-layers test-helpers test-notebooks test-book test-browser test-live
+# In this order: the layer contract, helpers, notebooks (nbval), the book build, the practice edition, the
+# built book in Chromium, the live panels.
+test: test-layers test-helpers test-notebooks test-book test-practice test-browser test-live
 
 # A lower layer of src/helpers never imports a higher one (.importlinter).
 test-layers: $(STAMP)
 	$(BIN)/lint-imports --no-cache
 
 test-helpers: $(STAMP)
-	$(BIN)/python -m pytest -q tests --ignore=tests/browser --ignore=tests/live
+	$(BIN)/python -m pytest -q tests --ignore=tests/browser --ignore=tests/live --ignore=tests/book
 
 test-notebooks: $(STAMP)
 	$(BIN)/python scripts/test_notebooks.py
 
 test-book: $(STAMP) figures vendor
 	$(BIN)/jupyter-book build . $(BOOK_FLAGS)
+
+# `make book-practice` into a temporary folder: no worked-solution page, link or solution text (tests/book).
+test-practice: $(STAMP) figures vendor
+	$(BIN)/python -m pytest -q -p no:cacheprovider tests/book
 
 # Every page of _build/html in Chromium, offline (tests/browser); failing pages: _build/browser-failures/.
 test-browser: $(STAMP) $(CHROMIUM) test-book

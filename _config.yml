@@ -26,13 +26,17 @@ repository:
 sphinx:
   # offline_book (src/offline_book): drops a CDN stylesheet link of matplotlib's animations and
   # a duplicated sphinx-thebe script, so that every page loads only the book's own files.
-  extra_extensions: [sphinx_proof, sphinx_exercise, offline_book]
+  # offline_book.edition: the {only} blocks and the {worked} role that differ in the practice edition.
+  extra_extensions: [sphinx_proof, sphinx_exercise, offline_book, offline_book.edition]
   config:
     numfig: true
     math_numfig: true
     math_eqref_format: "({number})"
     # sphinx-exercise: `make book-practice` sets this to true and builds the book without solutions.
     hide_solutions: false
+    # "full", or "practice" for `make book-practice` (no worked notebooks, no corrections; see
+    # scripts/book_config.py and src/offline_book/edition.py)
+    book_edition: full
     # A self-contained book: every script, style and font comes from the book's own files.
     # `make vendor` installs MathJax, require.js and the widget manager from the npm registry at the
     # versions pinned in assets/package-lock.json and copies them into assets/dist/vendor/, which
