@@ -98,9 +98,13 @@ test-live: $(STAMP) $(CHROMIUM)
 execute: $(STAMP)
 	$(BIN)/python scripts/execute_notebooks.py $(NOTEBOOKS)
 
-# JupyterLab on the notebooks, for a classroom session.
+# JupyterLab on the notebooks, for a classroom session, that asks no host but itself: jupyter/ holds its
+# settings (no news, no update check, no PyPI, root allowed for root only), first on JUPYTER_CONFIG_PATH.
+# LAB_DIR: the folder to open; LAB_ARGS: more flags (the live test: port, token, --no-browser).
+LAB_DIR ?= notebooks/
 lab: $(STAMP)
-	$(BIN)/jupyter lab notebooks/
+	JUPYTER_CONFIG_PATH="$(CURDIR)/jupyter$${JUPYTER_CONFIG_PATH:+:$$JUPYTER_CONFIG_PATH}" \
+	  exec $(BIN)/jupyter lab $(LAB_DIR) $(LAB_ARGS)
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run.py

@@ -1,14 +1,19 @@
-"""JupyterLab 4 on 127.0.0.1 for the live classroom test, on copies of the notebooks.
+"""JupyterLab 4 for the live classroom test, started by `make lab` as a user starts it.
 
-The server works on copies in a temporary folder (autosave off as well), so a test run never
-rewrites the committed notebooks and their stored outputs. Its settings, runtime and workspace
-folders are temporary too, so a developer's own JupyterLab settings do not change the test.
+`make lab` brings the classroom settings (jupyter/: no news, no update check, no PyPI, root allowed
+for root); the test adds only what a test needs: a folder, a port on 127.0.0.1, a token, no browser
+and ``window.jupyterapp``. The server works on copies in a temporary folder (autosave off as well), so
+a test run never rewrites the committed notebooks and their stored outputs. Its user settings,
+runtime and workspace folders are temporary too, so a developer's own JupyterLab settings do not
+change the test. Every Python process of the server (kernels included) records any attempt to reach
+another host (netaudit/sitecustomize.py); ``Lab.new_external_requests()`` reads them.
 """
 from __future__ import annotations
 
 import json
 import os
 import secrets
+import signal
 import socket
 import subprocess
 import sys
@@ -25,13 +30,14 @@ from webtest import chromium_browser  # noqa: E402
 
 LAB_START_TIMEOUT_S = 90
 
-# JupyterLab settings for a test: no autosave, every cell kept in the page (no windowing, so that
-# each panel is in the DOM), no news or update checks.
+ROOT = Path(__file__).resolve().parents[2]
+NET_AUDIT = Path(__file__).resolve().parent / "netaudit"
+
+# JupyterLab user settings for a test: no autosave, every cell kept in the page (no windowing, so that
+# each panel is in the DOM). News and update checks are `make lab`'s own business (jupyter/).
 LAB_SETTINGS = {
     "@jupyterlab/docmanager-extension/plugin.jupyterlab-settings": {"autosave": False},
     "@jupyterlab/notebook-extension/tracker.jupyterlab-settings": {"windowingMode": "none"},
-    "@jupyterlab/apputils-extension/notification.jupyterlab-settings": {"fetchNews": "false",
-                                                                         "checkForUpdates": False},
 }
 
 
@@ -49,6 +55,8 @@ class Lab:
         self.port = free_port()
         self.url = f"http://127.0.0.1:{self.port}"
         self.log = folder / "jupyterlab.log"
+        self.net_log = folder / "external-requests.log"
+        self.net_seen = 0
         self.process: subprocess.Popen | None = None
 
     def start(self):
@@ -57,25 +65,25 @@ class Lab:
             path = settings / name
             path.parent.mkdir(parents=True, exist_ok=True)
             path.write_text(json.dumps(values))
+        self.net_log.write_text("")
         env = {
-            **os.environ,
+            **{k: v for k, v in os.environ.items() if not k.startswith("MAKE")},  # a make of its own
             "JUPYTER_CONFIG_DIR": str(self.folder / "config"),
             "JUPYTER_DATA_DIR": str(self.folder / "data"),  # kernels and extensions still come from the venv
             "JUPYTER_RUNTIME_DIR": str(self.folder / "runtime"),
             "JUPYTERLAB_SETTINGS_DIR": str(settings),
             "JUPYTERLAB_WORKSPACES_DIR": str(self.folder / "workspaces"),
+            "PYTHONPATH": os.pathsep.join(filter(None, [str(NET_AUDIT), os.environ.get("PYTHONPATH")])),
+            "R2_NET_AUDIT_LOG": str(self.net_log),
         }
-        command = [
-            sys.executable, "-m", "jupyterlab", "--no-browser", "--ip=127.0.0.1", f"--port={self.port}",
-            "--ServerApp.port_retries=0", f"--ServerApp.root_dir={self.folder}",
-            f"--IdentityProvider.token={self.token}", "--LabApp.news_url=None",
-            "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate",
-            "--LabApp.expose_app_in_browser=True",
+        test_args = [
+            "--no-browser", "--ip=127.0.0.1", f"--port={self.port}", "--ServerApp.port_retries=0",
+            f"--IdentityProvider.token={self.token}", "--LabApp.expose_app_in_browser=True",
         ]
-        if os.geteuid() == 0:
-            command.append("--allow-root")
+        command = ["make", "--no-print-directory", "-C", str(ROOT), "lab", f"LAB_DIR={self.folder}",
+                   "LAB_ARGS=" + " ".join(test_args)]
         self.process = subprocess.Popen(command, env=env, stdout=self.log.open("w"), stderr=subprocess.STDOUT,
-                                        cwd=self.folder, start_new_session=True)
+                                        start_new_session=True)
         deadline = time.monotonic() + LAB_START_TIMEOUT_S
         while time.monotonic() < deadline:
             if self.process.poll() is not None:
@@ -95,13 +103,20 @@ class Lab:
     def log_tail(self, lines: int = 40) -> str:
         return "\n".join(self.log.read_text(errors="replace").splitlines()[-lines:]) if self.log.exists() else ""
 
+    def new_external_requests(self) -> list[str]:
+        """The attempts of the server and its kernels to reach another host, since the last call."""
+        lines = self.net_log.read_text(errors="replace").splitlines()
+        new, self.net_seen = lines[self.net_seen:], len(lines)
+        return new
+
     def stop(self):
+        """Stop `make lab` and the JupyterLab it started: its own process group (start_new_session)."""
         if self.process and self.process.poll() is None:
-            self.process.terminate()
+            os.killpg(self.process.pid, signal.SIGTERM)
             try:
                 self.process.wait(timeout=15)
             except subprocess.TimeoutExpired:
-                self.process.kill()
+                os.killpg(self.process.pid, signal.SIGKILL)
                 self.process.wait(timeout=5)
 
 

@@ -16,7 +16,6 @@ import os
 import re
 import sys
 import time
-import warnings
 from pathlib import Path
 
 import pytest
@@ -209,8 +208,9 @@ def test_panels_answer_their_sliders_live(notebook: Path, request):
         else:
             for index, panel in enumerate(panels):
                 problems += check_panel(page, index, panel)
-        for url in dict.fromkeys(guard.blocked):  # e.g. matplotlib's animation links Font Awesome from a CDN
-            warnings.warn(f"{notebook.name} in JupyterLab asked another host (blocked; harmless offline): {url}")
+        # The classroom has no network: neither the page nor the server (its kernel included) asks another host.
+        problems += [f"the page asked another host (blocked): {url}" for url in dict.fromkeys(guard.blocked)]
+        problems += [f"the server asked another host: {line}" for line in lab.new_external_requests()]
         if problems:
             FAILURES.mkdir(parents=True, exist_ok=True)
             shot = FAILURES / f"live-{notebook.stem}.png"
