@@ -152,3 +152,24 @@ def test_the_statements_are_there(pages):
     for statement in statements:
         shown = [p for p in phrases(statement) if p in pages["book/exam.html"]]
         assert len(shown) >= len(phrases(statement)) // 2, f"statement not found on the exam page: {statement[:80]!r}"
+
+
+def test_the_practice_toc_drops_the_solution_parts_only():
+    """A part that the script does not know, e.g. one added later, stays; a renamed solution part is an error."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("book_config", ROOT / "scripts" / "book_config.py")
+    book_config = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(book_config)
+    toc = {"format": "jb-book", "root": "book/intro", "parts": [
+        {"caption": "The exam", "chapters": [{"file": "book/exam"}]},
+        {"caption": "Worked exercises", "chapters": [{"file": "notebooks/a", "sections": [{"file": "notebooks/b"}]}]},
+        {"caption": "Something new", "chapters": [{"file": "book/practice/x"}]},
+        {"caption": "Corrections", "chapters": [{"file": "book/errata"}]},
+    ]}
+    kept, dropped = book_config.practice_toc(toc)
+    assert [p["caption"] for p in kept["parts"]] == ["The exam", "Something new"]
+    assert kept["root"] == "book/intro"
+    assert sorted(dropped) == ["book/errata", "notebooks/a", "notebooks/b"]
+    with pytest.raises(SystemExit, match="Corrections"):
+        book_config.practice_toc({**toc, "parts": toc["parts"][:3]})
