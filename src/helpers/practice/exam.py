@@ -1,0 +1,264 @@
+"""A whole generated exam, for instructors: four exercises (families ``ex1`` ... ``ex4``, one variant
+each) written as a statement page, a solution page, their figures and ``answers.json``, then printed
+to PDF (``helpers.practice.pdf``).
+
+Seeds. Exercise i (i = 0..3 for ex1..ex4) of the exam with seed S has the seed
+
+    exercise_seed(S, i) = numpy.random.SeedSequence(S, spawn_key=(i,)).generate_state(1, uint32)[0]
+
+which is ``SeedSequence(S).spawn(4)[i]`` as one unsigned 32-bit integer: the exercises of one exam
+are independent streams, and ``python -m helpers.practice variant ex2 --seed <that seed>``
+reproduces exercise 2 alone. The rule is stored in ``answers.json`` (``seed_rule``).
+
+Output folder (everything relative, so the folder can be moved or zipped):
+
+    statement.html, solution.html   the pages (Markdown rendered by ``render.markdown_html``)
+    figures/figure<i>.svg           each variant's ``draw_figure(fig)``, with its alt text in the page
+    answers.json                    the answers, following ``answers.schema.json`` (next to this module)
+    vendor/mathjax/                 the local MathJax 3 the pages load (from ``make vendor``)
+    statement.pdf, solution.pdf     printed by headless Chromium once MathJax has typeset the page
+
+The same seed gives byte-identical HTML, SVG and JSON files.
+"""
+from __future__ import annotations
+
+import html
+import json
+import os
+import shutil
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+
+from helpers.practice.render import html_page, markdown_html
+from helpers.practice.variant import Answer, Variant, generate, seed_value
+
+#: The exam's exercises, in order: the family keys of ``helpers.practice.families``.
+EXAM_FAMILIES = ("ex1", "ex2", "ex3", "ex4")
+SEED_RULE = ("exercise i (0-based, in the order of 'exercises') has seed "
+             "numpy.random.SeedSequence(exam_seed, spawn_key=(i,)).generate_state(1, numpy.uint32)[0]")
+SCHEMA_PATH = Path(__file__).with_name("answers.schema.json")
+SCHEMA_ID = "https://robotics2.example/schemas/answers-1.schema.json"
+ROOT = Path(__file__).resolve().parents[3]
+#: The vendored MathJax (``make vendor``); ``R2_MATHJAX`` points elsewhere.
+MATHJAX_DIR = Path(os.environ.get("R2_MATHJAX", ROOT / "assets" / "dist" / "vendor" / "mathjax"))
+#: The parts of MathJax the pages use: the combined component, its CHTML fonts and the TeX
+#: extensions that \require / autoload may fetch. (Speech and the menu are switched off.)
+MATHJAX_PARTS = ("tex-mml-chtml.js", "output/chtml/fonts", "input/tex/extensions")
+FIGURE_SIZE = (5.0, 3.6)
+
+
+def exercise_seed(exam_seed, index: int) -> int:
+    """The seed of exercise ``index`` (0-based) of the exam with seed ``exam_seed`` (see the module doc)."""
+    exam_seed = seed_value(exam_seed)
+    state = np.random.SeedSequence(exam_seed, spawn_key=(int(index),)).generate_state(1, np.uint32)
+    return int(state[0])
+
+
+@dataclass
+class Exam:
+    seed: int | None           # the exam seed (None for a single variant written alone)
+    variants: tuple[Variant, ...]
+
+    @property
+    def title(self) -> str:
+        if self.seed is None:
+            v = self.variants[0]
+            return f"Robotics 2 — generated exercise {v.family}, seed {v.seed}"
+        return f"Robotics 2 — generated exam, seed {self.seed}"
+
+
+def make_exam(seed, families: Sequence[str] = EXAM_FAMILIES) -> Exam:
+    """Draw, solve and verify the exam's exercises (``generate`` for each, with its derived seed)."""
+    seed = seed_value(seed)
+    return Exam(seed, tuple(generate(name, exercise_seed(seed, i)) for i, name in enumerate(families)))
+
+
+def single(name: str, seed) -> Exam:
+    """One exercise on its own (``variant`` command)."""
+    return Exam(None, (generate(name, seed_value(seed)),))
+
+
+# ---------------------------------------------------------------------------------------------------
+# answers.json
+# ---------------------------------------------------------------------------------------------------
+def answers_document(exam: Exam) -> dict:
+    """The content of ``answers.json`` (see ``answers.schema.json``)."""
+    exercises = []
+    for number, v in enumerate(exam.variants, start=1):
+        exercises.append({"number": number, **v.to_json(), "verified": v.verified})
+    return {"$schema": SCHEMA_ID, "format": "r2-answers", "version": 1, "exam_seed": exam.seed,
+            "seed_rule": SEED_RULE if exam.seed is not None else None, "exercises": exercises}
+
+
+def dumps(document: dict) -> str:
+    """Canonical JSON text, like ``Variant.dumps``: sorted keys; NaN or infinity is an error."""
+    try:
+        return json.dumps(document, sort_keys=True, indent=1, ensure_ascii=False, allow_nan=False) + "\n"
+    except ValueError as exc:
+        raise ValueError(f"answers.json: a value is not finite ({exc})") from None
+
+
+def schema() -> dict:
+    return json.loads(SCHEMA_PATH.read_text())
+
+
+# ---------------------------------------------------------------------------------------------------
+# The pages
+# ---------------------------------------------------------------------------------------------------
+def format_number(x: float) -> str:
+    """How a value is printed on the solution page: 6 significant digits, no "-0"."""
+    text = f"{float(x):.6g}"
+    return "0" if text in ("-0", "0") else text
+
+
+def format_value(a: Answer) -> str:
+    if a.kind == "number":
+        return format_number(a.value)
+    if a.kind == "vector":
+        return "(" + ", ".join(format_number(x) for x in a.value) + ")"
+    return a.expression
+
+
+def tolerance_text(a: Answer) -> str:
+    return f"rtol {a.rtol:g}, atol {a.atol:g}"
+
+
+def _e(text: str) -> str:
+    return html.escape(text, quote=True)
+
+
+def _label(a: Answer) -> str:
+    return f"\\({_e(a.label)}\\)"
+
+
+def _unit(a: Answer) -> str:
+    return _e(a.unit) if a.unit else "—"
+
+
+def figure_alt(v: Variant, fig) -> str:
+    """Alt text of a variant's figure: the family's own (``data['figure_alt']``) or one built from it."""
+    if isinstance(v.data.get("figure_alt"), str):
+        return v.data["figure_alt"]
+    titles = [ax.get_title() for ax in fig.axes if ax.get_title()]
+    return f"Figure of the exercise “{v.title}”" + (": " + "; ".join(titles) if titles else "")
+
+
+def write_figure(v: Variant, path: Path) -> str | None:
+    """Draw ``v.draw_figure`` into ``path`` (SVG, reproducible: no date, fixed ids); its alt text."""
+    if v.draw_figure is None:
+        return None
+    import matplotlib
+    from matplotlib.backends.backend_svg import FigureCanvasSVG
+    from matplotlib.figure import Figure
+
+    with matplotlib.rc_context({"svg.hashsalt": f"{v.family}-{v.seed}", "svg.fonttype": "path"}):
+        fig = Figure(figsize=FIGURE_SIZE)
+        FigureCanvasSVG(fig)
+        v.draw_figure(fig)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fig.savefig(path, format="svg", metadata={"Date": None, "Creator": None}, bbox_inches="tight")
+    return figure_alt(v, fig)
+
+
+def _asked(v: Variant) -> str:
+    items = []
+    for a in v.answers:
+        kind = {"number": "a number", "vector": "a vector", "expression": "an expression"}[a.kind]
+        unit = f" [{_e(a.unit)}]" if a.unit else ""
+        note = f" — {_e(a.note)}" if a.note else ""
+        items.append(f"<li>{_label(a)}{unit}: {kind}{note}</li>")
+    return "<h3>Asked</h3>\n<ol>\n" + "\n".join(items) + "\n</ol>\n"
+
+
+def _answers_table(v: Variant) -> str:
+    rows = "\n".join(
+        f"<tr><td><code>{_e(a.name)}</code></td><td>{_label(a)}</td><td class=\"value\"><code>{_e(format_value(a))}</code>"
+        f"</td><td>{_unit(a)}</td><td>{tolerance_text(a)}</td></tr>" for a in v.answers)
+    return ("<h3>Answers</h3>\n<table class=\"answers\">\n<thead><tr><th>name</th><th>quantity</th><th>value</th>"
+            f"<th>unit</th><th>tolerance</th></tr></thead>\n<tbody>\n{rows}\n</tbody>\n</table>\n")
+
+
+def _checks(v: Variant) -> str:
+    items = "\n".join(f"<li>{'passed' if c.passed else 'FAILED'}: {_e(c.name)} — {_e(c.detail)}</li>" for c in v.checks)
+    return f"<h3>Verification</h3>\n<ul>\n{items}\n</ul>\n"
+
+
+def _figure(number: int, alt: str | None) -> str:
+    if alt is None:
+        return ""
+    return (f'<figure><img src="figures/figure{number}.svg" alt="{_e(alt)}">'
+            f"<figcaption>Figure {number}.</figcaption></figure>\n")
+
+
+def page_bodies(exam: Exam, alts: Sequence[str | None]) -> tuple[str, str]:
+    """The statement and solution pages' bodies (HTML fragments)."""
+    seeds = ", ".join(f"{v.family}: {v.seed}" for v in exam.variants)
+    head = f"<h1>{_e(exam.title)}</h1>\n<p class=\"seeds\">Exercise seeds: {seeds}.</p>\n"
+    statement, solution = [head], [head.replace("</h1>", " — solution</h1>", 1)]
+    for number, (v, alt) in enumerate(zip(exam.variants, alts), start=1):
+        open_ = f'<section class="exercise" id="exercise-{number}">\n<h2>Exercise {number}: {_e(v.title)}</h2>\n'
+        statement.append(open_ + markdown_html(v.statement) + _figure(number, alt) + _asked(v) + "</section>\n")
+        solution.append(open_ + markdown_html(v.statement) + _figure(number, alt) + "<h3>Solution</h3>\n"
+                        + markdown_html(v.solution) + _answers_table(v) + _checks(v) + "</section>\n")
+    return "".join(statement), "".join(solution)
+
+
+def copy_mathjax(out: Path) -> Path:
+    """Copy the parts of the vendored MathJax the pages need into ``out/vendor/mathjax``."""
+    source = MATHJAX_DIR
+    if not (source / "tex-mml-chtml.js").is_file():
+        raise FileNotFoundError(f"MathJax is not vendored at {source}: run `make vendor` (or set R2_MATHJAX)")
+    target = out / "vendor" / "mathjax"
+    for part in MATHJAX_PARTS:
+        src, dst = source / part, target / part
+        if src.is_dir():
+            shutil.copytree(src, dst, dirs_exist_ok=True)
+        elif src.is_file():
+            dst.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(src, dst)
+    return target
+
+
+def write(exam: Exam, out, pdf: bool = True) -> dict[str, Path]:
+    """Write the exam's files into ``out`` (made if needed); the paths written, by name."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    paths = {}
+    alts = []
+    for number, v in enumerate(exam.variants, start=1):
+        path = out / "figures" / f"figure{number}.svg"
+        alt = write_figure(v, path)
+        alts.append(alt)
+        if alt is not None:
+            paths[f"figure{number}"] = path
+    copy_mathjax(out)
+    statement, solution = page_bodies(exam, alts)
+    src = "vendor/mathjax/tex-mml-chtml.js"
+    for name, body, title in (("statement", statement, exam.title), ("solution", solution, exam.title + " — solution")):
+        paths[name] = out / f"{name}.html"
+        paths[name].write_text(html_page(title, body, src), encoding="utf-8")
+    paths["answers"] = out / "answers.json"
+    paths["answers"].write_text(dumps(answers_document(exam)), encoding="utf-8")
+    if pdf:
+        from helpers.practice.pdf import print_pdfs
+
+        pdfs = print_pdfs([paths["statement"], paths["solution"]])
+        paths.update({f"{name}_pdf": p for name, p in zip(("statement", "solution"), pdfs)})
+    return paths
+
+
+def summary(exam: Exam) -> str:
+    """A plain-text summary for the terminal: each exercise, its answers and its checks."""
+    lines = [exam.title]
+    for number, v in enumerate(exam.variants, start=1):
+        lines.append(f"\nExercise {number} [{v.family}, seed {v.seed}]: {v.title}")
+        lines.append("  data: " + json.dumps(v.data, sort_keys=True, ensure_ascii=False))
+        for a in v.answers:
+            unit = f" {a.unit}" if a.unit else ""
+            lines.append(f"  {a.name} ({a.kind}) = {format_value(a)}{unit}  [{tolerance_text(a)}]")
+        for c in v.checks:
+            lines.append(f"  check {'passed' if c.passed else 'FAILED'}: {c.name}: {c.detail}")
+    return "\n".join(lines)

@@ -1,0 +1,77 @@
+"""Markdown with math to HTML: the one renderer of a variant's statement and solution text.
+
+A variant's ``statement`` and ``solution`` are Markdown (CommonMark with tables) with ``$...$`` and
+``$$...$$`` math, as MyST writes it. ``markdown_html`` turns them into an HTML fragment in which every
+formula is left as TeX between MathJax's own delimiters, ``\\(...\\)`` inline and ``\\[...\\]``
+displayed (HTML-escaped), so that a page that loads MathJax typesets it. Top-level ``\\begin{align}``
+blocks (MyST's amsmath extension) are passed through for MathJax as well.
+
+``html_page`` wraps a fragment into a whole page that loads MathJax from a local path (never a CDN).
+"""
+from __future__ import annotations
+
+import html
+from functools import lru_cache
+
+from markdown_it import MarkdownIt
+from mdit_py_plugins.amsmath import amsmath_plugin
+from mdit_py_plugins.dollarmath import dollarmath_plugin
+
+
+def _math(content: str, options: dict) -> str:
+    tex = html.escape(content.strip(), quote=False)
+    if options.get("display_mode"):
+        return f'<span class="math display">\\[{tex}\\]</span>'
+    return f'<span class="math inline">\\({tex}\\)</span>'
+
+
+def _math_block(content: str, options: dict) -> str:
+    return f'<div class="math display">\\[{html.escape(content.strip(), quote=False)}\\]</div>\n'
+
+
+@lru_cache(maxsize=1)
+def _parser() -> MarkdownIt:
+    md = MarkdownIt("commonmark", {"html": False}).enable("table")
+    md.use(dollarmath_plugin, double_inline=True, renderer=_math, allow_labels=False)
+    md.use(amsmath_plugin)
+    # A $$...$$ block (its own paragraph) gets a <div>, an inline one a <span>.
+    md.add_render_rule("math_block", lambda self, tokens, idx, options, env: _math_block(tokens[idx].content, {}))
+    return md
+
+
+def markdown_html(text: str) -> str:
+    """The HTML fragment of Markdown ``text``; its math stays TeX, between ``\\(..\\)`` / ``\\[..\\]``."""
+    if not isinstance(text, str):
+        raise ValueError(f"text must be a str of Markdown, got {type(text).__name__}")
+    return _parser().render(text)
+
+
+#: MathJax 3 configuration of the pages: TeX in, CommonHTML out, no context menu (nothing to load
+#: on demand beyond the fonts), and the \bm macro of the book's notation.
+MATHJAX_CONFIG = r"""window.MathJax = {
+  tex: {inlineMath: [['\\(', '\\)']], displayMath: [['\\[', '\\]']], processEscapes: false,
+        macros: {bm: ['\\boldsymbol{#1}', 1]}},
+  options: {enableMenu: false, renderActions: {assistiveMml: []}},
+  startup: {typeset: true}
+};"""
+
+PAGE_CSS = """body { font-family: "DejaVu Serif", Georgia, serif; max-width: 48rem; margin: 1.5rem auto;
+  padding: 0 1rem; line-height: 1.45; color: #111; }
+h1 { font-size: 1.6rem; } h2 { font-size: 1.3rem; border-bottom: 1px solid #999; margin-top: 2rem; }
+table { border-collapse: collapse; margin: 0.6rem 0; } th, td { border: 1px solid #888; padding: 0.2rem 0.6rem; }
+figure { margin: 1rem 0; text-align: center; } figure img { max-width: 100%; max-height: 16rem; }
+figcaption { font-size: 0.9rem; color: #333; } .math.display { display: block; overflow-x: auto; }
+.exercise { break-inside: auto; } .exercise + .exercise { break-before: page; }
+@page { size: A4; margin: 18mm 16mm; }
+"""
+
+
+def html_page(title: str, body: str, mathjax_src: str, lang: str = "en") -> str:
+    """A whole HTML page around the fragment ``body``, loading MathJax from the local ``mathjax_src``."""
+    if "://" in mathjax_src or mathjax_src.startswith("//"):
+        raise ValueError(f"mathjax_src must be a local path, got {mathjax_src!r}")
+    return (f'<!DOCTYPE html>\n<html lang="{lang}">\n<head>\n<meta charset="utf-8">\n'
+            f"<title>{html.escape(title)}</title>\n<style>\n{PAGE_CSS}</style>\n"
+            f"<script>\n{MATHJAX_CONFIG}\n</script>\n"
+            f'<script id="MathJax-script" src="{html.escape(mathjax_src)}"></script>\n'
+            f"</head>\n<body>\n{body}</body>\n</html>\n")
