@@ -114,12 +114,15 @@ def format_number(x: float) -> str:
     return "0" if text in ("-0", "0") else text
 
 
-def format_value(a: Answer) -> str:
-    if a.kind == "number":
-        return format_number(a.value)
-    if a.kind == "vector":
-        return "(" + ", ".join(format_number(x) for x in a.value) + ")"
-    return a.expression
+def format_value(a: Answer | dict) -> str:
+    """An answer's value as the solution page prints it (an ``Answer`` or its ``to_json`` dict)."""
+    kind, value, expression = (a["kind"], a["value"], a["expression"]) if isinstance(a, dict) else \
+        (a.kind, a.value, a.expression)
+    if kind == "number":
+        return format_number(value)
+    if kind == "vector":
+        return "(" + ", ".join(format_number(x) for x in value) + ")"
+    return expression
 
 
 def tolerance_text(a: Answer) -> str:
