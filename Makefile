@@ -7,7 +7,7 @@ STAMP := $(VENV)/.installed
 REPO_URL ?=
 BOOK_FLAGS := -W -n --keep-going
 
-.PHONY: lock book book-practice test test-layers test-helpers test-notebooks test-book test-browser test-live vendor lab execute bench figures clean
+.PHONY: lock book book-practice test test-layers test-helpers test-notebooks test-book test-browser test-live vendor lab execute bench exam figures clean
 
 # The virtual environment, made from the lock requirements.txt (every transitive version pinned; remade
 # when it changes), then the project's own package on top, without dependencies of its own.
@@ -46,6 +46,12 @@ $(CHROMIUM):
 	$(SUDO) apt-get update -qq
 	DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq chromium
 
+# Debian's poppler-utils: pdftotext reads the generated exams' PDFs back in the tests.
+PDFTOTEXT := /usr/bin/pdftotext
+$(PDFTOTEXT):
+	$(SUDO) apt-get update -qq
+	DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq poppler-utils
+
 # Build the HTML book from the stored notebook outputs (never re-executed here).
 book: $(STAMP) figures vendor
 	@if [ -n "$(REPO_URL)" ]; then \
@@ -70,7 +76,8 @@ test: test-layers test-helpers test-notebooks test-book test-browser test-live
 test-layers: $(STAMP)
 	$(BIN)/lint-imports --no-cache
 
-test-helpers: $(STAMP)
+# (Chromium, pdftotext and the vendored MathJax: tests/test_practice_exam.py prints an exam to PDF.)
+test-helpers: $(STAMP) $(CHROMIUM) $(PDFTOTEXT) vendor
 	$(BIN)/python -m pytest -q tests --ignore=tests/browser --ignore=tests/live
 
 test-notebooks: $(STAMP)
@@ -97,6 +104,12 @@ lab: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run.py
+
+# A generated four-exercise exam: pages, figures, answers.json and both PDFs in _build/exams/$(SEED)/
+# (OUT=dir elsewhere). `python -m helpers.practice variant ex2 --seed 7` does one exercise.
+SEED ?= 2025
+exam: $(STAMP) vendor $(CHROMIUM)
+	$(BIN)/python -m helpers.practice exam --seed $(SEED) $(if $(OUT),--out $(OUT))
 
 clean:
 	rm -rf _build book/_generated

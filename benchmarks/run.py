@@ -1,6 +1,6 @@
 """``make bench``: every benchmark in one run; a table on stdout and every figure in ``_build/bench.json``.
 
-    python benchmarks/run.py [--only notebooks,sliders,symbolic,mechanics,numeric] [--updates N]
+    python benchmarks/run.py [--only notebooks,sliders,symbolic,mechanics,numeric,generate] [--updates N]
 
 Sections (one module each, ``run()`` -> {figure: (value, unit)}):
 
@@ -9,8 +9,10 @@ Sections (one module each, ``run()`` -> {figure: (value, unit)}):
     symbolic   bench_symbolic    the helpers' M(q) + minimal parametrization, exam 3R and 6R (Exercise 1)
     mechanics  bench_mechanics   2R..6R, helpers beside sympy.physics.mechanics (Kane)
     numeric    bench_numeric     us per M(q) call: lambdified, generated C, Pinocchio CRBA, Robotics Toolbox
+    generate   bench_generate    one whole generated exam (generate, solve, verify; pages; PDFs), one variant per family
 
-The targets of issue 8 are checked at the end (met / missed, by how much).
+The targets of issues 8 and 12 are checked at the end (met / missed, by how much). A module whose
+``available()`` gives a reason is skipped with it.
 """
 from __future__ import annotations
 
@@ -37,12 +39,13 @@ SECTIONS = {
     "symbolic": "bench_symbolic",
     "mechanics": "bench_mechanics",
     "numeric": "bench_numeric",
+    "generate": "bench_generate",
 }
 
 
 #: Sections run in a process of their own: sympy's global cache would otherwise remember the
 #: derivations that the notebooks' panels made earlier in this process (the 3R would take 0.01 s).
-FRESH_PROCESS = ("symbolic",)
+FRESH_PROCESS = ("symbolic", "generate")
 
 
 def _in_fresh_process(section: str) -> dict:
@@ -88,6 +91,10 @@ def targets(results: dict) -> list[dict]:
                 _value(n, f"{robot}: generated C via ctypes (M_function)"), 2 * pin, "us")
             add(f"{robot}: numeric M(q), lambdified M_num, within 2x of pin.crba",
                 _value(n, f"{robot}: lambdified M_num (numpy, checked)"), 2 * pin, "us")
+    if "generate" in results:
+        g = results["generate"]
+        for name in [k for k in g if k.endswith("generate, solve and verify (4 exercises)")]:
+            add(f"one whole {name}", _value(g, name), 10.0, "s")
     return rows
 
 
@@ -122,6 +129,9 @@ def main(argv=None):
             module = importlib.import_module(SECTIONS[section])
         except ImportError as exc:
             print(f"   skipped: {exc}")
+            continue
+        if hasattr(module, "available") and (reason := module.available()):
+            print(f"   skipped: {reason}")
             continue
         if section in FRESH_PROCESS:
             figures = _in_fresh_process(section)

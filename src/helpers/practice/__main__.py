@@ -79,7 +79,7 @@ def main(argv=None) -> int:
         else:
             print(E.summary(exam))
             paths = E.write(exam, args.out, pdf=args.pdf) if args.out is not None else {}
-    except (RuntimeError, ValueError, FileNotFoundError, OSError) as exc:
+    except (ImportError, RuntimeError, ValueError, OSError) as exc:
         print(f"{p.prog} {args.command}: error: {exc}", file=sys.stderr)
         return 1
     for name, path in paths.items():
