@@ -137,6 +137,7 @@ def test_a_value_that_is_not_finite_is_refused():
     (["variant", "ex2", "--seed", "1.5"], r"seed must be a non-negative integer, got '1.5'"),
     (["exam", "--seed", "-3"], r"seed must be a non-negative integer"),
     (["exam"], r"the following arguments are required: --seed"),
+    (["variant", "ex1", "--seed", "3", "--pdf"], r"--pdf needs --out"),
     ([], r"the following arguments are required: \{exam,variant\}|required"),
 ])
 def test_bad_arguments_get_a_clear_message_and_exit_2(args, message):
@@ -154,6 +155,18 @@ def test_an_output_folder_that_cannot_be_written(tmp_path):
         assert result.returncode == 2, result.stdout + result.stderr
         assert "cannot write to the output folder" in result.stderr and str(blocker) in result.stderr
         assert "Traceback" not in result.stderr
+
+
+def test_a_missing_mathjax_copy_is_a_clear_error(tmp_path):
+    result = cli(FAKE_CLI, "exam", "--seed", 1, "--out", tmp_path, "--no-pdf", env={"R2_MATHJAX": str(tmp_path / "none")})
+    assert result.returncode == 1
+    assert "MathJax is not vendored" in result.stderr and "make vendor" in result.stderr
+    assert "Traceback" not in result.stderr
+
+
+def test_the_answers_must_be_plain_json():
+    with pytest.raises(ValueError, match="plain JSON"):
+        E.dumps({"x": np.float32(1.0)})
 
 
 # --- one variant -----------------------------------------------------------------------------------
@@ -226,8 +239,11 @@ def pdf_text(path: Path) -> str:
     return re.sub(r"\s+", "", text.replace("\u2212", "-"))
 
 
-def dh_entries(data) -> list[str]:
-    """The entries of the DH table(s) in a variant's data (keys containing 'dh'), as text."""
+def dh_entries(data) -> list[set[str]]:
+    """The entries of the DH table(s) in a variant's data (keys containing 'dh'), each as the set of
+    texts it may print as: a number with the pages' 6 digits or a family's fixed decimals, a
+    symbol as MathJax renders it in text (d_{c2} -> dc2, pi -> π). Zeros and multiples of pi/2
+    (printed as 0, π/2, ...) are left out."""
     entries = []
 
     def walk(x):
@@ -237,12 +253,11 @@ def dh_entries(data) -> list[str]:
         elif isinstance(x, (list, tuple)):
             for value in x:
                 walk(value)
-        elif isinstance(x, bool):
-            pass
-        elif isinstance(x, (int, float)):
-            entries.append(E.format_number(x))
-        elif isinstance(x, str):
-            entries.append(re.sub(r"[\s_{}]", "", x))
+        elif isinstance(x, (int, float)) and not isinstance(x, bool):
+            if abs(x / (math.pi / 2) - round(x / (math.pi / 2))) > 1e-9:
+                entries.append({E.format_number(x), f"{x:g}", *(f"{x:.{d}f}" for d in range(1, 5))})
+        elif isinstance(x, str) and x.strip() not in ("", "0"):
+            entries.append({re.sub(r"[\s_{}*]", "", x).replace("pi", "π")})
     for key, value in data.items():
         if "dh" in key.lower():
             walk(value)
@@ -257,12 +272,30 @@ def test_the_pdfs_hold_the_dh_tables_and_the_answers(two_runs):
     for x in document["exercises"]:
         entries = dh_entries(x["data"])
         tables += bool(entries)
-        for entry in entries:
-            if entry not in ("0", "0.0"):
-                assert entry in statement, f"exercise {x['number']}: DH entry {entry!r} not in statement.pdf"
+        for texts in entries:
+            assert any(t in statement for t in texts), f"exercise {x['number']}: DH entry {texts} not in statement.pdf"
         for a in x["answers"]:
             shown = re.sub(r"\s+", "", E.format_value(a))
             assert shown in solution, f"exercise {x['number']}: answer {a['name']} = {shown} not in solution.pdf"
             if registry == "fake":     # the statement page does not give the answers away
                 assert shown not in statement, a["name"]
-    assert tables >= 1
+    assert tables >= 1, f"no DH table (a data key containing 'dh') in {[sorted(x['data']) for x in document['exercises']]}"
+
+
+@pytest.mark.skipif(not PDF_TOOLS, reason="Chromium or the vendored MathJax is missing")
+def test_printing_refuses_a_page_that_is_not_offline_or_not_typeset(tmp_path):
+    from helpers.practice.pdf import print_pdfs
+    from helpers.practice.render import html_page
+
+    E.copy_mathjax(tmp_path)
+    body = ('<p>\\(x^\\)</p><img src="figures/missing.svg" alt="a missing figure">'
+            '<img src="https://cdn.example/x.png" alt="a remote figure">')
+    page = tmp_path / "bad.html"
+    page.write_text(html_page("bad", body, "vendor/mathjax/tex-mml-chtml.js"))
+    with pytest.raises(RuntimeError) as error:
+        print_pdfs([page])
+    message = str(error.value)
+    assert "refused https://cdn.example/x.png" in message
+    assert "images that did not load" in message and "missing.svg" in message
+    assert "MathJax errors" in message
+    assert not (tmp_path / "bad.pdf").exists()

@@ -68,6 +68,8 @@ def main(argv=None) -> int:
     args = p.parse_args(argv)
     if args.command == "variant" and args.family not in MODULES:
         p.error(f"unknown family {args.family!r}: choose one of {', '.join(MODULES)}")
+    if args.command == "variant" and args.pdf and args.out is None:
+        p.error("--pdf needs --out (the folder to write the pages and PDFs into)")
     if args.command == "exam" and args.out is None:
         args.out = Path("_build") / "exams" / str(args.seed)
     if args.out is not None and (reason := writable_folder(args.out)):

@@ -99,6 +99,8 @@ def dumps(document: dict) -> str:
         return json.dumps(document, sort_keys=True, indent=1, ensure_ascii=False, allow_nan=False) + "\n"
     except ValueError as exc:
         raise ValueError(f"answers.json: a value is not finite ({exc})") from None
+    except TypeError as exc:
+        raise ValueError(f"answers.json: the data must be plain JSON values ({exc})") from None
 
 
 def schema() -> dict:
@@ -142,9 +144,11 @@ def _unit(a: Answer) -> str:
 
 
 def figure_alt(v: Variant, fig) -> str:
-    """Alt text of a variant's figure: the family's own (``data['figure_alt']``) or one built from it."""
-    if isinstance(v.data.get("figure_alt"), str):
-        return v.data["figure_alt"]
+    """Alt text of a variant's figure: the family's own, as an ``alt`` attribute of its ``draw_figure``
+    function or as ``data['figure_alt']``, else one built from the title and the axes' titles."""
+    for alt in (getattr(v.draw_figure, "alt", None), v.data.get("figure_alt")):
+        if isinstance(alt, str) and alt.strip():
+            return alt.strip()
     titles = [ax.get_title() for ax in fig.axes if ax.get_title()]
     return f"Figure of the exercise “{v.title}”" + (": " + "; ".join(titles) if titles else "")
 

@@ -61,6 +61,7 @@ h1 { font-size: 1.6rem; } h2 { font-size: 1.3rem; border-bottom: 1px solid #999;
 table { border-collapse: collapse; margin: 0.6rem 0; } th, td { border: 1px solid #888; padding: 0.2rem 0.6rem; }
 figure { margin: 1rem 0; text-align: center; } figure img { max-width: 100%; max-height: 16rem; }
 figcaption { font-size: 0.9rem; color: #333; } .math.display { display: block; overflow-x: auto; }
+table.answers { width: 100%; } table.answers td.value code { overflow-wrap: anywhere; }
 .exercise { break-inside: auto; } .exercise + .exercise { break-before: page; }
 @page { size: A4; margin: 18mm 16mm; }
 """
