@@ -177,7 +177,7 @@ def _asked(v: Variant) -> str:
         unit = f" [{_e(a.unit)}]" if a.unit else ""
         note = f" — {_e(a.note)}" if a.note else ""
         items.append(f"<li>{_label(a)}{unit}: {kind}{note}</li>")
-    return "<h3>Asked</h3>\n<ol>\n" + "\n".join(items) + "\n</ol>\n"
+    return "<h3>Answers asked (kind, unit)</h3>\n<ol>\n" + "\n".join(items) + "\n</ol>\n"
 
 
 def _answers_table(v: Variant) -> str:

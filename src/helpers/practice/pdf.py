@@ -28,6 +28,9 @@ CHROMIUM_FLAGS = [
     "--disable-dev-shm-usage",
 ]
 TYPESET_TIMEOUT_MS = 60_000
+#: The page is laid out at the width of an A4 page's text (210 mm - 2 x 16 mm, in CSS px) and with
+#: print styles, so that what the page fits to its column (long formulas) is what gets printed.
+PRINT_WIDTH_PX = round((210 - 2 * 16) / 25.4 * 96)
 _PDF_DATE = re.compile(rb"/(CreationDate|ModDate) \(D:(\d{14})([^)]*)\)")
 
 
@@ -79,7 +82,8 @@ def print_pdfs(pages: Sequence[Path]) -> list[Path]:
         try:
             for path in map(Path, pages):
                 problems: list[str] = []
-                page = browser.new_page()
+                page = browser.new_page(viewport={"width": PRINT_WIDTH_PX, "height": 1000})
+                page.emulate_media(media="print")
                 page.route("**/*", lambda route: route.continue_() if route.request.url.startswith("file:")
                            else (problems.append(f"refused {route.request.url}"), route.abort())[1])
                 page.on("requestfailed", lambda r: problems.append(f"failed request {r.url}"))

@@ -47,12 +47,24 @@ def markdown_html(text: str) -> str:
 
 
 #: MathJax 3 configuration of the pages: TeX in, CommonHTML out, no context menu (nothing to load
-#: on demand beyond the fonts), and the \bm macro of the book's notation.
+#: on demand beyond the fonts), and the \bm macro of the book's notation. MathJax 3 does not break
+#: long displayed formulas, so once the page is typeset each display wider than its column is scaled
+#: down to fit (to 50% at most; beyond that it scrolls on screen): ``MathJax.startup.promise``
+#: resolves after that, so a printer that waits for it prints the fitted page.
 MATHJAX_CONFIG = r"""window.MathJax = {
   tex: {inlineMath: [['\\(', '\\)']], displayMath: [['\\[', '\\]']], processEscapes: false,
         macros: {bm: ['\\boldsymbol{#1}', 1]}},
   options: {enableMenu: false, renderActions: {assistiveMml: []}},
-  startup: {typeset: true}
+  startup: {pageReady: function () {
+    return MathJax.startup.defaultPageReady().then(function () {
+      document.querySelectorAll('mjx-container[display="true"]').forEach(function (box) {
+        var math = box.querySelector('mjx-math');
+        if (!math || math.offsetWidth <= box.clientWidth) return;
+        var base = parseFloat(box.style.fontSize) || 100;
+        box.style.fontSize = (base * Math.max(0.5, box.clientWidth / math.offsetWidth)).toFixed(1) + '%';
+      });
+    });
+  }}
 };"""
 
 PAGE_CSS = """body { font-family: "DejaVu Serif", Georgia, serif; max-width: 48rem; margin: 1.5rem auto;
@@ -64,6 +76,7 @@ figcaption { font-size: 0.9rem; color: #333; } .math.display { display: block; o
 table.answers { width: 100%; } table.answers td.value code { overflow-wrap: anywhere; }
 .exercise { break-inside: auto; } .exercise + .exercise { break-before: page; }
 @page { size: A4; margin: 18mm 16mm; }
+@media print { body { max-width: none; margin: 0; padding: 0; } }
 """
 
 
