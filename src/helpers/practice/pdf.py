@@ -10,6 +10,8 @@ Chromium (Skia) stamps ``/CreationDate`` and ``/ModDate`` with the time of print
 rewritten in place to one fixed date, ``SOURCE_DATE_EPOCH`` when it is set, else 2000-01-01 (same
 length, so the cross-reference offsets stay valid); the PDFs are then the same bytes for the same
 seed on the same machine and Chromium version (not promised across Chromium versions).
+A tagged PDF (Playwright's ``tagged=True``, with the document outline) is not made: Chromium names its
+structure elements after DOM node ids (``/ID (node00000007)``), which change from run to run.
 """
 from __future__ import annotations
 
