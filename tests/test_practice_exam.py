@@ -98,8 +98,22 @@ def test_answers_follow_the_schema_and_regenerate(registry, use_registry):
         assert x["seed"] == E.exercise_seed(SEED, i)
         alone = json.loads(generate(x["family"], x["seed"]).dumps())      # the variant command's seed
         assert {k: x[k] for k in alone} == alone
-        kinds = {a["kind"] for a in x["answers"]}
-        assert kinds <= {"number", "vector", "expression"} and x["checks"]
+        for a in x["answers"]:
+            if a["kind"] == "expression":
+                assert_expression_matches_its_values(a)
+
+
+def assert_expression_matches_its_values(a):
+    """What a grading script does with an expression answer: its text, evaluated at each sample point,
+    gives the stored value (here with sympy, on the file's own text; a page does it with math.js)."""
+    import sympy as sp
+
+    names = {v: sp.Symbol(v) for v in a["variables"]}
+    expr = sp.sympify(a["expression"].replace("^", "**"), locals=names)
+    assert {str(s) for s in expr.free_symbols} <= set(a["variables"])
+    for point, value in zip(a["points"], a["values"], strict=True):
+        got = float(expr.subs({names[k]: v for k, v in point.items()}))
+        assert abs(got - value) <= a["atol"] + a["rtol"] * abs(value), (a["name"], point, got, value)
 
 
 def test_the_schema_rejects_what_it_describes_as_wrong(use_registry):
@@ -123,6 +137,11 @@ def test_the_schema_rejects_what_it_describes_as_wrong(use_registry):
         answer[key] = saved
     del good["exercises"][0]["data"]
     assert not v.is_valid(good)
+
+
+def test_numbers_as_the_solution_page_prints_them():
+    assert [E.format_number(x) for x in (-0.0, 0, 1.23456789, -2.5e-7, 12345678.0)] == \
+        ["0", "0", "1.23457", "-2.5e-07", "1.23457e+07"]
 
 
 def test_a_value_that_is_not_finite_is_refused():
