@@ -128,6 +128,22 @@ def _checked_run(model: RobotModel, fault: Fault, q0, qd0, t_final: float, rate:
     fault.vector(0.0, model.n)  # checks the joint index
     return q0, qd0, np.arange(int(round(t_final * rate)) + 1) / rate
 
+def _edges(fault: Fault, t: np.ndarray, rate: float) -> list[float]:
+    """0, the fault's corners inside the run, t_final: the segments the integrator runs on.
+
+    A corner within 1e-6 of a sample is moved onto that sample (k / rate, the very float of ``t``):
+    onset + rise computed in floats (1.18 + 1.0 = 2.1799999999999997) would otherwise leave a segment
+    of 4e-16 s before the sample 2.18, on which LSODA fails.
+    """
+    corners = []
+    for c in fault.corners():
+        k = round(c * rate)
+        c = k / rate if abs(c * rate - k) < 1e-6 else c
+        if 0.0 < c < t[-1]:
+            corners.append(c)
+    return [0.0] + corners + [float(t[-1])]
+
+
 def simulate(model: RobotModel, values, control, fault: Fault, q0, qd0, t_final: float, rate: float = 1000.0,
              rtol: float = 1e-10, atol: float = 1e-12) -> Simulation:
     """Integrate M qdd + c + g = u - u_f from (q0, qd0) and sample the signals at ``rate`` Hz."""
@@ -139,7 +155,7 @@ def simulate(model: RobotModel, values, control, fault: Fault, q0, qd0, t_final:
         u = control(model, values, q, qd)
         return np.concatenate([qd, model.forward_dynamics(q, qd, u - fault.vector(tk, n), values)])
 
-    edges = [0.0] + [c for c in fault.corners() if 0.0 < c < t[-1]] + [t[-1]]
+    edges = _edges(fault, t, rate)
     x = np.concatenate([q0, qd0])
     states = [x[:, None]]
     for a, b in zip(edges[:-1], edges[1:]):
@@ -238,7 +254,7 @@ def simulate_lsoda(model: RobotModel, values, control: PDGravity, fault: Fault, 
         moving[fault_index] = value_at(tk)
         return df(moving)
 
-    edges = [0.0] + [c for c in fault.corners() if 0.0 < c < t[-1]] + [t[-1]]
+    edges = _edges(fault, t, rate)
     x = np.concatenate([q0, qd0])
     states = [x[None, :]]
     for a, b in zip(edges[:-1], edges[1:]):

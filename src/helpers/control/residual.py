@@ -23,6 +23,7 @@ trapezoidal rule, O(dt^2).
 """
 from __future__ import annotations
 
+from functools import lru_cache
 from typing import Callable
 
 import numpy as np
@@ -200,6 +201,51 @@ def residual_scalar_gain(t, p, beta, k: float) -> np.ndarray:
     w = np.zeros_like(p)
     w[1:] = a * (beta[:-1] + beta[1:]) - np.diff(p, axis=0)
     return k * lfilter([1.0], [1 + a * k, -(1 - a * k)], w, axis=0)
+
+
+def residual_response(shape: str, t: sp.Symbol, size=None, onset=None, k=None, rise=None) -> list[tuple]:
+    """The residual of a faulty joint in closed form: the solution of rdot = k (u_f - r), r = 0 before the fault,
+
+        r(t) = k int_{t0}^{t} exp(-k (t - s)) u_f(s) ds,                 t >= t0 (the onset),
+
+    for a step u_f = a (t >= t0) or a ramp u_f = a min((t - t0) / T, 1) (rise time T). Returns the
+    pieces [(start, end, r(t) on [start, end])] from the onset on (end = oo for the last); r -> a.
+    The integrals are done once with the symbols a, k, t0, T (``response_symbols``); the given
+    ``size``, ``onset``, ``k``, ``rise`` (numbers or expressions; None keeps the symbol) are then
+    substituted, floats as exact decimals.
+    """
+    pieces = _response_pieces(shape)
+    a, k_, t0, T, t_ = response_symbols()
+    values = {t_: t}
+    for symbol, value in ((a, size), (k_, k), (t0, onset), (T, rise)):
+        if value is not None:
+            values[symbol] = sp.Rational(repr(float(value))) if isinstance(value, (float, np.floating)) else sp.sympify(value)
+    return [tuple(sp.sympify(x).xreplace(values) for x in piece) for piece in pieces]
+
+
+def response_symbols() -> tuple[sp.Symbol, ...]:
+    """a (fault size), k (residual gain), t0 (onset), T (rise time of a ramp) and t, as in ``residual_response``."""
+    a = sp.Symbol("a", real=True)
+    return (a, *sp.symbols("k t0 T", positive=True), sp.Symbol("t", real=True))
+
+
+@lru_cache(maxsize=4)
+def _response_pieces(shape: str) -> tuple[tuple, ...]:
+    """The integrals in tau = t - t0: r = int_0^tau k exp(-k (tau - s)) u_f(t0 + s) ds."""
+    if shape not in ("step", "ramp"):
+        raise ValueError(f"shape must be 'step' or 'ramp', got {shape!r}")
+    a, k, t0, T, t = response_symbols()
+    tau, s = sp.symbols("tau s", positive=True)
+    kernel = k * sp.exp(-k * (tau - s))
+
+    def tidy(expr):  # a times a function of tau, then tau -> t - t0 (kept as a difference)
+        return a * sp.factor_terms(sp.simplify(sp.expand(expr / a))).subs(tau, t - t0)
+
+    if shape == "step":
+        return ((t0, sp.oo, tidy(sp.integrate(kernel * a, (s, 0, tau)))),)
+    ramp = sp.integrate(kernel * a * s / T, (s, 0, tau))
+    after = sp.integrate(kernel * a * s / T, (s, 0, T)) + sp.integrate(kernel * a, (s, T, tau))
+    return ((t0, t0 + T, tidy(ramp)), (t0 + T, sp.oo, tidy(after)))
 
 
 def _finite(x, n: int, name: str) -> np.ndarray:

@@ -13,6 +13,13 @@ turns (R) or slides (P) along z_{i-1}, so in Pinocchio
 ``pin.crba`` runs the Composite Rigid Body Algorithm, which shares no code with the moving-frames
 derivation. In Pinocchio 4.1 it fills the whole symmetric M, in a buffer that the next call reuses:
 ``crba_M`` returns a copy.
+
+``link_velocities`` reads the other moving-frames results off the same model: Pinocchio's
+``forwardKinematics`` gives the spatial velocity of each joint frame in that frame, and frame i of
+the DH table is the joint frame moved by X_i, so that
+
+    (^iw_i, ^iv_i) = X_i^{-1} . v_joint_i          (the motion of frame i, expressed in frame i),
+    ^iv_ci = ^iv_i + ^iw_i x ^ir_ci,   T_i = 1/2 v_joint_i^T I_i v_joint_i   (I_i: spatial inertia).
 """
 from __future__ import annotations
 
@@ -62,8 +69,8 @@ class PinocchioBuilder:
             raise ValueError(f"the robot also depends on {sorted(map(str, free))}: add them to params")
         self._f = sp.lambdify([self.params], exprs, modules="numpy")
 
-    def model(self, values) -> pin.Model:
-        """The model for ``values``: a dict {symbol: number} or a sequence in the order of params."""
+    def numbers(self, values) -> np.ndarray:
+        """The 17 numbers per link (theta, d without q_i, a, alpha, m, r_c, I_c) for ``values``."""
         if isinstance(values, dict):
             missing = [p for p in self.params if p not in values]
             if missing:
@@ -74,6 +81,11 @@ class PinocchioBuilder:
         x = np.array(self._f([float(v) for v in values]), dtype=float)
         if not np.all(np.isfinite(x)):
             raise ValueError("the parameter values give non-finite link data")
+        return x
+
+    def model(self, values) -> pin.Model:
+        """The model for ``values``: a dict {symbol: number} or a sequence in the order of params."""
+        x = self.numbers(values)
         model = pin.Model()
         parent, placement = 0, pin.SE3.Identity()
         for i, row in enumerate(self.table.rows):
@@ -85,6 +97,28 @@ class PinocchioBuilder:
             model.appendBodyToJoint(jid, pin.Inertia(m, r_c, I_c), X)
             parent, placement = jid, X
         return model
+
+
+def link_velocities(builder: PinocchioBuilder, values, q, qd) -> list[dict[str, np.ndarray | float]]:
+    """Per link i, from Pinocchio alone: ^iw_i, ^iv_i, ^iv_ci (in DH frame i) and T_i (module docstring)."""
+    q, qd = (np.asarray(x, dtype=float).reshape(-1) for x in (q, qd))
+    n = builder.table.n
+    if q.shape != (n,) or qd.shape != (n,):
+        raise ValueError(f"q and qd must have {n} entries, got {q.size} and {qd.size}")
+    x = builder.numbers(values)
+    model = builder.model(values)
+    data = model.createData()
+    pin.forwardKinematics(model, data, q, qd)
+    out = []
+    for i in range(n):
+        theta, d, a, alpha = x[17 * i: 17 * i + 4]
+        r_c = x[17 * i + 5: 17 * i + 8]
+        v_joint = data.v[i + 1]
+        v = _constant_part(theta, d, a, alpha).actInv(v_joint)
+        omega, v_o = np.array(v.angular), np.array(v.linear)
+        out.append({"omega": omega, "v": v_o, "v_c": v_o + np.cross(omega, r_c),
+                    "T": 0.5 * float(model.inertias[i + 1].vtiv(v_joint))})
+    return out
 
 
 def pinocchio_model(table: DHTable, links: list[LinkInertia], values: dict) -> pin.Model:

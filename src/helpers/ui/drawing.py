@@ -107,3 +107,57 @@ def draw_pr_robot(ax: Axes, q, d_c2=0.5, l2=1.0, *, rail=(-0.4, 2.2), annotate=T
         ax.annotate("$d_{c2}$", com2, xytext=(6, 6), textcoords="offset points", fontsize=11)
         ax.annotate("$q_2$", joint2 + 0.35 * np.array([1.0, 0.18]), color="#b03a2e", fontsize=12)
     return carriage, link2, com, joint
+
+
+def draw_two_joint_robot(ax: Axes, kinds: str, base, joint2, tip, axes, coms=(), gravity=None, annotate=True):
+    """A 2-DOF robot of a plane (RR, RP, PR or PP) in drawing coordinates (right, up); returns its artists.
+
+    ``base``: the position of joint 1 (where its guide starts, when it is prismatic); ``joint2``: the
+    position of joint 2 (the carriage of a prismatic joint 1); ``tip``: the end of link 2 (the carriage
+    of a prismatic joint 2); ``axes``: the unit directions, in the drawing, of the two joint axes
+    (used for prismatic joints: their guides); ``coms``: the centres of mass, drawn as red dots;
+    ``gravity``: a unit direction for a g_0 arrow, or None (a horizontal plane).
+    """
+    if len(kinds) != 2 or set(kinds) - {"R", "P"}:
+        raise ValueError(f"kinds must be two letters R or P, got {kinds!r}")
+    base, joint2, tip = (np.asarray(p, dtype=float).reshape(2) for p in (base, joint2, tip))
+    axes = [np.asarray(a, dtype=float).reshape(2) for a in axes]
+    artists = []
+    guide = dict(color="0.65", lw=9, solid_capstyle="butt", zorder=1)
+    if kinds[0] == "R":
+        draw_base(ax, base, size=0.12)
+    else:
+        along = float(np.dot(joint2 - base, axes[0]))
+        ends = [base + min(along, 0.0) * axes[0] - 0.15 * axes[0], base + max(along, 0.0) * axes[0] + 0.25 * axes[0]]
+        artists += ax.plot(*np.array(ends).T, **guide)
+        artists.append(ax.add_patch(Rectangle(joint2 - 0.07, 0.14, 0.14, color="#1f4e79", zorder=3)))
+    if kinds[0] == "R" and np.linalg.norm(joint2 - base) > 1e-9:
+        artists += ax.plot(*np.array([base, joint2]).T, **LINK)
+    if kinds[1] == "R":
+        artists += ax.plot(*np.array([joint2, tip]).T, **LINK)
+    else:
+        along = float(np.dot(tip - joint2, axes[1]))
+        ends = [joint2 + min(along, 0.0) * axes[1] - 0.1 * axes[1], joint2 + max(along, 0.0) * axes[1] + 0.2 * axes[1]]
+        artists += ax.plot(*np.array(ends).T, **dict(guide, lw=6))
+        artists += ax.plot(*np.array([tip - 0.3 * axes[1], tip]).T, **LINK)
+    for position, kind in ((base, kinds[0]), (joint2, kinds[1])):
+        if kind == "R":
+            artists += ax.plot(*position, **JOINT)
+    for com in coms:
+        artists += ax.plot(*np.asarray(com, dtype=float), marker="o", ms=7, color="#b03a2e", zorder=5)
+    points = np.array([base, joint2, tip, *[np.asarray(c, dtype=float).reshape(2) for c in coms]])
+    low, high = points.min(axis=0) - 0.45, points.max(axis=0) + 0.45
+    if gravity is not None:
+        g = np.asarray(gravity, dtype=float).reshape(2)
+        start = np.array([high[0] - 0.1, (low[1] + high[1]) / 2]) - 0.2 * g
+        ax.add_patch(FancyArrowPatch(start, start + 0.4 * g, arrowstyle="-|>", mutation_scale=14, lw=1.5))
+        if annotate:
+            ax.annotate("$g_0$", start + 0.2 * g, xytext=(6, 0), textcoords="offset points", fontsize=12)
+    if annotate:
+        for i, position in enumerate(((joint2 if kinds[0] == "P" else base), (tip if kinds[1] == "P" else joint2)), 1):
+            ax.annotate(f"$q_{i}$", position, xytext=(8, -16), textcoords="offset points", color="#b03a2e", fontsize=12)
+    ax.set_xlim(low[0], high[0])
+    ax.set_ylim(low[1], high[1])
+    ax.set_aspect("equal")
+    ax.axis("off")
+    return artists

@@ -1,0 +1,691 @@
+"""Family ex1: the dynamic model of a serial robot by moving frames, as in Exercise 1 of June 2024.
+
+A draw is a serial robot with 2-4 joints, revolute (R) or prismatic (P), in standard DH:
+
+    alpha_i in {0, +pi/2, -pi/2};  a_i, d_i either 0 or a symbol (d_i = q_i for a prismatic joint,
+    whose theta_i is 0 or pi/2),
+
+with link inertias under one of three assumptions, in frame i:
+
+    cylinder   (the exam's): the CoM on the link's axis, the inertia symmetric about that axis.
+               The axis of link i is x_i when a_i != 0, else z_{i-1}; with u = ^i z_{i-1} =
+               (0, sin alpha_i, cos alpha_i):
+                   a_i != 0:              ^ir_ci = (d_ci - a_i, 0, 0)     (CoM at d_ci from O_{i-1} along x_i)
+                   a_i = 0, R, d_i != 0:  ^ir_ci = (d_ci - d_i) u          (at d_ci from O_{i-1} along z_{i-1})
+                   otherwise:             ^ir_ci = -d_ci u                 (at d_ci behind O_i on z_{i-1})
+               ^iI_ci = diag with I_ci<axis> about the axis and I_ci<t> across it (t = z for
+               axis x, else x), as the exam writes diag(I_c1x, I_c1y, I_c1x) and diag(I_c2x, I_c2z, I_c2z);
+    principal: the same CoM, ^iI_ci = diag(I_cix, I_ciy, I_ciz) (principal axes along frame i);
+    generic:   ^ir_ci = (r_cix, r_ciy, r_ciz) and a full symmetric ^iI_ci (two-joint robots only).
+
+Asked: T_i of each link (when short enough to write) and the components of ^nw_n and ^nv_cn (the
+moving-frames recursion of ``moving_frames``), the entries of M(q), the number of coefficients of a
+minimal parametrization M(q) qdd = Y(q, qdd) rho (``parametrization``), and for some variants c(q, qd)
+from the Christoffel symbols and g(q) for gravity along -z_0 (``lagrange``).
+
+Verified independently with Pinocchio (``pinocchio_model``): M and every answered expression at its
+sample points (CRBA, RNEA, generalized gravity, body velocities and energies), Y rho against the
+CRBA's M qdd, the rank certificate of Y, and the coefficient count from Pinocchio models alone.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import numpy as np
+import pinocchio as pin
+import sympy as sp
+
+from helpers.practice.variant import Answer, Check, Variant, expression_answer, number_answer
+from helpers.robots.dh import DHTable, dh_table
+from helpers.robots.lagrange import coriolis_vector, gravity_vector, potential_energy_dh
+from helpers.robots.moving_frames import LinkInertia, LinkStep, inertia_from_steps, moving_frames, velocity_symbols
+from helpers.robots.parametrization import LinearParametrization, minimal_parametrization, rank_certificate
+from helpers.robots.pinocchio_model import PinocchioBuilder, coefficient_count, crba_M, link_velocities
+
+KEY = "ex1"
+TITLE = "Dynamic model of a serial robot by moving frames"
+INERTIAS = ("cylinder", "principal", "generic")
+ALPHA = {-1: -sp.pi / 2, 0: sp.S.Zero, 1: sp.pi / 2}
+ALPHA_TEXT = {-1: "-pi/2", 0: "0", 1: "pi/2"}
+G0 = sp.Symbol("g0", positive=True)
+
+# Size bounds of an exam exercise (reject the draw beyond them)
+MAX_COEFFICIENTS = 12            # a minimal parametrization with at most this many rho
+MAX_RHO_TERMS = 8                # rho-terms of one entry of M in the rho form
+MAX_ENTRY_OPS = 260              # count_ops of one entry of M, sum_l rho_l G_l[i, k], before shortening G
+MAX_C_TERMS = 12                 # c is asked (when drawn) if each c_i has at most this many terms
+MAX_T_OPS = 250                  # T_i is asked when its expanded form is at most this long
+MIN_EIGENVALUE_RATIO = 1e-6      # M must be positive definite: min/max eigenvalue at random points
+TOLERANCE = 1e-9                 # relative agreement with Pinocchio
+SAMPLE_SEED = 20240612           # the sample points of the expression answers (any fixed seed)
+
+
+@dataclass(frozen=True)
+class Joint:
+    """One DH row: joint kind, alpha_i = alpha pi/2, a_i (and d_i for R) a symbol or 0, theta_i = theta pi/2 for P."""
+
+    kind: str
+    alpha: int
+    a: bool
+    d: bool = False
+    theta: int = 0
+
+    def __post_init__(self):
+        if self.kind not in ("R", "P"):
+            raise ValueError(f"joint kind must be 'R' or 'P', got {self.kind!r}")
+        if self.alpha not in ALPHA:
+            raise ValueError(f"alpha must be -1, 0 or 1 (times pi/2), got {self.alpha!r}")
+        if self.kind == "P" and self.d:
+            raise ValueError("a prismatic joint has d_i = q_i: d must be False")
+        if self.theta not in (0, 1) or (self.kind == "R" and self.theta):
+            raise ValueError("theta must be 0 or 1 (times pi/2), and 0 for a revolute joint")
+
+
+@dataclass(frozen=True)
+class Params:
+    """A draw of the family: the DH rows, the inertia assumption, and what is asked beyond M and rho."""
+
+    joints: tuple[Joint, ...]
+    inertia: str = "cylinder"
+    gravity: bool = False            # ask g(q), gravity -g0 along z_0
+    ask_c: bool = False              # ask c(q, qd), if short enough (``MAX_C_TERMS``)
+
+    def __post_init__(self):
+        if not 2 <= len(self.joints) <= 4:
+            raise ValueError(f"a robot of this family has 2-4 joints, got {len(self.joints)}")
+        if self.inertia not in INERTIAS:
+            raise ValueError(f"inertia must be one of {INERTIAS}, got {self.inertia!r}")
+
+    @property
+    def n(self) -> int:
+        return len(self.joints)
+
+    @property
+    def kinds(self) -> str:
+        return "".join(j.kind for j in self.joints)
+
+
+# ---------------------------------------------------------------------------------------------------
+# The robot of a draw: DH table and link inertias
+# ---------------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Robot:
+    table: DHTable
+    links: tuple[LinkInertia, ...]
+    params: tuple[sp.Symbol, ...]    # every link parameter (g0 apart), in the exam's order
+    lengths: tuple[sp.Symbol, ...]   # the DH symbols a_i, d_i
+
+
+def _link(i: int, joint: Joint, a, d, inertia: str) -> LinkInertia:
+    m = sp.Symbol(f"m{i}", positive=True)
+    if inertia == "generic":
+        r_c = sp.Matrix(sp.symbols(f"r_c{i}x r_c{i}y r_c{i}z", real=True))
+        names = {(0, 0): "xx", (1, 1): "yy", (2, 2): "zz", (0, 1): "xy", (0, 2): "xz", (1, 2): "yz"}
+        I = sp.Matrix(3, 3, lambda j, k: sp.Symbol(f"I_c{i}{names[(min(j, k), max(j, k))]}", **(
+            {"positive": True} if j == k else {"real": True})))
+        return LinkInertia(m, r_c, I)
+    d_c = sp.Symbol(f"d_c{i}", positive=True)
+    if joint.a:
+        axis, r_c = 0, sp.Matrix([d_c - a, 0, 0])
+    else:
+        u = sp.Matrix([0, sp.sin(ALPHA[joint.alpha]), sp.cos(ALPHA[joint.alpha])])
+        axis = 1 if joint.alpha else 2
+        r_c = (d_c - d) * u if (joint.kind == "R" and joint.d) else -d_c * u
+    letters = "xyz"
+    if inertia == "cylinder":
+        across = "z" if axis == 0 else "x"
+        diag = [sp.Symbol(f"I_c{i}{letters[k] if k == axis else across}", positive=True) for k in range(3)]
+    else:
+        diag = [sp.Symbol(f"I_c{i}{letters[k]}", positive=True) for k in range(3)]
+    return LinkInertia(m, r_c, sp.diag(*diag))
+
+
+@lru_cache(maxsize=256)
+def robot(params: Params) -> Robot:
+    """The DH table and link inertias of a draw (see the module docstring)."""
+    rows, links, lengths = [], [], []
+    for i, joint in enumerate(params.joints, start=1):
+        a = sp.Symbol(f"a{i}", positive=True) if joint.a else sp.S.Zero
+        d = sp.Symbol(f"d{i}", positive=True) if joint.d else sp.S.Zero
+        lengths += [s for s in (a, d) if s != 0]
+        if joint.kind == "R":
+            rows.append((ALPHA[joint.alpha], a, d, None))
+        else:
+            rows.append((ALPHA[joint.alpha], a, None, joint.theta * sp.pi / 2))
+        links.append(_link(i, joint, a, d, params.inertia))
+    table = dh_table(rows, params.kinds)
+    # the exam's order: masses, DH lengths, CoM distances, then each link's inertia (by name)
+    masses = [L.m for L in links]
+    inertial = []
+    for L in links:
+        inertial += sorted((L.r_c.free_symbols | L.I_c.free_symbols) - set(lengths), key=lambda s: s.name)
+    d_cs = [s for s in inertial if s.name.startswith("d_c")]
+    rest = [s for s in inertial if not s.name.startswith("d_c")]
+    return Robot(table, tuple(links), tuple(masses + lengths + d_cs + rest), tuple(lengths))
+
+
+# ---------------------------------------------------------------------------------------------------
+# The derivation (library calls only), shared by reject and solve
+# ---------------------------------------------------------------------------------------------------
+@lru_cache(maxsize=4096)
+def _short_primitive(expr: sp.Expr) -> sp.Expr:
+    from helpers.ui.latex import pretty
+
+    return pretty(expr)
+
+
+def _short(expr: sp.Expr) -> sp.Expr:
+    """A short display form of a parameter-free trigonometric polynomial (``ui.latex.pretty``), cached
+    on its primitive part (2 cos q3 and cos q3 share the work)."""
+    content, primitive = sp.sympify(expr).as_content_primitive()
+    return content * _short_primitive(primitive)
+
+
+def _monomials(expr, q) -> dict:
+    """{monomial in everything but q: [its q-dependent parts]} for an expression (expanded)."""
+    groups: dict = {}
+    for term in sp.Add.make_args(sp.expand(expr)):
+        independent, dependent = term.as_independent(*q, as_Add=False)
+        number, monomial = independent.as_coeff_Mul()
+        groups.setdefault(monomial, []).append(number * dependent)
+    return groups
+
+
+def display_form(expr, q) -> sp.Expr:
+    """The same expression grouped by its monomials in everything but q (parameters, qd, rho), the
+    factor that depends on q shortened by ``_short``: -a3 (c2 c3 - s2 s3) qd1 becomes -a3 c23 qd1."""
+    ordered = sorted(_monomials(expr, q).items(), key=lambda kv: sp.default_sort_key(kv[0]))
+    return sp.Add(*(monomial * _short(sp.Add(*parts)) for monomial, parts in ordered))
+
+
+@dataclass
+class Core:
+    """The derivation up to the parametrization: enough to judge the size of the exercise."""
+
+    robot: Robot
+    q: tuple
+    qd: tuple
+    steps: list[LinkStep]
+    M: sp.Matrix                     # from the moving-frames recursion (expanded)
+    par: LinearParametrization
+    G: dict                          # {(l, i, k): G_l[i, k](q)}, M = sum_l rho_l G_l, G_l = d Y_l / d qdd
+    sizes: dict
+
+
+@lru_cache(maxsize=256)
+def core(params: Params) -> Core:
+    """Moving frames -> M(q) -> minimal parametrization, and the sizes of what would be asked."""
+    R = robot(params)
+    q = R.table.q
+    qd = velocity_symbols(q)
+    steps = moving_frames(R.table, list(R.links), qd)
+    M = inertia_from_steps(steps, list(R.links), qd)
+    par = minimal_parametrization(M, q, R.params)
+    n, r = len(q), par.n_coefficients
+    G = {}
+    for l in range(r):
+        for i in range(n):
+            for k in range(i, n):
+                entry = sp.expand(sp.diff(par.Y[i, l], par.qdd[k]))
+                if entry != 0:
+                    G[(l, i, k)] = entry
+    terms = [sum((l, i, k) in G for l in range(r)) for i in range(n) for k in range(i, n)]
+    ops = [sum(sp.count_ops(G[(l, i, k)]) + sp.count_ops(par.rho[l]) + 1 for l in range(r) if (l, i, k) in G)
+           for i in range(n) for k in range(i, n)]
+    sizes = {"coefficients": r, "rho_terms": max(terms), "entry_ops": max(ops)}
+    return Core(R, q, qd, steps, M, par, G, sizes)
+
+
+@dataclass
+class Solution:
+    core: Core
+    rho: tuple[sp.Symbol, ...]       # rho_1 ... rho_r, names for the coefficients core.par.rho
+    M_rho: sp.Matrix                 # M = sum_l rho_l G_l(q), each G_l[i, k] shortened for display
+    c_rho: sp.Matrix | None          # c(q, qd) from the Christoffel symbols of M_rho
+    g: sp.Matrix | None
+    answers: tuple[Answer, ...] = ()
+    asked_T: tuple[int, ...] = ()    # links whose T_i is asked
+
+    def __getattr__(self, name):     # robot, q, qd, steps, M, par, sizes: those of the core
+        if name == "core":
+            raise AttributeError(name)
+        return getattr(self.core, name)
+
+    @property
+    def rho_values(self) -> dict:
+        return dict(zip(self.rho, self.core.par.rho))
+
+    def in_parameters(self, expr):
+        """An expression of the rho form written in the link parameters (no expansion)."""
+        return sp.sympify(expr).xreplace(self.rho_values)
+
+
+@lru_cache(maxsize=64)
+def derive(params: Params) -> Solution:
+    """The core, then M in rho (shortened), c from the Christoffel symbols, g from U."""
+    C = core(params)
+    q, qd, n = C.q, C.qd, len(C.q)
+    rho = sp.symbols(f"rho1:{C.par.n_coefficients + 1}", real=True)
+    M_rho = sp.zeros(n, n)
+    for (l, i, k), entry in C.G.items():
+        M_rho[i, k] += rho[l] * _short(entry)
+        if k != i:
+            M_rho[k, i] = M_rho[i, k]
+    c_rho = coriolis_vector(M_rho, q, qd) if params.ask_c else None
+    if c_rho is not None and max(len(_monomials(c, q)) for c in c_rho) > MAX_C_TERMS:
+        c_rho = None  # too long to ask in an exam: this variant asks M (and g) only
+    g = None
+    if params.gravity:
+        g = gravity_vector(potential_energy_dh(C.robot.table, list(C.robot.links), sp.Matrix([0, 0, -G0])), q)
+    return Solution(C, rho, M_rho, c_rho, g)
+
+
+# ---------------------------------------------------------------------------------------------------
+# The family
+# ---------------------------------------------------------------------------------------------------
+#: Probability that a_i (and d_i, revolute joints) is a symbol, by number of joints: fewer on longer
+#: chains, whose expressions would otherwise often exceed the size bounds (a rejected draw costs time).
+P_LENGTH = {2: (0.6, 0.35), 3: (0.55, 0.3), 4: (0.35, 0.15)}
+
+
+def _draw_joint(rng: np.random.Generator, first: bool, n: int) -> Joint:
+    kind = "R" if rng.random() < (0.85 if first else 0.7) else "P"
+    alpha = int(rng.choice([-1, 0, 1], p=[0.3, 0.35, 0.35]))
+    p_a, p_d = P_LENGTH[n]
+    a = bool(rng.random() < p_a)
+    if kind == "R":
+        return Joint("R", alpha, a, bool(rng.random() < p_d))
+    return Joint("P", alpha, a, False, int(rng.integers(0, 2)))
+
+
+def structural_reason(params: Params) -> str | None:
+    """Degenerate kinematics that need no derivation to see."""
+    for i, (j, nxt) in enumerate(zip(params.joints, params.joints[1:]), start=1):
+        if j.kind == nxt.kind == "R" and j.alpha == 0 and not j.a:
+            return f"joints {i} and {i + 1} turn about the same axis"
+        if j.kind == nxt.kind == "P" and j.alpha == 0:
+            return f"joints {i} and {i + 1} slide along parallel axes"
+    if params.kinds == "P" * params.n:
+        return "a Cartesian robot: M is constant"
+    return None
+
+
+def _positive_definite_ratio(R: Robot, rng: np.random.Generator) -> float:
+    builder = PinocchioBuilder(R.table, list(R.links), R.params)
+    worst = math.inf
+    for _ in range(3):
+        values = _parameter_values(R.params, rng)
+        model = builder.model(values)
+        M = crba_M(model, rng.uniform(-math.pi, math.pi, R.table.n))
+        eig = np.linalg.eigvalsh(M)
+        worst = min(worst, eig[0] / eig[-1])
+    return worst
+
+
+def _parameter_values(symbols, rng: np.random.Generator) -> list[float]:
+    """Random values: positive parameters in [0.5, 2], signed ones (products of inertia, CoM offsets) in [-0.3, 0.3]."""
+    return [float(rng.uniform(0.5, 2.0)) if s.is_positive else float(rng.uniform(-0.3, 0.3)) for s in symbols]
+
+
+class DynamicsFamily:
+    key = KEY
+    title = TITLE
+
+    def draw(self, rng: np.random.Generator) -> Params:
+        n = int(rng.choice([2, 3, 3, 4]))
+        joints = tuple(_draw_joint(rng, i == 0, n) for i in range(n))
+        inertia = str(rng.choice(["cylinder", "principal", "generic"], p=[0.6, 0.3, 0.1]))
+        if inertia == "generic" and n > 2:
+            inertia = "cylinder"
+        gravity = bool(rng.random() < 0.5)
+        ask_c = bool(n <= 3 and rng.random() < 0.5)
+        return Params(joints, inertia, gravity, ask_c)
+
+    def reject(self, params: Params) -> str | None:
+        reason = structural_reason(params)
+        if reason:
+            return reason
+        sol = core(params)
+        s = sol.sizes
+        if not sol.M.free_symbols & set(sol.q):
+            return "M does not depend on q"
+        if s["coefficients"] > MAX_COEFFICIENTS:
+            return f"{s['coefficients']} dynamic coefficients (at most {MAX_COEFFICIENTS})"
+        if s["rho_terms"] > MAX_RHO_TERMS:
+            return f"an entry of M has {s['rho_terms']} terms in rho (at most {MAX_RHO_TERMS})"
+        if s["entry_ops"] > MAX_ENTRY_OPS:
+            return f"an entry of M has {s['entry_ops']} operations (at most {MAX_ENTRY_OPS})"
+        ratio = _positive_definite_ratio(sol.robot, np.random.default_rng(SAMPLE_SEED))
+        if not ratio > MIN_EIGENVALUE_RATIO:
+            return f"M(q) is (nearly) singular: min/max eigenvalue {ratio:.1e}"
+        return None
+
+    def solve(self, params: Params) -> Solution:
+        sol = derive(params)
+        if not sol.answers:
+            sol.answers, sol.asked_T = _answers(params, sol)
+        return sol
+
+    def verify(self, params: Params, solution: Solution) -> list[Check]:
+        return _verify(params, solution)
+
+    def variant(self, seed: int, params: Params, solution: Solution, checks) -> Variant:
+        return Variant(KEY, seed, TITLE, data(params, solution), statement(params, solution),
+                       solution_text(params, solution, checks), solution.answers, tuple(checks),
+                       draw_figure=lambda fig: draw_figure(fig, params))
+
+
+FAMILY = DynamicsFamily()
+
+
+# ---------------------------------------------------------------------------------------------------
+# Answers
+# ---------------------------------------------------------------------------------------------------
+def _unit(kind_i: str, kind_k: str | None = None) -> str:
+    if kind_k is None:
+        return "N m" if kind_i == "R" else "N"
+    return {"RR": "kg m^2", "RP": "kg m", "PR": "kg m", "PP": "kg"}[kind_i + kind_k]
+
+
+def _answers(params: Params, sol: Solution) -> tuple[tuple[Answer, ...], tuple[int, ...]]:
+    rng = np.random.default_rng(SAMPLE_SEED)
+    n, kinds = params.n, params.kinds
+    answers = []
+    asked_T = tuple(i for i, step in enumerate(sol.steps, start=1) if sp.count_ops(step.T) <= MAX_T_OPS)
+    for i in asked_T:
+        answers.append(expression_answer(f"T{i}", f"T_{{{i}}}", display_form(sol.steps[i - 1].T, sol.q), rng, unit="J"))
+    last = sol.steps[-1]
+    for name, label, vector, unit in (("w", r"\omega_{%d}" % n, last.omega, "rad/s"),
+                                      ("vc", r"v_{c%d}" % n, last.v_c, "m/s")):
+        for k, axis in enumerate("xyz"):
+            answers.append(expression_answer(f"{name}{n}_{axis}", rf"\left({{}}^{{{n}}}{label}\right)_{axis}",
+                                             display_form(vector[k], sol.q), rng, unit=unit))
+    for i in range(n):
+        for k in range(i, n):
+            answers.append(expression_answer(f"M{i + 1}{k + 1}", rf"M_{{{i + 1}{k + 1}}}(\boldsymbol q)",
+                                             sol.in_parameters(sol.M_rho[i, k]), rng, unit=_unit(kinds[i], kinds[k])))
+    answers.append(number_answer(
+        "n_rho", r"\dim \boldsymbol\rho", sol.par.n_coefficients, rtol=0.0, atol=0.01,
+        note="the basis of rho is not unique: its number of coefficients is asked, and M(q) entry by entry"))
+    if sol.c_rho is not None:
+        for i in range(n):
+            answers.append(expression_answer(f"c{i + 1}", rf"c_{{{i + 1}}}(\boldsymbol q, \dot{{\boldsymbol q}})",
+                                             sol.in_parameters(display_form(sol.c_rho[i], sol.q)), rng,
+                                             unit=_unit(kinds[i])))
+    if sol.g is not None:
+        for i in range(n):
+            answers.append(expression_answer(f"g{i + 1}", rf"g_{{{i + 1}}}(\boldsymbol q)", display_form(sol.g[i], sol.q), rng,
+                                             unit=_unit(kinds[i])))
+    return tuple(answers), asked_T
+
+
+# ---------------------------------------------------------------------------------------------------
+# Verification: Pinocchio, a second algorithm sharing no code with the derivation
+# ---------------------------------------------------------------------------------------------------
+class _Reference:
+    """Pinocchio's numbers for the robot of a solution, at any (parameters, q, qd)."""
+
+    def __init__(self, sol: Solution):
+        self.sol = sol
+        self.params = sol.robot.params
+        self.builder = PinocchioBuilder(sol.robot.table, list(sol.robot.links), self.params)
+        self.fill = np.random.default_rng(SAMPLE_SEED + 1)
+
+    def state(self, point: dict):
+        """(parameter values, g0, q, qd, qdd) at a sample point, filling what it does not fix."""
+        sol = self.sol
+        values = [point.get(s.name, v) for s, v in zip(self.params, _parameter_values(self.params, self.fill))]
+        g0 = point.get(G0.name, float(self.fill.uniform(0.5, 2.0)))
+        q = [point.get(s.name, float(self.fill.uniform(-math.pi, math.pi))) for s in sol.q]
+        qd = [point.get(s.name, float(self.fill.uniform(-2, 2))) for s in sol.qd]
+        qdd = [point.get(s.name, float(self.fill.uniform(-2, 2))) for s in sol.par.qdd]
+        return values, g0, np.array(q), np.array(qd), np.array(qdd)
+
+    def quantity(self, name: str, point: dict) -> float:
+        """The answered quantity ``name`` (M12, c1, g2, T3, w3_x, vc3_y, ...) from Pinocchio at ``point``."""
+        values, g0, q, qd, _ = self.state(point)
+        model = self.builder.model(values)
+        data = model.createData()
+        n = len(q)
+        kind, index = name.rstrip("0123456789_xyz"), name[len(name.rstrip("0123456789_xyz")):]
+        if kind == "M":
+            return float(crba_M(model, q, data)[int(index[0]) - 1, int(index[1]) - 1])
+        if kind == "c":
+            model.gravity = pin.Motion(np.zeros(3), np.zeros(3))
+            return float(pin.rnea(model, data, q, qd, np.zeros(n))[int(index) - 1])
+        if kind == "g":
+            model.gravity = pin.Motion(np.array([0.0, 0.0, -g0]), np.zeros(3))
+            return float(pin.computeGeneralizedGravity(model, data, q)[int(index) - 1])
+        links = link_velocities(self.builder, values, q, qd)
+        if kind == "T":
+            return float(links[int(index) - 1]["T"])
+        link, axis = index.split("_")
+        key = {"w": "omega", "vc": "v_c", "v": "v"}[kind]
+        return float(links[int(link) - 1][key]["xyz".index(axis)])
+
+
+def _verify(params: Params, sol: Solution) -> list[Check]:
+    ref = _Reference(sol)
+    rng = np.random.default_rng(SAMPLE_SEED + 2)
+    n, checks = params.n, []
+
+    # 1. M from the moving frames against the CRBA at random parameters and configurations
+    M_f = sp.lambdify((sol.q, ref.params), sol.M, modules="numpy", cse=True)
+    Y_f = sol.par.Y_num
+    err_M = err_Y = 0.0
+    for _ in range(5):
+        values = _parameter_values(ref.params, rng)
+        q, qdd = rng.uniform(-math.pi, math.pi, n), rng.normal(size=n)
+        M_pin = crba_M(ref.builder.model(values), q)
+        scale = max(1.0, float(np.abs(M_pin).max()))
+        err_M = max(err_M, float(np.abs(np.array(M_f(q, values), dtype=float) - M_pin).max()) / scale)
+        rho = sol.par.rho_num(dict(zip(ref.params, values)))
+        err_Y = max(err_Y, float(np.abs(Y_f(q, qdd) @ rho - M_pin @ qdd).max()) / scale)
+    checks.append(Check("M(q) vs Pinocchio CRBA", err_M <= TOLERANCE,
+                        f"max |M - M_CRBA| / max(1, |M|) = {err_M:.1e} at 5 random parameter values and q "
+                        f"(bound {TOLERANCE:g})", err_M, TOLERANCE))
+    checks.append(Check("Y rho vs M_CRBA qdd", err_Y <= TOLERANCE,
+                        f"max |Y(q, qdd) rho - M_CRBA(q) qdd| / max(1, |M|) = {err_Y:.1e} at 5 random points "
+                        f"(bound {TOLERANCE:g})", err_Y, TOLERANCE))
+
+    # 2. minimality: the rank certificate and the count from Pinocchio alone
+    r = sol.par.n_coefficients
+    cert = rank_certificate(sol.par)
+    checks.append(Check("rank certificate of Y", cert["rank"] == r,
+                        f"rank of Y stacked over {cert['samples']} random (q, qdd) = {cert['rank']}, "
+                        f"coefficients {r}, smallest/largest singular value {cert['smallest_over_largest_sv']:.1e}",
+                        float(abs(cert["rank"] - r)), 0.0))
+    count = coefficient_count(sol.robot.table, list(sol.robot.links), ref.params)
+    checks.append(Check("coefficient count from Pinocchio alone", count == r,
+                        f"rank of M_CRBA qdd over random parameter samples = {count}, coefficients {r}",
+                        float(abs(count - r)), 0.0))
+
+    # 3. every expression answer at its own sample points
+    worst, where = 0.0, ""
+    for answer in sol.answers:
+        if answer.kind != "expression":
+            continue
+        for point, value in zip(answer.points, answer.values):
+            expected = ref.quantity(answer.name, point)
+            err = abs(value - expected) / max(1.0, abs(expected))
+            if err > worst or not where:
+                worst, where = err, answer.name
+    checks.append(Check("answers vs Pinocchio at their sample points", worst <= TOLERANCE,
+                        f"max relative error {worst:.1e} (at {where}) over {sum(a.kind == 'expression' for a in sol.answers)} "
+                        f"expressions x 5 points: M (CRBA), T_i and ^nw_n, ^nv_cn (body velocities), c (RNEA), "
+                        f"g (generalized gravity); bound {TOLERANCE:g}", worst, TOLERANCE))
+    return checks
+
+
+# ---------------------------------------------------------------------------------------------------
+# Data and figure
+# ---------------------------------------------------------------------------------------------------
+def _text(expr) -> str:
+    return str(sp.sympify(expr)).replace("**", "^")
+
+
+def data(params: Params, sol: Solution) -> dict:
+    """The statement data, JSON-able: the DH table (symbolic lengths as names), joint types, inertias, gravity."""
+    R = robot(params)
+    rows = []
+    for row, joint in zip(R.table.rows, params.joints):
+        rows.append({"alpha": ALPHA_TEXT[joint.alpha], "a": _text(row.a), "d": _text(row.d),
+                     "theta": _text(row.theta), "joint": row.joint})
+    links = [{"m": _text(L.m), "r_c": [_text(x) for x in L.r_c], "I_c": [[_text(x) for x in row] for row in L.I_c.tolist()]}
+             for L in R.links]
+    return {"n": params.n, "joints": params.kinds, "dh": rows, "inertia": params.inertia, "links": links,
+            "gravity": ["0", "0", "-g0"] if params.gravity else None,
+            "asked": [f"T{i}" for i in sol.asked_T] + [f"omega{params.n}", f"v_c{params.n}", "M", "n_rho"]
+            + (["c"] if sol.c_rho is not None else []) + (["g"] if params.gravity else [])}
+
+
+def figure_values(params: Params) -> tuple[list[float], np.ndarray]:
+    """Lengths for the drawing (0.5 m for a_i, 0.3 m for d_i) and a configuration to show."""
+    R = robot(params)
+    values = [0.5 if s.name.startswith("a") else 0.3 for s in R.lengths]
+    q = np.array([0.5 if j.kind == "R" else 0.3 for j in params.joints])
+    return values, q
+
+
+def draw_figure(fig, params: Params) -> None:
+    """The arm with its DH frames (``ui.arm3d``), at a configuration that shows every joint."""
+    from helpers.ui.arm3d import draw_dh_arm, frames_function
+
+    R = robot(params)
+    values, q = figure_values(params)
+    frames = frames_function(R.table, R.lengths)(q, values)
+    ax = fig.add_subplot(projection="3d")
+    first = params.joints[0]
+    draw_dh_arm(ax, frames, axis_length=0.15, column=0.4 if (first.kind == "R" and not first.a and not first.d) else 0.0)
+    ax.view_init(elev=20, azim=-60)
+
+
+def june2024_params() -> Params:
+    """The exam's Exercise 1 as a draw of this family: its DH table (``exams.june2024.ex1.TABLE``), cylinders."""
+    from helpers.exams.june2024 import ex1
+
+    joints = []
+    for row in ex1.TABLE.rows:
+        alpha = {v: k for k, v in ALPHA.items()}[sp.sympify(row.alpha)]
+        joints.append(Joint(row.joint, alpha, row.a != 0, row.joint == "R" and row.d != 0,
+                            0 if row.joint == "R" else int(sp.sympify(row.theta / (sp.pi / 2)))))
+    return Params(tuple(joints), "cylinder", gravity=False, ask_c=False)
+
+
+# ---------------------------------------------------------------------------------------------------
+# Statement and solution (Markdown, the book's notation)
+# ---------------------------------------------------------------------------------------------------
+ASSUMPTIONS = {
+    "cylinder": "each link is a body of revolution about its axis ($x_i$ when $a_i \\neq 0$, otherwise "
+                "$z_{i-1}$): its centre of mass $c_i$ lies on that axis, at distance $d_{ci}$ from the joint, "
+                "and its principal axes of inertia are along frame $i$, two of the moments being equal",
+    "principal": "the centre of mass $c_i$ of each link lies on the link's axis ($x_i$ when $a_i \\neq 0$, "
+                 "otherwise $z_{i-1}$), at distance $d_{ci}$ from the joint, and the principal axes of "
+                 "inertia are along frame $i$",
+    "generic": "the links are generic rigid bodies: the centre of mass and the inertia tensor are arbitrary",
+}
+
+
+def _l(expr, q) -> str:
+    from helpers.ui.latex import latex
+
+    return latex(expr, q)
+
+
+def _inertia_latex(I: sp.Matrix, q) -> str:
+    if I.is_diagonal():
+        return r"\mathrm{diag}\left(" + ", ".join(_l(I[k, k], q) for k in range(3)) + r"\right)"
+    return _l(I, q)
+
+
+def _dh_markdown(R: Robot) -> str:
+    q = R.table.q
+    lines = [r"| $i$ | joint | $\alpha_i$ | $a_i$ | $d_i$ | $\theta_i$ |", "|:-:|:-:|:-:|:-:|:-:|:-:|"]
+    for i, row in enumerate(R.table.rows, start=1):
+        lines.append(f"| {i} | {'revolute' if row.joint == 'R' else 'prismatic'} | ${sp.latex(row.alpha)}$ | "
+                     f"${_l(row.a, q)}$ | ${_l(row.d, q)}$ | ${_l(row.theta, q)}$ |")
+    return "\n".join(lines)
+
+
+def _asked_T_text(sol: Solution, n: int) -> str:
+    if not sol.asked_T:
+        return ""
+    names = ", ".join(f"$T_{{{i}}}$" for i in sol.asked_T)
+    return f" Give {names} and the three components of ${{}}^{{{n}}}\\boldsymbol\\omega_{{{n}}}$ and ${{}}^{{{n}}}\\boldsymbol v_{{c{n}}}$."
+
+
+def statement(params: Params, sol: Solution) -> str:
+    R, q, n = sol.robot, sol.q, params.n
+    links = "\n".join(
+        rf"- link {i}: mass $m_{{{i}}}$, ${{}}^{{{i}}}\boldsymbol r_{{c{i}}} = {_l(L.r_c, q)}$, "
+        rf"${{}}^{{{i}}}\boldsymbol I_{{c{i}}} = {_inertia_latex(L.I_c, q)}$"
+        for i, L in enumerate(R.links, start=1))
+    gravity = (r"Gravity acts along $-\boldsymbol z_0$: $\boldsymbol g_0 = (0, 0, -g_0)^T$ in frame 0."
+               if params.gravity else "")
+    items = [f"Compute ${{}}^i\\boldsymbol\\omega_i$, ${{}}^i\\boldsymbol v_i$, ${{}}^i\\boldsymbol v_{{ci}}$ and the kinetic "
+             f"energy $T_i$ of every link with the moving-frames method.{_asked_T_text(sol, n)}",
+             r"Give the inertia matrix $\boldsymbol M(\boldsymbol q)$ (its entries $M_{ik}$, $i \le k$).",
+             r"Find a minimal linear parametrization $\boldsymbol M(\boldsymbol q)\ddot{\boldsymbol q} = "
+             r"\boldsymbol Y(\boldsymbol q, \ddot{\boldsymbol q})\,\boldsymbol\rho$. How many dynamic coefficients "
+             r"does $\boldsymbol\rho$ have? (The choice of $\boldsymbol\rho$ is not unique: give their number; "
+             r"$\boldsymbol M$ is checked entry by entry.)"]
+    if sol.c_rho is not None:
+        items.append(r"Give $\boldsymbol c(\boldsymbol q, \dot{\boldsymbol q})$ from the Christoffel symbols of $\boldsymbol M$.")
+    if params.gravity:
+        items.append(r"Give the gravity term $\boldsymbol g(\boldsymbol q)$.")
+    asked = "\n".join(f"{k}. {item}" for k, item in enumerate(items, start=1))
+    return (f"The {n}-joint robot ({params.kinds}) has the Denavit-Hartenberg table (standard convention, "
+            f"joint variables $q_i$):\n\n{_dh_markdown(R)}\n\n"
+            f"Inertial data, in frame $i$: {ASSUMPTIONS[params.inertia]}.\n\n{links}\n\n{gravity}\n\n"
+            f"Asked:\n\n{asked}\n")
+
+
+def solution_text(params: Params, sol: Solution, checks=()) -> str:
+    q, qd, n = sol.q, sol.qd, params.n
+    out = ["**Moving frames.** With ${}^0\\boldsymbol\\omega_0 = {}^0\\boldsymbol v_0 = \\boldsymbol 0$ and, for link $i$ "
+           "($\\sigma_i = 1$ for a prismatic joint),\n\n"
+           "$$ {}^i\\boldsymbol\\omega_i = {}^{i-1}R_i^T\\left({}^{i-1}\\boldsymbol\\omega_{i-1} + (1-\\sigma_i)\\dot q_i\\boldsymbol z\\right),\\quad "
+           "{}^i\\boldsymbol v_i = {}^{i-1}R_i^T\\left({}^{i-1}\\boldsymbol v_{i-1} + \\sigma_i\\dot q_i\\boldsymbol z\\right) + "
+           "{}^i\\boldsymbol\\omega_i\\times{}^i\\boldsymbol r_{i-1,i} $$\n\n"
+           "$$ {}^i\\boldsymbol v_{ci} = {}^i\\boldsymbol v_i + {}^i\\boldsymbol\\omega_i\\times{}^i\\boldsymbol r_{ci},\\qquad "
+           "T_i = \\tfrac12 m_i\\,\\|{}^i\\boldsymbol v_{ci}\\|^2 + \\tfrac12\\,{}^i\\boldsymbol\\omega_i^T\\,{}^i\\boldsymbol I_{ci}\\,{}^i\\boldsymbol\\omega_i $$\n"]
+    for i, step in enumerate(sol.steps, start=1):
+        vec = {k: sp.Matrix([display_form(e, q) for e in v]) for k, v in (("w", step.omega), ("v", step.v), ("vc", step.v_c))}
+        line = (f"- link {i}: ${{}}^{{{i}}}\\boldsymbol\\omega_{{{i}}} = {_l(vec['w'], q)}$, "
+                f"${{}}^{{{i}}}\\boldsymbol v_{{{i}}} = {_l(vec['v'], q)}$, "
+                f"${{}}^{{{i}}}\\boldsymbol v_{{c{i}}} = {_l(vec['vc'], q)}$")
+        if i in sol.asked_T:
+            line += f",\n\n  $$ T_{{{i}}} = {_l(display_form(step.T, q), q)} $$"
+        else:
+            line += f" ($T_{{{i}}}$ from the formula above: too long to write out here)"
+        out.append(line)
+    rho_defs = "\n".join(f"- $\\rho_{{{l + 1}}} = {_l(value, q)}$" for l, value in enumerate(sol.par.rho))
+    entries = "\n".join(f"$$ M_{{{i + 1}{k + 1}}} = {_l(sol.M_rho[i, k], q)} $$"
+                        for i in range(n) for k in range(i, n))
+    out.append(f"\n**Inertia matrix.** $\\boldsymbol M(\\boldsymbol q)$ is the Hessian of $T = \\sum_i T_i$ in "
+               f"$\\dot{{\\boldsymbol q}}$. Written with the dynamic coefficients below (symmetric, $M_{{ki}} = M_{{ik}}$):\n\n{entries}\n")
+    Y = sp.zeros(n, sol.par.n_coefficients)
+    for l, r in enumerate(sol.rho):
+        for i in range(n):
+            Y[i, l] = sp.Add(*(sol.M_rho[i, k].coeff(r) * sol.par.qdd[k] for k in range(n)))
+    Y_entries = ", ".join(f"$Y_{{{i + 1},{l + 1}}} = {_l(Y[i, l], q)}$" for i in range(n)
+                          for l in range(sol.par.n_coefficients) if Y[i, l] != 0)
+    out.append(f"**Minimal parametrization.** $\\boldsymbol M(\\boldsymbol q)\\ddot{{\\boldsymbol q}} = "
+               f"\\boldsymbol Y(\\boldsymbol q, \\ddot{{\\boldsymbol q}})\\boldsymbol\\rho$ with "
+               f"**{sol.par.n_coefficients} coefficients** (one choice among many bases):\n\n{rho_defs}\n\n"
+               f"and the nonzero entries of $\\boldsymbol Y$: {Y_entries}.\n")
+    if sol.c_rho is not None:
+        cs = "\n".join(f"$$ c_{{{i + 1}}} = {_l(display_form(sol.c_rho[i], q), q)} $$" for i in range(n))
+        out.append("**Coriolis and centrifugal terms.** $c_i = \\dot{\\boldsymbol q}^T C_i(\\boldsymbol q)\\dot{\\boldsymbol q}$, "
+                   "$C_i = \\tfrac12\\left(\\partial M_i/\\partial\\boldsymbol q + (\\partial M_i/\\partial\\boldsymbol q)^T - "
+                   "\\partial M/\\partial q_i\\right)$ ($M_i$ the $i$-th column of $M$):\n\n" + cs + "\n")
+    if sol.g is not None:
+        gs = "\n".join(f"$$ g_{{{i + 1}}} = {_l(display_form(sol.g[i], q), q)} $$" for i in range(n))
+        out.append("**Gravity.** $U = -\\sum_i m_i\\,\\boldsymbol g_0^T\\boldsymbol p_{ci}(\\boldsymbol q)$ and "
+                   "$\\boldsymbol g(\\boldsymbol q) = (\\partial U/\\partial\\boldsymbol q)^T$:\n\n" + gs + "\n")
+    if checks:
+        out.append("**Verified** (independently of the derivation):\n\n" + "\n".join(
+            f"- {c.name}: {'passed' if c.passed else 'FAILED'}; {c.detail}" for c in checks) + "\n")
+    return "\n".join(out)

@@ -1,0 +1,588 @@
+"""Family ex4: actuator fault detection with the generalized-momentum residual, as in Exercise 4 of June 2024.
+
+A draw is a 2-DOF robot of a plane, RR, RP, PR or PP, from its DH table (``dh``, ``moving_frames``;
+the PR is the exam's robot), in a vertical plane (gravity along one axis of the plane) or a
+horizontal one (no gravity), under PD control with gravity compensation
+
+    u = K_P (q_d - q) - K_D qd + g(q),      starting at rest at q = 0,
+
+and an actuator fault u_f on one joint from the onset t0: a step of size a, or a ramp reaching a after
+a rise time T. The model M(q) qdd + c(q, qd) + g(q) = u - u_f (``lagrange``), the momentum
+p = M(q) qd, alpha_i = -1/2 qd^T dM/dq_i qd + g_i and the residual
+r = K (int (u - alpha - r) dtau - (p - p(0))) (``control.residual``) give rdot = K (u_f - r): the
+faulty joint's residual is the fault filtered at first order (``residual_response``), the others
+stay zero.
+
+Asked: M, c, g, alpha_i, p_i (expressions), r_j(t) of the faulty joint (an expression in t) and its
+steady state, and which residuals respond (0/1 flags).
+
+Verified: the model, p and alpha against Pinocchio (CRBA, RNEA, generalized gravity, Coriolis matrix)
+at the answers' sample points; the closed form r_j(t) against rdot = k (u_f - r) (sympy); and a
+simulated closed loop (``control.fault_sim``) sampled at 1 kHz, whose discrete residual follows
+r_j(t), settles at a, while the other residual stays near zero.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+import pinocchio as pin
+import sympy as sp
+
+from helpers.control.fault_sim import Fault, PDGravity, simulate_lsoda
+from helpers.control.residual import MomentumTerms, alpha, generalized_momentum, residual_from_momentum, residual_response
+from helpers.practice.variant import Answer, Check, Variant, expression_answer, number_answer, plain, vector_answer
+from helpers.robots.dh import DHTable, dh_table
+from helpers.robots.lagrange import RobotModel, coriolis_matrix, gravity_vector, potential_energy_dh
+from helpers.robots.moving_frames import LinkInertia, inertia_from_steps, moving_frames, velocity_symbols
+from helpers.robots.pinocchio_model import PinocchioBuilder, crba_M
+
+KEY = "ex4"
+TITLE = "Fault detection with the generalized-momentum residual"
+STRUCTURES = ("RR", "RP", "PR", "PP")
+SHAPES = ("step", "ramp")
+RATE = 1000.0                        # samples per second of the simulated controller
+SETTLE = 8.0                         # the run lasts until 8 time constants 1/k_j after the fault is complete
+TOLERANCE = 1e-9                     # relative agreement of the model with Pinocchio
+TRACKING_BOUND = 1e-3                # |r_j - r_j(t)| and |r_i| (i != j), relative to |a|
+STEADY_BOUND = 2e-3                  # |r_j(t_final) - a| relative to |a|
+SAMPLE_SEED = 20240612
+ZETA = 0.7                           # damping ratio of each joint's PD loop at q_d (M_ii there)
+
+m1, m2 = sp.symbols("m1 m2", positive=True)
+l1, l2 = sp.symbols("l1 l2", positive=True)
+d_c1, d_c2 = sp.symbols("d_c1 d_c2", positive=True)
+I_c1, I_c2 = sp.symbols("I_c1 I_c2", positive=True)
+G0 = sp.Symbol("g0", positive=True)
+T_SYMBOL = sp.Symbol("t", positive=True)
+UNIT_VECTORS = {"+x0": (1, 0, 0), "-x0": (-1, 0, 0), "+y0": (0, 1, 0), "-y0": (0, -1, 0), "+z0": (0, 0, 1), "-z0": (0, 0, -1)}
+
+
+@dataclass(frozen=True)
+class Structure:
+    """A 2-DOF robot of a plane: DH rows, link inertias, the plane (two base axes) and its vertical directions."""
+
+    kinds: str
+    table: DHTable
+    links: tuple[LinkInertia, ...]
+    params: tuple[sp.Symbol, ...]     # the link parameters (g0 apart)
+    plane: tuple[int, int]            # the base axes spanning the plane of motion
+    gravities: tuple[str, ...]        # the directions gravity may have in a vertical plane
+    assumptions: str
+
+
+def _normal_inertia(I, axis: int) -> sp.Matrix:
+    """The inertia I about the axis ``axis`` of frame i (the normal to the plane): the only one that acts."""
+    return sp.diag(*[I if k == axis else 0 for k in range(3)])
+
+
+@lru_cache(maxsize=None)
+def structure(kinds: str) -> Structure:
+    """The DH table and links of each robot (see the module docstring; the PR is the exam's)."""
+    pi = sp.pi
+    if kinds == "RR":
+        table = dh_table([(0, l1, 0, None), (0, l2, 0, None)], "RR")
+        links = (LinkInertia(m1, sp.Matrix([d_c1 - l1, 0, 0]), _normal_inertia(I_c1, 2)),
+                 LinkInertia(m2, sp.Matrix([d_c2 - l2, 0, 0]), _normal_inertia(I_c2, 2)))
+        return Structure(kinds, table, links, (m1, m2, l1, l2, d_c1, d_c2, I_c1, I_c2), (0, 1), ("-y0",),
+                         "link $i$ has its centre of mass on $x_i$ at distance $d_{ci}$ from joint $i$, and the "
+                         "inertia $I_{ci}$ about the axis through it normal to the plane")
+    if kinds == "RP":
+        table = dh_table([(pi / 2, 0, 0, None), (0, 0, None, 0)], "RP")
+        links = (LinkInertia(m1, sp.Matrix([0, 0, d_c1]), _normal_inertia(I_c1, 1)),
+                 LinkInertia(m2, sp.Matrix([0, 0, -d_c2]), _normal_inertia(I_c2, 1)))
+        return Structure(kinds, table, links, (m1, m2, d_c1, d_c2, I_c1, I_c2), (0, 1), ("-y0",),
+                         "link 1 has its centre of mass on the sliding axis $z_1$ at distance $d_{c1}$ from joint 1, "
+                         "link 2 at distance $d_{c2}$ behind its end $O_2$; $I_{ci}$ is the inertia about the axis "
+                         "through the centre of mass normal to the plane")
+    if kinds == "PR":
+        table = dh_table([(-pi / 2, 0, None, 0), (0, l2, 0, None)], "PR")
+        links = (LinkInertia(m1, sp.zeros(3, 1), sp.zeros(3, 3)),
+                 LinkInertia(m2, sp.Matrix([d_c2 - l2, 0, 0]), _normal_inertia(I_c2, 2)))
+        return Structure(kinds, table, links, (m1, m2, l2, d_c2, I_c2), (0, 2), ("+z0", "-x0"),
+                         "link 1 translates (only its mass $m_1$ acts); link 2 has its centre of mass on $x_2$ at "
+                         "distance $d_{c2}$ from joint 2, and the inertia $I_{c2}$ about the axis through it normal "
+                         "to the plane")
+    if kinds == "PP":
+        table = dh_table([(pi / 2, 0, None, pi / 2), (0, 0, None, 0)], "PP")
+        links = (LinkInertia(m1, sp.zeros(3, 1), sp.zeros(3, 3)), LinkInertia(m2, sp.zeros(3, 1), sp.zeros(3, 3)))
+        return Structure(kinds, table, links, (m1, m2), (0, 2), ("+z0", "-x0"),
+                         "both links translate: only their masses $m_1$, $m_2$ act")
+    raise ValueError(f"structure must be one of {STRUCTURES}, got {kinds!r}")
+
+
+@lru_cache(maxsize=None)
+def model(kinds: str, gravity: str | None) -> RobotModel:
+    """M from the moving frames, c and S from its Christoffel symbols, g from U (gravity g0 along ``gravity``)."""
+    S = structure(kinds)
+    q = S.table.q
+    qd = velocity_symbols(q)
+    M = inertia_from_steps(moving_frames(S.table, list(S.links), qd), list(S.links), qd)
+    Sm = coriolis_matrix(M, q, qd)
+    c = (Sm * sp.Matrix(qd)).applyfunc(sp.expand)
+    if gravity is None:
+        g = sp.zeros(2, 1)
+    else:
+        g = gravity_vector(potential_energy_dh(S.table, list(S.links), G0 * sp.Matrix(UNIT_VECTORS[gravity])), q)
+    return RobotModel(q, qd, M, c, g, Sm, S.params + (G0,))
+
+
+@dataclass(frozen=True)
+class Params:
+    """A draw: the robot, its plane, the controller, the residual gains, the fault and the simulation data."""
+
+    kinds: str
+    gravity: str | None               # "+z0", "-y0", ... or None for a horizontal plane
+    values: tuple[float, ...]         # the link parameters (structure(kinds).params) for the simulation
+    q_d: tuple[float, float]
+    Kp: tuple[float, float]
+    Kd: tuple[float, float]
+    k: tuple[float, float]            # residual gains K = diag(k1, k2)
+    shape: str
+    joint: int                        # 0 or 1: the faulty joint
+    size: float
+    onset: float
+    rise: float = 0.0                 # ramps only
+    g0: float = 9.81
+    q0: tuple[float, float] | None = None  # the initial configuration, at rest (default: q_d, the set point)
+
+    def __post_init__(self):
+        if self.kinds not in STRUCTURES:
+            raise ValueError(f"kinds must be one of {STRUCTURES}, got {self.kinds!r}")
+        if self.shape not in SHAPES:
+            raise ValueError(f"shape must be one of {SHAPES}, got {self.shape!r}")
+        if self.joint not in (0, 1):
+            raise ValueError(f"joint must be 0 or 1, got {self.joint!r}")
+        if self.shape == "ramp" and not self.rise > 0:
+            raise ValueError(f"a ramp needs a positive rise time, got {self.rise!r}")
+
+    @property
+    def start(self) -> tuple[float, float]:
+        return self.q_d if self.q0 is None else self.q0
+
+    @property
+    def fault(self) -> Fault:
+        return Fault(self.shape, self.size, self.onset, self.joint, self.rise if self.shape == "ramp" else 1.0)
+
+    @property
+    def control(self) -> PDGravity:
+        return PDGravity(self.q_d, self.Kp, self.Kd)
+
+    @property
+    def t_final(self) -> float:
+        end = self.onset + (self.rise if self.shape == "ramp" else 0.0) + SETTLE / self.k[self.joint]
+        return max(1.0, math.ceil(end * 10) / 10)
+
+    def value_dict(self) -> dict:
+        return {**dict(zip(structure(self.kinds).params, self.values)), G0: self.g0}
+
+
+def _r(x: float, digits: int = 2) -> float:
+    return float(round(float(x), digits))
+
+
+def _draw(rng: np.random.Generator) -> Params:
+    kinds = str(rng.choice(STRUCTURES, p=[0.3, 0.25, 0.3, 0.15]))
+    S = structure(kinds)
+    gravity = str(rng.choice(S.gravities)) if rng.random() < 0.7 else None
+    lengths = {l1: _r(rng.uniform(0.4, 1.0)), l2: _r(rng.uniform(0.4, 1.0))}
+    values = []
+    for p in S.params:
+        if p in lengths:
+            values.append(lengths[p])
+        elif p in (m1, m2):
+            values.append(_r(rng.uniform(1.0, 5.0) if p == m1 else rng.uniform(0.5, 3.0)))
+        elif p in (d_c1, d_c2):
+            values.append(_r(rng.uniform(0.3, 0.7) * lengths[l1 if p == d_c1 else l2]))
+        else:  # I_ci: a rod of the link's mass and length, about its centre
+            mass = values[S.params.index(m1 if p == I_c1 else m2)]
+            values.append(_r(mass * lengths[l1 if p == I_c1 else l2] ** 2 / 12, 3))
+    q_d = tuple(_r(rng.uniform(-1.0, 1.0) if kind == "R" else rng.uniform(-0.5, 0.5)) for kind in kinds)
+    if kinds == "RP":  # q2 is the extension of the arm from the axis of joint 1
+        q_d = (q_d[0], _r(rng.uniform(0.4, 1.0)))
+    Kp = tuple(float(10 * rng.integers(2, 11) if kind == "R" else 10 * rng.integers(5, 21)) for kind in kinds)
+    M = model(kinds, gravity).M_num(q_d, {**dict(zip(S.params, values)), G0: 9.81})
+    Kd = tuple(_r(2 * ZETA * math.sqrt(kp * M[i, i]), 1) for i, kp in enumerate(Kp))  # damping ZETA at q_d
+    k = tuple(float(rng.integers(5, 26)) for _ in range(2))
+    shape = str(rng.choice(SHAPES))
+    joint = int(rng.integers(0, 2))
+    size = _r(rng.choice([-1, 1]) * rng.uniform(0.5, 5.0), 1)
+    onset = _r(rng.uniform(0.0, 1.5))
+    rise = _r(rng.uniform(0.2, 1.0), 1) if shape == "ramp" else 0.0
+    return Params(kinds, gravity, tuple(values), q_d, Kp, Kd, k, shape, joint, size, onset, rise)
+
+
+# ---------------------------------------------------------------------------------------------------
+# Solution
+# ---------------------------------------------------------------------------------------------------
+@dataclass
+class Solution:
+    model: RobotModel
+    p: sp.Matrix
+    alpha: sp.Matrix
+    response: list[tuple]             # the pieces of r_j(t) from the onset (``residual_response``)
+    response_symbolic: list[tuple]    # the same with the symbols a, k, t0, T
+    answers: tuple[Answer, ...] = ()
+
+
+def _unit(kind: str, what: str) -> str:
+    return {"force": {"R": "N m", "P": "N"}, "momentum": {"R": "N m s", "P": "N s"}}[what][kind]
+
+
+def _mass_unit(a: str, b: str) -> str:
+    return {"RR": "kg m^2", "RP": "kg m", "PR": "kg m", "PP": "kg"}[a + b]
+
+
+def _time_points(params: Params, rng: np.random.Generator) -> tuple[dict, ...]:
+    """Sample times inside the piece of r_j(t) that is asked (the step's t >= t0, the ramp's [t0, t0 + T])."""
+    span = params.rise if params.shape == "ramp" else 3.0 / params.k[params.joint]
+    return tuple({T_SYMBOL.name: round(float(params.onset + span * x), 6)} for x in sorted(rng.uniform(0.05, 1.0, 5)))
+
+
+def _answers(params: Params, sol: Solution) -> tuple[Answer, ...]:
+    """The asked quantities; expressions in the short form of ``ui.latex.pretty`` (m1 + m2, not m1 + m2 (s^2 + c^2))."""
+    from helpers.ui.latex import pretty
+
+    rng = np.random.default_rng(SAMPLE_SEED)
+    kinds, Mo, j = params.kinds, sol.model, params.joint
+    out = []
+    for i in range(2):
+        for k in range(i, 2):
+            out.append(expression_answer(f"M{i + 1}{k + 1}", rf"M_{{{i + 1}{k + 1}}}(\boldsymbol q)", pretty(Mo.M[i, k]), rng,
+                                         unit=_mass_unit(kinds[i], kinds[k])))
+    for name, label, vector, what in (("c", r"c_{%d}(\boldsymbol q, \dot{\boldsymbol q})", Mo.c, "force"),
+                                      ("g", r"g_{%d}(\boldsymbol q)", Mo.g, "force"),
+                                      ("alpha", r"\alpha_{%d}(\boldsymbol q, \dot{\boldsymbol q})", sol.alpha, "force"),
+                                      ("p", r"p_{%d}(\boldsymbol q, \dot{\boldsymbol q})", sol.p, "momentum")):
+        for i in range(2):
+            out.append(expression_answer(f"{name}{i + 1}", label % (i + 1), pretty(vector[i]), rng,
+                                         unit=_unit(kinds[i], what)))
+    r_t = sol.response[0][2]
+    points = _time_points(params, rng)
+    f = sp.lambdify([T_SYMBOL], r_t, modules="math")
+    interval = (f"t0 <= t <= t0 + T = {params.onset + params.rise:g} s" if params.shape == "ramp" else "t >= t0")
+    out.append(Answer(f"r{j + 1}_t", rf"r_{{{j + 1}}}(t)", "expression", _unit(kinds[j], "force"), expression=plain(r_t),
+                      variables=(T_SYMBOL.name,), points=points,
+                      values=tuple(round(float(f(p[T_SYMBOL.name])), 12) for p in points), rtol=1e-6, atol=1e-9,
+                      note=f"for {interval} (t in seconds)"))
+    out.append(number_answer(f"r{j + 1}_steady", rf"\lim_{{t\to\infty}} r_{{{j + 1}}}(t)", params.size,
+                             unit=_unit(kinds[j], "force")))
+    out.append(vector_answer("responds", r"(r_1, r_2)\ \text{respond}", [1.0 if i == j else 0.0 for i in range(2)],
+                             rtol=0.0, atol=0.01, note="1 for a residual that departs from zero, 0 for one that stays at zero"))
+    return tuple(out)
+
+
+# ---------------------------------------------------------------------------------------------------
+# Verification
+# ---------------------------------------------------------------------------------------------------
+class _Reference:
+    """Pinocchio's M, c, g, p and alpha for the DH robot, at any (parameters, q, qd)."""
+
+    def __init__(self, params: Params):
+        S = structure(params.kinds)
+        self.structure = S
+        self.builder = PinocchioBuilder(S.table, list(S.links), S.params)
+        self.gravity = np.array(UNIT_VECTORS[params.gravity], dtype=float) if params.gravity else np.zeros(3)
+        self.fill = np.random.default_rng(SAMPLE_SEED + 1)
+
+    def quantity(self, name: str, point: dict) -> float:
+        S = self.structure
+        values = [point.get(s.name, float(self.fill.uniform(0.5, 2.0))) for s in S.params]
+        g0 = point.get(G0.name, float(self.fill.uniform(0.5, 2.0)))
+        q = np.array([point.get(s.name, float(self.fill.uniform(-math.pi, math.pi))) for s in S.table.q])
+        qd = np.array([point.get(f"qd{i}", float(self.fill.uniform(-2, 2))) for i in (1, 2)])
+        model = self.builder.model(values)
+        data = model.createData()
+        model.gravity = pin.Motion(g0 * self.gravity, np.zeros(3))
+        kind, i = name.rstrip("0123456789"), int(name[-1]) - 1
+        M = crba_M(model, q, data)
+        if kind == "M":
+            return float(M[int(name[1]) - 1, int(name[2]) - 1])
+        g = np.array(pin.computeGeneralizedGravity(model, data, q))
+        if kind == "g":
+            return float(g[i])
+        if kind == "p":
+            return float((M @ qd)[i])
+        if kind == "c":
+            return float(pin.rnea(model, data, q, qd, np.zeros(2))[i] - g[i])
+        C = np.array(pin.computeCoriolisMatrix(model, data, q, qd))  # Mdot = C + C^T, c = C qd
+        return float(g[i] - (C.T @ qd)[i])                          # alpha = c + g - Mdot qd = g - C^T qd
+
+
+def simulate_residual(params: Params, rate: float = RATE):
+    """The closed loop with the fault (compiled LSODA, sampled at ``rate``) and its discrete residual r(t_k)."""
+    mo, values = model(params.kinds, params.gravity), params.value_dict()
+    sim = simulate_lsoda(mo, values, params.control, params.fault, params.start, (0.0, 0.0), params.t_final, rate)
+    p, beta = MomentumTerms(mo, values).along_vectorized(sim.q, sim.qd, sim.u)
+    return sim, residual_from_momentum(sim.t, p, beta, np.diag(params.k))
+
+
+def theory(params: Params, sol: Solution, t: np.ndarray) -> np.ndarray:
+    """r_j(t_k) from the closed-form pieces (zero before the onset)."""
+    out = np.zeros_like(t)
+    for start, end, expr in sol.response:
+        f = sp.lambdify([T_SYMBOL], expr, modules="numpy")
+        inside = (t >= float(start)) & (t <= float(end))
+        out[inside] = np.broadcast_to(f(t[inside]), t[inside].shape)
+    return out
+
+
+def _verify(params: Params, sol: Solution) -> list[Check]:
+    checks = []
+    # 1. the model, p and alpha, at the answers' own sample points, against Pinocchio
+    ref = _Reference(params)
+    worst, where, count = 0.0, "", 0
+    for answer in sol.answers:
+        if answer.kind != "expression" or answer.name.startswith("r"):
+            continue
+        count += 1
+        for point, value in zip(answer.points, answer.values):
+            expected = ref.quantity(answer.name, point)
+            err = abs(value - expected) / max(1.0, abs(expected))
+            if err > worst or not where:
+                worst, where = err, answer.name
+    checks.append(Check("M, c, g, p, alpha vs Pinocchio", worst <= TOLERANCE,
+                        f"max relative error {worst:.1e} (at {where}) over {count} expressions x 5 points: CRBA, RNEA, "
+                        f"generalized gravity, Coriolis matrix (alpha = g - C^T qd); bound {TOLERANCE:g}", worst, TOLERANCE))
+
+    # 2. the closed form solves rdot = k (u_f - r) from r(t0) = 0, piece by piece and continuously (exact)
+    k, t0, T, t = sp.nsimplify(params.k[params.joint]), sp.nsimplify(params.onset), sp.nsimplify(params.rise), T_SYMBOL
+    a = sp.nsimplify(params.size)
+    u_f = [a * (t - t0) / T, a] if params.shape == "ramp" else [a]
+    residues, previous = [], sp.Integer(0)
+    for (start, end, expr), u in zip(sol.response, u_f):
+        residues.append(sp.simplify(sp.diff(expr, t) - k * (u - expr)))
+        residues.append(sp.simplify(expr.subs(t, start) - previous))
+        if end != sp.oo:
+            previous = expr.subs(t, end)
+    exact = all(x == 0 for x in residues)
+    checks.append(Check("r_j(t) solves rdot = k (u_f - r)", exact,
+                        f"sympy, exactly: rdot - k (u_f - r) = 0 on each of {len(sol.response)} piece(s), r(t0) = 0 and "
+                        f"r continuous at the corners: {'all zero' if exact else residues}", 0.0 if exact else None, 0.0))
+
+    # 3. the simulated closed loop and its discrete residual
+    sim, r = simulate_residual(params)
+    j, i = params.joint, 1 - params.joint
+    scale = abs(params.size)
+    track = float(np.abs(r[:, j] - theory(params, sol, sim.t)).max()) / scale
+    other = float(np.abs(r[:, i]).max()) / scale
+    steady = abs(float(r[-1, j]) - params.size) / scale
+    moved = float(np.ptp(sim.q, axis=0).max())
+    detail = (f"PD + gravity compensation with the fault, {sim.t.size} samples at {RATE:g} Hz over {params.t_final:g} s "
+              f"(the robot moves by up to {moved:.2f}): ")
+    checks.append(Check(f"simulated r{j + 1} follows r{j + 1}(t)", track <= TRACKING_BOUND,
+                        detail + f"max |r{j + 1} - r{j + 1}(t)| / |a| = {track:.1e} (bound {TRACKING_BOUND:g})",
+                        track, TRACKING_BOUND))
+    checks.append(Check(f"simulated r{j + 1} settles at the fault", steady <= STEADY_BOUND,
+                        f"|r{j + 1}(t_final) - a| / |a| = {steady:.1e} at t = {params.t_final:g} s, "
+                        f"a = {params.size:g} (bound {STEADY_BOUND:g})", steady, STEADY_BOUND))
+    checks.append(Check(f"simulated r{i + 1} stays at zero", other <= TRACKING_BOUND,
+                        f"max |r{i + 1}| / |a| = {other:.1e} (bound {TRACKING_BOUND:g})", other, TRACKING_BOUND))
+    return checks
+
+
+# ---------------------------------------------------------------------------------------------------
+# The family
+# ---------------------------------------------------------------------------------------------------
+class FaultFamily:
+    key = KEY
+    title = TITLE
+
+    def draw(self, rng: np.random.Generator) -> Params:
+        return _draw(rng)
+
+    def reject(self, params: Params) -> str | None:
+        if abs(params.size) < 0.1:
+            return f"fault size {params.size} too small to see"
+        mo = model(params.kinds, params.gravity)
+        M = mo.M_num(params.q_d, params.value_dict())
+        for i in range(2):  # a well damped loop: damping ratio of each joint at q_d in [0.3, 3]
+            zeta = params.Kd[i] / (2 * math.sqrt(params.Kp[i] * M[i, i]))
+            if not 0.3 <= zeta <= 3.0:
+                return f"joint {i + 1}: damping ratio {zeta:.2f} outside [0.3, 3]"
+        return None
+
+    def solve(self, params: Params) -> Solution:
+        mo = model(params.kinds, params.gravity)
+        response = residual_response(params.shape, T_SYMBOL, params.size, params.onset, params.k[params.joint],
+                                     params.rise if params.shape == "ramp" else None)
+        symbolic = residual_response(params.shape, T_SYMBOL)
+        sol = Solution(mo, generalized_momentum(mo), alpha(mo), response, symbolic)
+        sol.answers = _answers(params, sol)
+        return sol
+
+    def verify(self, params: Params, solution: Solution) -> list[Check]:
+        return _verify(params, solution)
+
+    def variant(self, seed: int, params: Params, solution: Solution, checks) -> Variant:
+        return Variant(KEY, seed, TITLE, data(params), statement(params, solution),
+                       solution_text(params, solution, checks), solution.answers, tuple(checks),
+                       draw_figure=lambda fig: draw_figure(fig, params))
+
+
+FAMILY = FaultFamily()
+
+
+# ---------------------------------------------------------------------------------------------------
+# Data, figure, the June 2024 instance
+# ---------------------------------------------------------------------------------------------------
+def _text(expr) -> str:
+    return str(sp.sympify(expr)).replace("**", "^")
+
+
+def data(params: Params) -> dict:
+    S = structure(params.kinds)
+    rows = [{"alpha": _text(row.alpha), "a": _text(row.a), "d": _text(row.d), "theta": _text(row.theta), "joint": row.joint}
+            for row in S.table.rows]
+    fault = {"shape": params.shape, "joint": params.joint + 1, "size": params.size, "onset": params.onset}
+    if params.shape == "ramp":
+        fault["rise"] = params.rise
+    return {"robot": params.kinds, "plane": "vertical" if params.gravity else "horizontal",
+            "gravity": params.gravity, "dh": rows,
+            "links": [{"m": _text(L.m), "r_c": [_text(x) for x in L.r_c], "I_c": [[_text(x) for x in row] for row in L.I_c.tolist()]}
+                      for L in S.links],
+            "control": {"law": "u = K_P (q_d - q) - K_D qd + g(q)", "K_P": list(params.Kp), "K_D": list(params.Kd),
+                        "q_d": list(params.q_d), "q0": list(params.start), "qd0": [0.0, 0.0]},
+            "residual_gains": list(params.k), "fault": fault,
+            "simulation": {"values": {s.name: v for s, v in zip(S.params, params.values)}, "g0": params.g0,
+                           "rate": RATE, "t_final": params.t_final}}
+
+
+def figure_points(params: Params, q=None) -> dict:
+    """Drawing coordinates (right, up) of joint 1, joint 2, the tip, the CoMs and the joint axes, at q (default q_d)."""
+    from helpers.robots.dh import forward_kinematics
+
+    S = structure(params.kinds)
+    values = params.value_dict()
+    q = params.q_d if q is None else q
+    sub = {**{s: values[s] for s in S.params}, **dict(zip(S.table.q, q))}
+    frames = [sp.eye(4)] + forward_kinematics(S.table)
+    A = [np.array(F.subs(sub), dtype=float) for F in frames]
+    up = -np.array(UNIT_VECTORS[params.gravity], dtype=float) if params.gravity else np.eye(3)[S.plane[1]]
+    right = next(np.eye(3)[a] for a in S.plane if abs(np.eye(3)[a] @ up) < 0.5)
+    project = lambda v: np.array([right @ v, up @ v])  # noqa: E731
+    origin = [F[:3, 3] for F in A]
+    coms = [A[i + 1][:3, 3] + A[i + 1][:3, :3] @ np.array(sp.Matrix(L.r_c).subs(sub), dtype=float).ravel()
+            for i, L in enumerate(S.links)]
+    joint2 = origin[1]
+    return {"base": project(origin[0]), "joint2": project(joint2), "tip": project(origin[2]),
+            "axes": [project(A[0][:3, 2]), project(A[1][:3, 2])], "coms": [project(c) for c in coms],
+            "gravity": project(-up) if params.gravity else None}
+
+
+def draw_figure(fig, params: Params) -> None:
+    """The robot at q_d in its plane (``ui.drawing.draw_two_joint_robot``), gravity pointing down."""
+    from helpers.ui.drawing import draw_two_joint_robot
+
+    pts = figure_points(params)
+    ax = fig.add_subplot()
+    draw_two_joint_robot(ax, params.kinds, pts["base"], pts["joint2"], pts["tip"], pts["axes"], pts["coms"], pts["gravity"])
+
+
+def june2024_params() -> Params:
+    """Exercise 4 of June 2024 as a draw: the PR robot under gravity along its prismatic axis (+z0, pointing
+    down), the book's numbers and controller (``exams.june2024.ex4``), a 2 N step on joint 1 at t = 0, k1 = k2 = 10."""
+    from helpers.exams.june2024 import ex4
+    from helpers.robots import pr_robot
+
+    S = structure("PR")
+    by_name = {s.name: v for s, v in ex4.VALUES.items()}
+    values = tuple(by_name.get(s.name, ex4.L2 if s == l2 else None) for s in S.params)
+    control = ex4.CONTROL
+    return Params("PR", "+z0", values, tuple(control.q_d), tuple(control.Kp), tuple(control.Kd), (10.0, 10.0),
+                  "step", 0, 2.0, 0.0, 0.0, by_name[pr_robot.g0.name], q0=(0.0, 0.0))
+
+
+# ---------------------------------------------------------------------------------------------------
+# Statement and solution
+# ---------------------------------------------------------------------------------------------------
+def _l(expr) -> str:
+    from helpers.ui.latex import latex
+
+    return latex(expr, (sp.Symbol("q1", real=True), sp.Symbol("q2", real=True)))
+
+
+def _fault_text(params: Params) -> str:
+    j, unit = params.joint + 1, _unit(params.kinds[params.joint], "force")
+    if params.shape == "step":
+        return (f"a step of $a = {params.size:g}$ {unit} on joint {j} from $t_0 = {params.onset:g}$ s: "
+                f"$u_{{f{j}}}(t) = a$ for $t \\ge t_0$, zero before")
+    return (f"a ramp on joint {j} from $t_0 = {params.onset:g}$ s reaching $a = {params.size:g}$ {unit} after "
+            f"$T = {params.rise:g}$ s: $u_{{f{j}}}(t) = a \\min\\left((t - t_0)/T, 1\\right)$ for $t \\ge t_0$, zero before")
+
+
+def _start_text(params: Params) -> str:
+    if params.q0 is None:
+        return "It is at rest at the set point $\\boldsymbol q_d$"
+    return f"It starts at rest at $\\boldsymbol q = ({params.q0[0]:g}, {params.q0[1]:g})$"
+
+
+def statement(params: Params, sol: Solution) -> str:
+    S = structure(params.kinds)
+    q = S.table.q
+    table = [r"| $i$ | joint | $\alpha_i$ | $a_i$ | $d_i$ | $\theta_i$ |", "|:-:|:-:|:-:|:-:|:-:|:-:|"]
+    for i, row in enumerate(S.table.rows, start=1):
+        table.append(f"| {i} | {'revolute' if row.joint == 'R' else 'prismatic'} | ${sp.latex(row.alpha)}$ | "
+                     f"${_l(row.a)}$ | ${_l(row.d)}$ | ${_l(row.theta)}$ |")
+    plane = "xy" if S.plane == (0, 1) else "xz"
+    if params.gravity:
+        where = (f"in a vertical plane (the ${plane[0]}_0 {plane[1]}_0$ plane of frame 0): gravity acts along "
+                 f"${params.gravity[0]}\\boldsymbol {params.gravity[1]}_0$ with acceleration $g_0$")
+    else:
+        where = f"in a horizontal plane (the ${plane[0]}_0 {plane[1]}_0$ plane of frame 0): no gravity acts"
+    j = params.joint + 1
+    diag = lambda v: r"\mathrm{diag}(" + ", ".join(f"{x:g}" for x in v) + ")"  # noqa: E731
+    asked = [r"Derive the model $\boldsymbol M(\boldsymbol q)\ddot{\boldsymbol q} + \boldsymbol c(\boldsymbol q, \dot{\boldsymbol q}) "
+             r"+ \boldsymbol g(\boldsymbol q) = \boldsymbol u - \boldsymbol u_f$: give $\boldsymbol M$, $\boldsymbol c$ and $\boldsymbol g$.",
+             r"Give the generalized momentum $\boldsymbol p = \boldsymbol M(\boldsymbol q)\dot{\boldsymbol q}$ and the terms "
+             r"$\alpha_i$ of $\dot{\boldsymbol p} = \boldsymbol u - \boldsymbol u_f - \boldsymbol\alpha(\boldsymbol q, \dot{\boldsymbol q})$.",
+             (f"Give the time response $r_{{{j}}}(t)$ of the residual of joint {j} "
+              + ("for $t \\ge t_0$" if params.shape == "step" else "for $t_0 \\le t \\le t_0 + T$")
+              + f" (with the numbers above, $t$ in seconds) and its steady-state value."),
+             "Which residuals respond to this fault (1 for a residual that departs from zero, 0 for one that stays at zero)?"]
+    return (f"A planar {params.kinds} robot moves {where}. Its Denavit-Hartenberg table (standard convention, joint "
+            f"variables $q_1, q_2$):\n\n" + "\n".join(table) + "\n\n"
+            f"Links: {S.assumptions}.\n\n"
+            f"{_start_text(params)} under PD control with gravity compensation "
+            f"$\\boldsymbol u = K_P(\\boldsymbol q_d - \\boldsymbol q) - K_D\\dot{{\\boldsymbol q}} + \\boldsymbol g(\\boldsymbol q)$, "
+            f"$K_P = {diag(params.Kp)}$, $K_D = {diag(params.Kd)}$, $\\boldsymbol q_d = ({params.q_d[0]:g}, {params.q_d[1]:g})$. "
+            f"An actuator fault appears: {_fault_text(params)}. It is detected with the momentum residual\n\n"
+            r"$$ \boldsymbol r(t) = K\left(\int_0^t \left(\boldsymbol u - \boldsymbol\alpha(\boldsymbol q, \dot{\boldsymbol q}) - "
+            r"\boldsymbol r\right)d\tau - \left(\boldsymbol p(t) - \boldsymbol p(0)\right)\right),\qquad "
+            f"K = {diag(params.k)} $$\n\nAsked:\n\n" + "\n".join(f"{n}. {item}" for n, item in enumerate(asked, start=1)) + "\n")
+
+
+def solution_text(params: Params, sol: Solution, checks=()) -> str:
+    from helpers.ui.latex import pretty_matrix
+
+    mo, j = sol.model, params.joint + 1
+    M, c, g = (pretty_matrix(x) for x in (mo.M, mo.c, mo.g))
+    p, al = pretty_matrix(sol.p), pretty_matrix(sol.alpha)
+    k_symbol = sp.Symbol("k", positive=True)  # as in residual_response, shown as k_j
+    shown = sol.response_symbolic[0][2].xreplace({k_symbol: sp.Symbol(f"k_{j}", positive=True)})
+    lines = [f"**Model** (moving frames for $T$, $U = -\\sum_i m_i\\boldsymbol g_0^T\\boldsymbol p_{{ci}}$, "
+             f"$\\boldsymbol c$ from the Christoffel symbols):\n\n"
+             f"$$ \\boldsymbol M(\\boldsymbol q) = {_l(M)},\\qquad \\boldsymbol c = {_l(c)},\\qquad \\boldsymbol g = {_l(g)} $$\n",
+             f"**Momentum.** $\\dot{{\\boldsymbol p}} = \\boldsymbol M\\ddot{{\\boldsymbol q}} + \\dot{{\\boldsymbol M}}\\dot{{\\boldsymbol q}}$ "
+             f"and $\\dot{{\\boldsymbol M}}\\dot{{\\boldsymbol q}} - \\boldsymbol c = \\left(\\tfrac12\\dot{{\\boldsymbol q}}^T"
+             f"(\\partial\\boldsymbol M/\\partial q_i)\\dot{{\\boldsymbol q}}\\right)_i$, so that "
+             f"$\\alpha_i = -\\tfrac12\\dot{{\\boldsymbol q}}^T(\\partial\\boldsymbol M/\\partial q_i)\\dot{{\\boldsymbol q}} + g_i$:\n\n"
+             f"$$ \\boldsymbol p = {_l(p)},\\qquad \\boldsymbol\\alpha = {_l(al)} $$\n",
+             f"**Residual.** Differentiating, $\\dot{{\\boldsymbol r}} = K(\\boldsymbol u - \\boldsymbol\\alpha - \\boldsymbol r - "
+             f"\\dot{{\\boldsymbol p}}) = K(\\boldsymbol u_f - \\boldsymbol r)$: each $r_i$ is $u_{{fi}}$ through a first-order filter "
+             f"of time constant $1/k_i$. With the fault on joint {j} only, $r_{{{j}}}$ responds and $r_{{{3 - j}}}$ stays at zero "
+             f"(responds: {tuple(1 if i == params.joint else 0 for i in range(2))}). From "
+             f"$r_{{{j}}}(t) = k_{{{j}}}\\int_{{t_0}}^t e^{{-k_{{{j}}}(t - s)}}u_{{f{j}}}(s)\\,ds$:\n\n"
+             f"$$ r_{{{j}}}(t) = {sp.latex(shown)} "
+             + (r"\quad (t \ge t_0)" if params.shape == "step" else r"\quad (t_0 \le t \le t_0 + T)") + " $$\n\n"
+             f"and with $a = {params.size:g}$, $k_{{{j}}} = {params.k[params.joint]:g}$, $t_0 = {params.onset:g}$"
+             + (f", $T = {params.rise:g}$" if params.shape == "ramp" else "")
+             + f": $r_{{{j}}}(t) = {sp.latex(sol.response[0][2])}$. "
+             f"The steady state is $r_{{{j}}}(\\infty) = a = {params.size:g}$ "
+             f"{_unit(params.kinds[params.joint], 'force')}.\n"]
+    if checks:
+        lines.append("**Verified** (independently of the derivation):\n\n" + "\n".join(
+            f"- {c.name}: {'passed' if c.passed else 'FAILED'}; {c.detail}" for c in checks) + "\n")
+    return "\n".join(lines)
