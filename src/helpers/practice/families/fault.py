@@ -241,23 +241,39 @@ def _time_points(params: Params, rng: np.random.Generator) -> tuple[dict, ...]:
     return tuple({T_SYMBOL.name: round(float(params.onset + span * x), 6)} for x in sorted(rng.uniform(0.05, 1.0, 5)))
 
 
-def _answers(params: Params, sol: Solution) -> tuple[Answer, ...]:
-    """The asked quantities; expressions in the short form of ``ui.latex.pretty`` (m1 + m2, not m1 + m2 (s^2 + c^2))."""
-    from helpers.ui.latex import pretty
+def _short(expr) -> sp.Expr:
+    """A short equivalent form for display and answers: sin^2 -> 1 - cos^2 (TR5), then sums of products of
+    cosines and sines to cosines and sines of sums (TR10i), grouped: m1 + m2, not m1 + m2 (s2^2 + c2^2)."""
+    from sympy.simplify.fu import TR5, TR10i
 
+    expr = TR10i(sp.expand(TR5(sp.expand(expr))))
+    return sp.factor_terms(sp.collect(expr, sorted(expr.atoms(sp.sin, sp.cos), key=sp.default_sort_key)))
+
+
+@lru_cache(maxsize=None)
+def short_model(kinds: str, gravity: str | None) -> dict[str, sp.Matrix]:
+    """M, c, g, p and alpha of ``model`` in the short form of ``_short`` (once per robot and plane)."""
+    mo = model(kinds, gravity)
+    return {name: sp.Matrix(value).applyfunc(_short) for name, value in
+            (("M", mo.M), ("c", mo.c), ("g", mo.g), ("p", generalized_momentum(mo)), ("alpha", alpha(mo)))}
+
+
+def _answers(params: Params, sol: Solution) -> tuple[Answer, ...]:
+    """The asked quantities, the expressions in the short form of ``short_model``."""
+    short = short_model(params.kinds, params.gravity)
     rng = np.random.default_rng(SAMPLE_SEED)
-    kinds, Mo, j = params.kinds, sol.model, params.joint
+    kinds, j = params.kinds, params.joint
     out = []
     for i in range(2):
         for k in range(i, 2):
-            out.append(expression_answer(f"M{i + 1}{k + 1}", rf"M_{{{i + 1}{k + 1}}}(\boldsymbol q)", pretty(Mo.M[i, k]), rng,
+            out.append(expression_answer(f"M{i + 1}{k + 1}", rf"M_{{{i + 1}{k + 1}}}(\boldsymbol q)", short["M"][i, k], rng,
                                          unit=_mass_unit(kinds[i], kinds[k])))
-    for name, label, vector, what in (("c", r"c_{%d}(\boldsymbol q, \dot{\boldsymbol q})", Mo.c, "force"),
-                                      ("g", r"g_{%d}(\boldsymbol q)", Mo.g, "force"),
-                                      ("alpha", r"\alpha_{%d}(\boldsymbol q, \dot{\boldsymbol q})", sol.alpha, "force"),
-                                      ("p", r"p_{%d}(\boldsymbol q, \dot{\boldsymbol q})", sol.p, "momentum")):
+    for name, label, what in (("c", r"c_{%d}(\boldsymbol q, \dot{\boldsymbol q})", "force"),
+                              ("g", r"g_{%d}(\boldsymbol q)", "force"),
+                              ("alpha", r"\alpha_{%d}(\boldsymbol q, \dot{\boldsymbol q})", "force"),
+                              ("p", r"p_{%d}(\boldsymbol q, \dot{\boldsymbol q})", "momentum")):
         for i in range(2):
-            out.append(expression_answer(f"{name}{i + 1}", label % (i + 1), pretty(vector[i]), rng,
+            out.append(expression_answer(f"{name}{i + 1}", label % (i + 1), short[name][i], rng,
                                          unit=_unit(kinds[i], what)))
     r_t = sol.response[0][2]
     points = _time_points(params, rng)
@@ -555,11 +571,8 @@ def statement(params: Params, sol: Solution) -> str:
 
 
 def solution_text(params: Params, sol: Solution, checks=()) -> str:
-    from helpers.ui.latex import pretty_matrix
-
-    mo, j = sol.model, params.joint + 1
-    M, c, g = (pretty_matrix(x) for x in (mo.M, mo.c, mo.g))
-    p, al = pretty_matrix(sol.p), pretty_matrix(sol.alpha)
+    j, short = params.joint + 1, short_model(params.kinds, params.gravity)
+    M, c, g, p, al = (short[name] for name in ("M", "c", "g", "p", "alpha"))
     k_symbol = sp.Symbol("k", positive=True)  # as in residual_response, shown as k_j
     shown = sol.response_symbolic[0][2].xreplace({k_symbol: sp.Symbol(f"k_{j}", positive=True)})
     lines = [f"**Model** (moving frames for $T$, $U = -\\sum_i m_i\\boldsymbol g_0^T\\boldsymbol p_{{ci}}$, "
