@@ -30,7 +30,7 @@ CRBA's M qdd, the rank certificate of Y, and the coefficient count from Pinocchi
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
@@ -610,10 +610,11 @@ def _dh_markdown(R: Robot) -> str:
 
 
 def _asked_T_text(sol: Solution, n: int) -> str:
+    vectors = f"the three components of ${{}}^{{{n}}}\\boldsymbol\\omega_{{{n}}}$ and ${{}}^{{{n}}}\\boldsymbol v_{{c{n}}}$"
     if not sol.asked_T:
-        return ""
+        return f" Give {vectors}."
     names = ", ".join(f"$T_{{{i}}}$" for i in sol.asked_T)
-    return f" Give {names} and the three components of ${{}}^{{{n}}}\\boldsymbol\\omega_{{{n}}}$ and ${{}}^{{{n}}}\\boldsymbol v_{{c{n}}}$."
+    return f" Give {names} and {vectors}."
 
 
 def statement(params: Params, sol: Solution) -> str:
