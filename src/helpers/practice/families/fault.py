@@ -4,7 +4,7 @@ A draw is a 2-DOF robot of a plane, RR, RP, PR or PP, from its DH table (``dh``,
 the PR is the exam's robot), in a vertical plane (gravity along one axis of the plane) or a
 horizontal one (no gravity), under PD control with gravity compensation
 
-    u = K_P (q_d - q) - K_D qd + g(q),      starting at rest at q = 0,
+    u = K_P (q_d - q) - K_D qd + g(q),      at rest at q_d when the fault appears (the exam: from rest at q = 0),
 
 and an actuator fault u_f on one joint from the onset t0: a step of size a, or a ramp reaching a after
 a rise time T. The model M(q) qdd + c(q, qd) + g(q) = u - u_f (``lagrange``), the momentum
