@@ -24,6 +24,10 @@ repository:
   branch: main
 
 sphinx:
+  # Merge sphinx.config into the Sphinx settings that Jupyter Book derives from this file (instead of
+  # replacing them): html_theme_options below adds one key to the theme options that `html:` and
+  # `repository:` produce (home page, repository and launch buttons) and keeps them.
+  recursive_update: true
   # offline_book (src/offline_book): drops a CDN stylesheet link of matplotlib's animations and
   # a duplicated sphinx-thebe script, so that every page loads only the book's own files.
   extra_extensions: [sphinx_proof, sphinx_exercise, offline_book]
@@ -50,6 +54,14 @@ sphinx:
     html_static_path: [assets/static]
     html_css_files: [r2-offline.css]
     html_js_files: [r2-offline.js]
+    # One search field per page: pydata-sphinx-theme (0.17 and later) fills its top navbar with a second
+    # "Search Ctrl+K" button unless navbar_persistent is set explicitly; sphinx-book-theme keeps its
+    # own search field in the sidebar. An empty list leaves the navbar empty, so the theme leaves it out.
+    html_theme_options:
+      navbar_persistent: []
+    # Two theme components in the book's own copy, with accessible names that match their text
+    # (assets/templates/: the search button and the colour-mode switch).
+    templates_path: [assets/templates]
     # pydata-sphinx-theme logs a console error on every page without a default mode: follow the reader's
     html_context:
       default_mode: auto
