@@ -28,8 +28,8 @@ sphinx:
   # replacing them): html_theme_options below adds one key to the theme options that `html:` and
   # `repository:` produce (home page, repository and launch buttons) and keeps them.
   recursive_update: true
-  # offline_book (src/offline_book): drops a CDN stylesheet link of matplotlib's animations and
-  # a duplicated sphinx-thebe script, so that every page loads only the book's own files.
+  # offline_book (src/offline_book): drops a duplicated sphinx-thebe script. (matplotlib's animations
+  # need no CDN: the notebooks show them with helpers.ui.animation.animation_html.)
   extra_extensions: [sphinx_proof, sphinx_exercise, offline_book]
   config:
     numfig: true

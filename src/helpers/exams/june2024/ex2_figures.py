@@ -9,6 +9,7 @@ import numpy as np
 from matplotlib import animation
 from matplotlib.figure import Figure
 
+from helpers.ui.animation import animation_html
 from helpers.ui.drawing import draw_base, draw_planar_arm, planar_joint_positions, update_planar_arm
 from helpers.control.joint_range import JointRanges
 from helpers.robots.planar import PlanarArm
@@ -108,3 +109,22 @@ def pointing_animation(sims, arm: PlanarArm, titles=None, frames: int = 40, dpi:
 
     frame(0)
     return animation.FuncAnimation(fig, frame, frames=len(idx), interval=120, blit=False)
+
+
+def plain(text: str) -> str:
+    """A title for a reader of text: the $ of inline math left out ("unwrapped $e_r(0) = -3.8$" -> "unwrapped e_r(0) = -3.8")."""
+    return " ".join(text.replace("$", "").split())
+
+
+def pointing_animation_html(sims, arm: PlanarArm, titles=None, frames: int = 40, dpi: int = 60):
+    """``pointing_animation`` as the book's accessible player (``helpers.ui.animation``), with a text
+    alternative that says what it shows."""
+    sims = list(sims) if isinstance(sims, (list, tuple)) else [sims]
+    anim = pointing_animation(sims, arm, titles, frames=frames, dpi=dpi)
+    t = sims[0].t
+    panels = "; ".join(f"panel {j + 1}: {plain(name)}" for j, name in enumerate(titles or []) if name)
+    alt = (f"Animation, {frames} frames over t = {t[0]:g} to {t[-1]:g} s: the planar {len(arm.lengths)}R arm "
+           f"turns its last link, the pointing ray, towards the target star, which moves along the dotted "
+           f"path; the dashed line is the line of sight. Each frame shows t and the pointing error e_r."
+           + (f" Side by side, {panels}." if panels else ""))
+    return animation_html(anim, alt, label="the pointing animation")

@@ -5,6 +5,7 @@ import numpy as np
 from matplotlib import animation
 from matplotlib.figure import Figure
 
+from helpers.ui.animation import animation_html
 from helpers.ui.drawing import draw_base, draw_planar_arm, update_planar_arm
 from helpers.control.elastic_sim import Trajectory
 
@@ -82,3 +83,14 @@ def animate_arm(run: Trajectory, lengths, frames: int = 40, dpi: int = 70) -> an
     anim = animation.FuncAnimation(fig, frame, frames=frames, interval=100, blit=True)
     plt.close(fig)
     return anim
+
+
+def animate_arm_html(run: Trajectory, lengths, frames: int = 40, dpi: int = 70):
+    """``animate_arm`` as the book's accessible player (``helpers.ui.animation``), with a text alternative
+    that says what it shows."""
+    anim = animate_arm(run, lengths, frames=frames, dpi=dpi)
+    fmt = lambda v: "(" + ", ".join(f"{x:.2f}" for x in v) + ") rad"  # noqa: E731
+    alt = (f"Animation, {frames} frames over t = {run.t[0]:g} to {run.t[-1]:g} s: the elastic 2R arm moves from "
+           f"q = {fmt(run.q[0])} to q = {fmt(run.q[-1])}; the links are drawn solid, the motor positions theta "
+           f"faint red, and the goal theta_d = {fmt(run.loop.theta_d)} light grey. The clock shows t.")
+    return animation_html(anim, alt, label="the arm animation")

@@ -14,6 +14,7 @@ import sympy as sp
 from matplotlib.patches import FancyArrowPatch
 from matplotlib.ticker import MaxNLocator
 
+from helpers.ui.animation import animation_html
 from helpers.ui.drawing import draw_pr_robot
 from helpers.ui.panel import Panel, persistent_draw, stepped
 from helpers.robots.pr_robot import QD, I_c2, d_c2, g0, m1, m2, pr_model, q1, q2, qd1, qd2
@@ -239,6 +240,14 @@ def readout(view: FaultView) -> str:
             f"max |r1 - y| = {np.abs(view.r1 - view.theory).max():.1e} N; max |r2| = {np.abs(view.r2).max():.1e} Nm")
 
 
+def picture_alt(view: FaultView) -> str:
+    """What the panel's picture shows, as text (its alt): r1 against the fault u_f1 and the theory, r2 below."""
+    return (f"Top: the fault u_f1 (dashed), the residual r1 and the first-order response dy/dt = k1 (u_f1 - y) "
+            f"(dotted) against t from 0 to {view.t[-1]:.0f} s; with k1 = {view.k1:.0f} 1/s, r1 reaches "
+            f"{view.r1[-1]:.3f} N where u_f1 is {view.u_f1[-1]:.3f} N. Bottom: r2, at most "
+            f"{np.abs(view.r2).max():.1e} Nm.")
+
+
 def build_panel() -> Panel:
     """Sliders for k1, the fault size, onset and shape; r1 plotted against u_f1 (and r2 below)."""
     style = dict(continuous_update=False, style={"description_width": "initial"})
@@ -248,7 +257,7 @@ def build_panel() -> Panel:
         "onset": widgets.FloatSlider(value=0.0, min=0.0, max=2.0, step=0.1, description="onset t0 [s]", **style),
         "shape": widgets.Dropdown(options=["step", "ramp", "sinusoid"], value="step", description="shape"),
     }
-    return Panel(controls, compute, draw, readout, figsize=(7.0, 4.6))
+    return Panel(controls, compute, draw, readout, figsize=(7.0, 4.6), alt=picture_alt)
 
 
 def draw_motion(ax, sim: Simulation, every: float = 0.1, until: float = 0.6):
@@ -302,3 +311,15 @@ def animate_fault(sim: Simulation, r: np.ndarray, until: float = 1.0, frames: in
         return line1, line2
 
     return FuncAnimation(fig, frame, frames=frames, interval=100, blit=False)
+
+
+def animate_fault_html(sim: Simulation, r: np.ndarray, until: float = 1.0, frames: int = 40, dpi: int = 70):
+    """``animate_fault`` as the book's accessible player (``helpers.ui.animation``), with a text alternative
+    that says what it shows."""
+    anim = animate_fault(sim, r, until=until, frames=frames, dpi=dpi)
+    last = int(round(until * RATE))
+    alt = (f"Animation, {frames} frames over t = 0 to {until:g} s. Left: the PR robot, its base sliding on the "
+           f"rail and its link turning, as it moves with the faulty actuator. Right: the residual r_1 rises "
+           f"towards the fault u_f1 (dashed), reaching {r[last, 0]:.2f} N of {sim.u_f[last, 0]:.2f} N at "
+           f"t = {sim.t[last]:g} s, while r_2 stays near zero (at most {np.abs(r[:last + 1, 1]).max():.1e} Nm).")
+    return animation_html(anim, alt, label="the fault animation")
