@@ -1,5 +1,6 @@
 """The shared slider panel: compute -> draw -> readout, and errors shown as messages."""
 import ipywidgets as widgets
+import pytest
 
 from helpers.ui.panel import Panel
 
@@ -17,7 +18,7 @@ def draw(fig, result):
 
 def test_panel_updates_readout_and_image_when_a_slider_moves():
     x = widgets.FloatSlider(value=4.0, min=-1, max=9)
-    panel = Panel({"x": x}, lambda x: square_root(x), draw, lambda r: f"sqrt = {r:.3f}")
+    panel = Panel({"x": x}, lambda x: square_root(x), draw, lambda r: f"sqrt = {r:.3f}", alt="a bar of height sqrt(x)")
     panel.widget()
     assert panel.text.value == "sqrt = 2.000"
     first = panel.image.value
@@ -29,10 +30,40 @@ def test_panel_updates_readout_and_image_when_a_slider_moves():
 
 def test_panel_shows_a_value_error_as_a_message_not_a_traceback():
     x = widgets.FloatSlider(value=1.0, min=-1, max=9)
-    panel = Panel({"x": x}, lambda x: square_root(x), draw, lambda r: f"{r}")
+    panel = Panel({"x": x}, lambda x: square_root(x), draw, lambda r: f"{r}", alt="a bar of height sqrt(x)")
     panel.widget()
     x.value = -1.0
     assert "x must be &gt;= 0" in panel.text.value or "x must be >= 0" in panel.text.value
     assert "r2-error" in panel.text._dom_classes
     x.value = 1.0
     assert "r2-error" not in panel.text._dom_classes
+
+
+def test_a_panel_that_draws_needs_an_alt_text():
+    x = widgets.FloatSlider(value=4.0, min=0, max=9)
+    for bad in (None, "", "   "):
+        with pytest.raises(ValueError, match="alt"):
+            Panel({"x": x}, lambda x: square_root(x), draw, str, alt=bad)
+    Panel({"x": x}, lambda x: square_root(x), readout=str)  # no picture, no alt needed
+
+
+def test_the_picture_has_its_alt_text_and_it_follows_the_sliders():
+    x = widgets.FloatSlider(value=4.0, min=-1, max=9)
+    panel = Panel({"x": x}, lambda x: square_root(x), draw, str,
+                  alt=lambda r: f"A bar of height <b>{r:.1f}</b> &amp; its axes")
+    panel.widget()
+    assert panel.image.tooltip == "A bar of height 2.0 & its axes"  # plain text: tags out, entities decoded
+    x.value = 9.0
+    assert panel.image.tooltip == "A bar of height 3.0 & its axes"
+    x.value = 1.0  # an error keeps the last picture, and its text
+    x.value = -1.0
+    assert panel.error and panel.image.tooltip == "A bar of height 1.0 & its axes"
+    static = Panel({"x": x}, lambda x: 1.0, draw, str, alt="A bar")
+    static.widget()
+    assert static.image.tooltip == "A bar"
+
+
+def test_an_alt_function_that_returns_no_text_is_an_error():
+    x = widgets.FloatSlider(value=4.0, min=0, max=9)
+    with pytest.raises(ValueError, match="alt"):
+        Panel({"x": x}, lambda x: square_root(x), draw, str, alt=lambda r: "").widget()

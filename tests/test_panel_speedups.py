@@ -86,7 +86,8 @@ def test_a_draw_without_animated_artists_is_rendered_in_full_each_time():
         return dict(axes=ax, line=ax.plot([0, 1], [r, r])[0])
 
     x = widgets.FloatSlider(value=2.0, min=0, max=9)
-    panel = Panel({"x": x}, lambda x: x, persistent_draw(build, lambda a, r: a["line"].set_ydata([r, r])), str)
+    panel = Panel({"x": x}, lambda x: x, persistent_draw(build, lambda a, r: a["line"].set_ydata([r, r])), str,
+                  alt="a horizontal line at height x")
     panel.widget()
     first = panel.image.value
     x.value = 7.0  # same limits, new data: the picture must change

@@ -21,13 +21,20 @@ Fast redraws (a slider answers in a few ms; see ``benchmarks/README.md``):
   rest of the figure (axes, ticks, labels, legend: everything that depends only on the axes limits)
   is rendered once per set of limits, kept, and the animated artists are drawn over it.
 
+Every panel that draws a picture takes ``alt``: what the picture shows, as text, for a reader who
+cannot see it. A callable ``alt(result) -> str`` is asked again on every update, so the text follows the
+sliders with the numbers of the picture. It becomes the picture's ``tooltip`` (the ``title`` of its
+``<img>``, which is its accessible name) in the book and in JupyterLab.
+
 CSS classes for the book and the browser tests: ``r2-panel`` (the whole panel), ``r2-readout``
 (the text readout), ``r2-error`` (added to the readout while it shows an error), ``r2-kernel-note``
 (a note that the static book reveals: the sliders need a live kernel).
 """
 from __future__ import annotations
 
+import html
 import io
+import re
 import weakref
 from collections import OrderedDict
 from typing import Any, Callable
@@ -111,7 +118,12 @@ class Panel:
         readout: Callable[[Any], str] = str,
         figsize=(6.0, 4.0),
         dpi: int = 80,
+        alt: str | Callable[[Any], str] | None = None,
     ):
+        if draw is not None and not (callable(alt) or (isinstance(alt, str) and alt.strip())):
+            raise ValueError("Panel: alt must say what the picture shows (a text, or alt(result) -> text) "
+                             f"when the panel draws one, got {alt!r}")
+        self.alt = alt
         self.controls = controls
         self.compute = compute
         self.draw = draw
@@ -150,7 +162,15 @@ class Panel:
         if self.figure is not None:
             self.draw(self.figure, result)
             self.image.value = self.render_png()
+            self.image.tooltip = self.alt_text(result)
         return result
+
+    def alt_text(self, result) -> str:
+        """The picture's text alternative for ``result``: ``alt`` (or ``alt(result)``) as one line of plain text."""
+        text = self.alt(result) if callable(self.alt) else self.alt
+        if not isinstance(text, str) or not text.strip():
+            raise ValueError(f"Panel: alt(result) must return a non-empty text, got {text!r}")
+        return " ".join(html.unescape(re.sub(r"<[^>]+>", " ", text)).split())
 
     def render_png(self) -> bytes:
         """The figure as PNG: one Agg render (or a kept background plus the animated artists), PIL encoding."""

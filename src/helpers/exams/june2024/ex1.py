@@ -268,6 +268,14 @@ def panel_draw(fig, result):
 _panel_drawing = persistent_draw(_panel_build, _panel_update)
 
 
+def panel_alt(result) -> str:
+    """What the panel's picture shows, as text (its alt): the 3R arm in 3D at the sliders' q."""
+    q1_, q2_, q3_ = (float(v) for v in result["q"])
+    n = len(result["frames"])
+    return (f"3D drawing of the 3R arm at q = ({q1_:.2f}, {q2_:.2f}, {q3_:.2f}) rad, on its base column: the links, "
+            f"the joints and the DH frames 0 to {n - 1}, each with its x, y, z axes.")
+
+
 def panel_readout(result) -> str:
     M, qdv = result["M"], result["qd"]
     rows = "".join("<tr>" + "".join(f"<td>{x:8.4f}</td>" for x in row) + "</tr>" for row in M)

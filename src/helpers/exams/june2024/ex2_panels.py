@@ -85,6 +85,14 @@ def nominal_readout(result) -> str:
     )
 
 
+def case_alt(result) -> str:
+    """What a panel's picture shows, as text (its alt): the arm at q0, its ghost under the command, the target."""
+    p_t, qd = result["p_t"], result["qd"]
+    return (f"The planar 4R arm at q0 with its pointing ray, a grey ghost of the arm {GHOST_DT:g} s later under "
+            f"the command qd = {_vector(qd)} rad/s, and the target star at ({p_t[0]:.2f}, {p_t[1]:.2f}) m with "
+            f"its velocity arrow; the dashed line is the line of sight.")
+
+
 def _slider(value, lo, hi, step, label):
     return widgets.FloatSlider(value=value, min=lo, max=hi, step=step, description=label, continuous_update=True,
                                readout_format=".2f", layout=widgets.Layout(width="300px"))
@@ -102,11 +110,11 @@ def second_case_panel(task: PointingTask) -> Panel:
         wrap=widgets.Checkbox(value=False, description="wrap e_r to (-π, π]"),
     )
     return Panel(controls, lambda **v: second_case_compute(task, **v), case_drawing(task.arm),
-                 second_case_readout, figsize=(5.2, 4.2), dpi=72)
+                 second_case_readout, figsize=(5.2, 4.2), dpi=72, alt=case_alt)
 
 
 def nominal_panel(task: PointingTask) -> Panel:
     """Sliders d and beta for the nominal case, eq. (9) at q0."""
     controls = dict(d=_slider(1.0, 0.05, 3.0, 0.05, "d [m]"), beta=_slider(BETA, 0.0, 40.0, 0.5, "β"))
     return Panel(controls, lambda **v: nominal_compute(task, **v), case_drawing(task.arm),
-                 nominal_readout, figsize=(5.2, 4.2), dpi=72)
+                 nominal_readout, figsize=(5.2, 4.2), dpi=72, alt=case_alt)

@@ -142,6 +142,18 @@ def readout(result: PanelResult) -> str:
             f"V: {tr.V[0]:.3f} &rarr; {tr.V[-1]:.2e} J, {monotone}")
 
 
+def picture_alt(result: PanelResult) -> str:
+    """What the panel's picture shows, as text (its alt): q, theta and theta_d against t, and V(t) below."""
+    tr = result.trajectory
+    goal = ", ".join(f"{v:.2f}" for v in tr.loop.theta_d)
+    end = ", ".join(f"{v:.2f}" for v in tr.q[-1])
+    settled = (f"a vertical line marks the settling time {result.settling:.2f} s"
+               if math.isfinite(result.settling) else f"not settled within {tr.t[-1]:.0f} s")
+    return (f"Top: link angles q1, q2 (solid) and motor angles theta1, theta2 (dashed) against t from 0 to "
+            f"{tr.t[-1]:.0f} s, moving to theta_d = ({goal}) rad (dotted) and ending at q = ({end}) rad; {settled}. "
+            f"Bottom: the Lyapunov function V(t) on a log scale, from {tr.V[0]:.3g} to {tr.V[-1]:.2g} J.")
+
+
 def build_panel() -> Panel:
     slider = lambda value, lo, hi, step, text: widgets.FloatSlider(  # noqa: E731
         value=value, min=lo, max=hi, step=step, description=text, continuous_update=False, readout_format=".2f")
@@ -152,4 +164,4 @@ def build_panel() -> Panel:
         "theta_d1": slider(math.pi / 4, -math.pi, math.pi, 0.05, "θ_d1"),
         "theta_d2": slider(-math.pi / 6, -math.pi, math.pi, 0.05, "θ_d2"),
     }
-    return Panel(controls, compute, draw, readout, figsize=(6.5, 4.5))
+    return Panel(controls, compute, draw, readout, figsize=(6.5, 4.5), alt=picture_alt)
