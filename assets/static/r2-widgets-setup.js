@@ -1,5 +1,5 @@
 // Loaded between require.js and the widget manager (nb_ipywidgets_js in _config.yml), on pages with
-// stored widgets only.
+// stored widgets only: the widget manager's paths, its MathJax 2 call, and names for the sliders.
 (function () {
   "use strict";
   // 1. The widget manager (an AMD module) finds its fonts next to the URL that require.js resolves
@@ -36,4 +36,32 @@
       return elements.length ? window.MathJax.typesetPromise(elements) : null;
     });
   };
+
+  // 3. Accessible names for the sliders. An ipywidgets slider is a noUiSlider whose handle (role=slider,
+  //    the element that takes the keyboard) has no name: screen readers say only "slider" (axe
+  //    aria-input-field-name). The widget's description is its visible label: the handle is labelled by
+  //    it (aria-labelledby, so that a typeset label is read as math). The widget manager renders after
+  //    the page has loaded and may re-render a slider, so this runs again on every change of the page.
+  var labelled = 0;
+  function labelSliders() {
+    document.querySelectorAll(".widget-slider, .widget-hslider, .widget-vslider").forEach(function (slider) {
+      var label = slider.querySelector(":scope > .widget-label");
+      if (!label || !label.textContent.trim()) return;
+      if (!label.id) label.id = "r2-slider-label-" + (++labelled);
+      slider.querySelectorAll(".noUi-handle").forEach(function (handle) {
+        if (handle.getAttribute("aria-labelledby") !== label.id) handle.setAttribute("aria-labelledby", label.id);
+      });
+    });
+  }
+  function watchSliders() {
+    labelSliders();
+    var pending = false;
+    new MutationObserver(function () {
+      if (pending) return;
+      pending = true;
+      window.requestAnimationFrame(function () { pending = false; labelSliders(); });
+    }).observe(document.body, { childList: true, subtree: true });
+  }
+  if (document.readyState === "loading") document.addEventListener("DOMContentLoaded", watchSliders);
+  else watchSliders();
 })();
