@@ -67,3 +67,14 @@ def test_an_alt_function_that_returns_no_text_is_an_error():
     x = widgets.FloatSlider(value=4.0, min=0, max=9)
     with pytest.raises(ValueError, match="alt"):
         Panel({"x": x}, lambda x: square_root(x), draw, str, alt=lambda r: "").widget()
+
+
+def test_the_picture_state_lets_the_widget_view_show_the_tooltip():
+    # ipywidgets' views read model.description.length before setting the title from the tooltip: the
+    # stored state of the picture must carry an empty description (Image has none of its own)
+    x = widgets.FloatSlider(value=4.0, min=0, max=9)
+    panel = Panel({"x": x}, lambda x: square_root(x), draw, str, alt="A bar")
+    panel.widget()
+    state = panel.image.get_state()
+    assert state["_model_name"] == "ImageModel" and state["_view_name"] == "ImageView"
+    assert state["description"] == "" and state["tooltip"] == "A bar"

@@ -24,7 +24,7 @@ Fast redraws (a slider answers in a few ms; see ``benchmarks/README.md``):
 Every panel that draws a picture takes ``alt``: what the picture shows, as text, for a reader who
 cannot see it. A callable ``alt(result) -> str`` is asked again on every update, so the text follows the
 sliders with the numbers of the picture. It becomes the picture's ``tooltip`` (the ``title`` of its
-``<img>``, which is its accessible name) in the book and in JupyterLab.
+``<img>``, which is its accessible name) in the book and in JupyterLab (``PanelImage``).
 
 CSS classes for the book and the browser tests: ``r2-panel`` (the whole panel), ``r2-readout``
 (the text readout), ``r2-error`` (added to the readout while it shows an error), ``r2-kernel-note``
@@ -44,12 +44,26 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from PIL import Image
+from traitlets import Unicode
 
 KERNEL_NOTE = (
     "<b>These sliders need a live Python kernel.</b> In the static book they move but the output "
     "does not change; it shows the panel's first state. Watch the animation on this page, or run the "
     "notebook live: <code>make lab</code> (or a launch button, when the book has a public repository)."
 )
+
+
+class PanelImage(widgets.Image):
+    """An ``ipywidgets.Image`` whose ``tooltip`` becomes the ``title`` of its ``<img>``: its accessible name.
+
+    The widget views (ipywidgets 8: JupyterLab and the static book's html-manager) set an element's
+    title from ``tooltip`` only when the model's ``description`` is empty, and read
+    ``description.length``; ``Image`` has no ``description``, so its view fails to render ("Cannot read
+    properties of undefined (reading 'length')") once a tooltip is set. An empty synced description
+    makes the tooltip work. The model and the view stay the standard ImageModel and ImageView.
+    """
+
+    description = Unicode("", help="Always empty: lets the view show the tooltip").tag(sync=True)
 
 
 BACKGROUNDS_KEPT = 12  # rendered backgrounds a panel keeps (about 0.7 MB each at 6.5 x 4.5 in, 80 dpi)
@@ -132,7 +146,7 @@ class Panel:
         self.figure = Figure(figsize=figsize, dpi=dpi) if draw else None
         if self.figure is not None:
             FigureCanvasAgg(self.figure)
-        self.image = widgets.Image(format="png")
+        self.image = PanelImage(format="png")
         self.text = widgets.HTML().add_class("r2-readout")
         self.note = widgets.HTML(KERNEL_NOTE, layout=widgets.Layout(display="none")).add_class("r2-kernel-note")
         self.result = None
