@@ -42,8 +42,12 @@
   //    aria-input-field-name). The widget's description is its visible label: the handle is labelled by
   //    it (aria-labelledby, so that a typeset label is read as math). The widget manager renders after
   //    the page has loaded and may re-render a slider, so this runs again on every change of the page.
+  //    A panel's picture (helpers.ui.panel) carries its text alternative as its title; it becomes its alt.
   var labelled = 0;
   function labelSliders() {
+    document.querySelectorAll("img.widget-image[title]").forEach(function (img) {
+      if (img.alt !== img.title) img.alt = img.title;
+    });
     document.querySelectorAll(".widget-slider, .widget-hslider, .widget-vslider").forEach(function (slider) {
       var label = slider.querySelector(":scope > .widget-label");
       if (!label || !label.textContent.trim()) return;
