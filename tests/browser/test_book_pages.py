@@ -7,7 +7,11 @@ For each page (and once more opened as a file, as a student opens the book on a 
     ($$, \\begin, \\frac, ...) is left in the text that a reader sees;
   - every image and animation loads (an animation's frame also advances);
   - the stored widgets render, every slider is visible and its handle moves, and each slider panel
-    shows its note that the sliders need a kernel, right under its sliders.
+    shows its note that the sliders need a kernel, right under its sliders;
+  - the page shows exactly one search field or search button (the theme's navbar adds none);
+  - served on 127.0.0.1, in a 1300 px wide window, axe-core (pinned in assets/package-lock.json,
+    injected by the test, never loaded by the book) finds no critical or serious violation: every
+    picture, animation frame and slider has a name, links have enough contrast, names match labels.
 A failing page is saved as a screenshot in _build/browser-failures/ (R2_BROWSER_FAILURES).
 """
 from __future__ import annotations
@@ -18,11 +22,13 @@ from urllib.parse import unquote, urljoin
 
 import pytest
 
-from webtest import BOOK_HTML, OwnHostOnly
+from webtest import BOOK_HTML, OwnHostOnly, axe_source
 
 SKIP_DIRS = {"_static", "_sources", "_images", "_downloads", "vendor"}
 LOAD_TIMEOUT_MS = 30_000
 SETTLE_TIMEOUT_MS = 20_000
+AXE_WIDTH = 1300  # px: the window in which axe-core checks each page
+AXE_FAILS_ON = ("critical", "serious")
 
 
 def book_pages(folder: Path) -> list[str]:
@@ -128,6 +134,22 @@ INSPECT = """() => {
     return {label: (s.querySelector('.widget-label') || s).textContent.trim(), note: !!note && visible(note)};
   });
   return out;
+}"""
+
+
+# Search fields and buttons that a reader sees (the theme's search dialog is closed, so its field is hidden).
+VISIBLE_SEARCH = """() => [...document.querySelectorAll(
+    'input[type=search], .search-button-field, button.search-button, .bd-search')].filter(e => {
+  const r = e.getBoundingClientRect(), s = getComputedStyle(e);
+  return r.width > 0 && r.height > 0 && s.visibility !== 'hidden' && !e.closest('dialog:not([open])') &&
+    !(e.matches('input') && e.closest('.bd-search, .search-button-field'));
+}).map(e => e.outerHTML.slice(0, 100))"""
+
+RUN_AXE = """async (fails) => {
+  const result = await axe.run(document, {resultTypes: ['violations']});
+  return result.violations.filter(v => fails.includes(v.impact)).map(v => ({
+    id: v.id, impact: v.impact, help: v.help,
+    nodes: v.nodes.map(n => n.target.join(' ') + ': ' + (n.failureSummary || '').replace(/\\s+/g, ' ').slice(0, 240))}));
 }"""
 
 
@@ -244,13 +266,33 @@ def check_interaction(page, info) -> list[str]:
     return problems
 
 
-def check_page(browser, url: str, allowed_origin: str | None, screenshot: Path) -> None:
+def one_search_field(page) -> list[str]:
+    found = page.evaluate(VISIBLE_SEARCH)
+    return [] if len(found) == 1 else [f"{len(found)} visible search fields or buttons, not one: {found}"]
+
+
+def accessibility(page) -> list[str]:
+    """axe-core's critical and serious violations in a window AXE_WIDTH px wide, one line per element."""
+    page.set_viewport_size({"width": AXE_WIDTH, "height": 900})
+    page.wait_for_timeout(100)
+    page.add_script_tag(content=axe_source())
+    problems = []
+    for v in page.evaluate(RUN_AXE, list(AXE_FAILS_ON)):
+        problems.append(f"axe {v['impact']} {v['id']} ({v['help']}) on {len(v['nodes'])} element(s):")
+        problems += [f"    {node}" for node in v["nodes"][:12]]
+    return problems
+
+
+def check_page(browser, url: str, allowed_origin: str | None, screenshot: Path, axe: bool = False) -> None:
     context, page, guard, problems = open_page(browser, url, allowed_origin)
     try:
         settle(page, problems)
         found, info = inspect(page)
         problems += found
+        problems += one_search_field(page)
         problems += check_interaction(page, info)
+        if axe:
+            problems += accessibility(page)
         problems += [f"request to another host (blocked): {u}" for u in guard.blocked]
         if problems:
             screenshot.parent.mkdir(parents=True, exist_ok=True)
@@ -274,7 +316,7 @@ def test_the_book_has_pages(book_html):
 @pytest.mark.parametrize("page_path", PAGES)
 def test_page_served_on_localhost(page_path, book_server, browser, failures_dir):
     check_page(browser, f"{book_server.url}/{page_path}", book_server.url,
-               failures_dir / screenshot_name(page_path, "http"))
+               failures_dir / screenshot_name(page_path, "http"), axe=True)
 
 
 @pytest.mark.parametrize("page_path", PAGES)

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import functools
 import http.server
+import json
 import os
 import shutil
 import threading
@@ -20,6 +21,10 @@ from urllib.parse import urlsplit
 ROOT = Path(__file__).resolve().parents[2]
 BOOK_HTML = Path(os.environ.get("R2_BOOK_HTML", ROOT / "_build" / "html")).resolve()
 FAILURES = Path(os.environ.get("R2_BROWSER_FAILURES", ROOT / "_build" / "browser-failures")).resolve()
+
+# axe-core, the accessibility checker the tests inject into each page (never loaded by the book itself):
+# the npm devDependency pinned in assets/package-lock.json, installed by `make vendor` (npm ci).
+AXE_DIR = ROOT / "assets" / "node_modules" / "axe-core"
 
 CHROMIUM = os.environ.get("R2_CHROMIUM", "/usr/bin/chromium")
 CHROMIUM_FLAGS = [
@@ -36,6 +41,19 @@ def chromium_path() -> str:
         raise RuntimeError(f"Chromium not found at {CHROMIUM}: install Debian's package "
                            "(`apt-get install chromium`, which `make test` does) or set R2_CHROMIUM")
     return path
+
+
+def axe_source() -> str:
+    """axe.min.js at the version pinned in assets/package-lock.json, or a clear error that says how to get it."""
+    lock = json.loads((ROOT / "assets" / "package-lock.json").read_text())
+    pinned = lock["packages"]["node_modules/axe-core"]["version"]
+    script, meta = AXE_DIR / "axe.min.js", AXE_DIR / "package.json"
+    if not script.is_file():
+        raise RuntimeError(f"{script} is missing: run `make vendor` (npm ci --prefix assets)")
+    installed = json.loads(meta.read_text())["version"]
+    if installed != pinned:
+        raise RuntimeError(f"axe-core {installed} is installed, the lock pins {pinned}: run `npm ci --prefix assets`")
+    return script.read_text()
 
 
 def launch(playwright):
