@@ -5,7 +5,8 @@ For each page (and once more opened as a file, as a student opens the book on a 
   - no console errors, no uncaught exceptions;
   - math is typeset (each math element holds a MathJax container, no MathJax error) and no raw TeX
     ($$, \\begin, \\frac, ...) is left in the text that a reader sees;
-  - every image and animation loads (an animation's frame also advances);
+  - every image and animation loads (an animation's frame also advances), and each has a text
+    alternative that says what it shows (not empty, not a file name);
   - the stored widgets render, every slider is visible and its handle moves, and each slider panel
     shows its note that the sliders need a kernel, right under its sliders;
   - the page shows exactly one search field or search button (the theme's navbar adds none);
@@ -96,7 +97,8 @@ INSPECT = """() => {
   }
   out.text = texts.join(' ');
   // images (widget images are blob: URLs, animation frames data: URLs)
-  out.images = [...document.images].map(img => ({src: describe(img), ok: img.complete && img.naturalWidth > 0}));
+  out.images = [...document.images].map(img => ({src: describe(img), ok: img.complete && img.naturalWidth > 0,
+    alt: (img.getAttribute('alt') || img.getAttribute('title') || '').trim()}));
   // animations from FuncAnimation.to_jshtml()
   out.animations = [...document.querySelectorAll('.animation')].map(a => {
     const img = a.querySelector('img');
@@ -199,6 +201,11 @@ def settle(page, problems: list[str]):
     page.wait_for_timeout(200)  # late console errors
 
 
+def says_what_it_shows(alt: str) -> bool:
+    """An image's text alternative is a description: words, not empty and not a file name (myst-nb's default)."""
+    return len(alt.split()) >= 3 and not re.search(r"\.(png|svg|jpe?g|gif)$", alt, re.IGNORECASE)
+
+
 def raw_tex(text: str) -> list[str]:
     found = []
     for pattern in RAW_TEX:
@@ -214,6 +221,8 @@ def inspect(page) -> list[str]:
     problems += [f"MathJax error: {e}" for e in info["mathErrors"][:10]]
     problems += raw_tex(info["text"])
     problems += [f"image did not load: {img['src']}" for img in info["images"] if not img["ok"]]
+    problems += [f"image without a text alternative that says what it shows: {img['src']} (alt {img['alt']!r})"
+                 for img in info["images"] if not says_what_it_shows(img["alt"])]
     problems += [f"animation frame did not load: {a['id']}" for a in info["animations"] if not a["ok"]]
     if info["sliderModels"] and not info["sliders"]:
         problems.append(f"{info['sliderModels']} stored slider model(s) but no slider rendered")
