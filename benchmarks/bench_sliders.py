@@ -8,7 +8,8 @@ the widget (``control.value = v``, which fires ``Panel.update`` as a moved slide
 are timed by wrapping the panel's ``compute``, ``draw`` + ``render_png`` and ``readout``, the total
 around the assignment. Float sliders walk their step grid like a drag (neighbouring values, bouncing at the
 ends; a panel that caches its results, as Exercise 4's does per fault, gets cache hits when a value
-comes back), dropdowns and checkboxes cycle. A compute that raises ``ValueError`` (shown as a message) counts as an update without a draw.
+comes back), dropdowns and checkboxes cycle. Each control's ``continuous_update`` is recorded too: ``run.py``
+checks it against the rule of ``helpers.ui.panel.LIVE_UPDATE_MS`` (follow the drag iff p95 < 30 ms). A compute that raises ``ValueError`` (shown as a message) counts as an update without a draw.
 """
 from __future__ import annotations
 
@@ -136,6 +137,8 @@ def bench_panel(name, factory, updates: int) -> dict:
             figures[f"{label}: {phase} median"] = (median, "ms")
             figures[f"{label}: {phase} p95"] = (p95, "ms")
         figures[f"{label}: updates"] = (len(samples["total"]), "updates")
+        follows = control.continuous_update if control.has_trait("continuous_update") else panel.continuous_update
+        figures[f"{label}: continuous update"] = (float(follows), "declared")
         figures[f"{label}: updates shown as an error message"] = (errors, "updates")
     return figures
 

@@ -69,9 +69,16 @@ def targets(results: dict) -> list[dict]:
         add("all notebooks execute, total", _value(results["notebooks"], "total"), 60.0, "s")
     if "sliders" in results:
         s = results["sliders"]
+        from helpers.ui.panel import LIVE_UPDATE_MS
+
         for label in [k[: -len(": total p95")] for k in s if k.endswith(": total p95")]:
-            add(f"slider {label}: total p95", s[f"{label}: total p95"][0], 30.0, "ms")
+            p95 = s[f"{label}: total p95"][0]
+            add(f"slider {label}: total p95", p95, LIVE_UPDATE_MS, "ms")
             add(f"slider {label}: compute p95", s[f"{label}: compute p95"][0], 1.0, "ms")
+            # the panel's declaration against its measurement: continuous_update iff p95 < LIVE_UPDATE_MS
+            follows = bool(_value(s, f"{label}: continuous update"))
+            add(f"slider {label}: continuous_update {follows} as its p95 says", float(follows != (p95 < LIVE_UPDATE_MS)), 0.5,
+                "wrong")
     if "symbolic" in results:
         s = results["symbolic"]
         add("exam 3R: M(q) + minimal parametrization, simplified to the printed form",

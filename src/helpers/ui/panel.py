@@ -21,6 +21,13 @@ Fast redraws (a slider answers in a few ms; see ``benchmarks/README.md``):
   rest of the figure (axes, ticks, labels, legend: everything that depends only on the axes limits)
   is rendered once per set of limits, kept, and the animated artists are drawn over it.
 
+Sliders follow the drag. ``Panel`` sets ``continuous_update`` on every control that has it, from its
+own ``continuous_update`` argument (True by default): the picture is recomputed while the handle
+moves, not only on release. That is right while one update (compute + draw + PNG) stays under
+``LIVE_UPDATE_MS`` at the 95th percentile, which ``benchmarks/bench_sliders.py`` measures for every
+control of every panel and ``make bench`` checks against each panel's declaration. A panel slower
+than that passes ``continuous_update=False``, in this one place.
+
 CSS classes for the book and the browser tests: ``r2-panel`` (the whole panel), ``r2-readout``
 (the text readout), ``r2-error`` (added to the readout while it shows an error), ``r2-kernel-note``
 (a note that the static book reveals: the sliders need a live kernel).
@@ -44,6 +51,9 @@ KERNEL_NOTE = (
     "notebook live: <code>make lab</code> (or a launch button, when the book has a public repository)."
 )
 
+
+#: A panel follows the drag (continuous_update) while its update stays under this, p95 [ms].
+LIVE_UPDATE_MS = 30.0
 
 BACKGROUNDS_KEPT = 12  # rendered backgrounds a panel keeps (about 0.7 MB each at 6.5 x 4.5 in, 80 dpi)
 
@@ -111,8 +121,10 @@ class Panel:
         readout: Callable[[Any], str] = str,
         figsize=(6.0, 4.0),
         dpi: int = 80,
+        continuous_update: bool = True,
     ):
         self.controls = controls
+        self.continuous_update = bool(continuous_update)
         self.compute = compute
         self.draw = draw
         self.readout = readout
@@ -128,6 +140,8 @@ class Panel:
         # view_key -> (the rendered figure without its animated artists, those artists in drawing order)
         self._backgrounds: OrderedDict = OrderedDict()
         for control in controls.values():
+            if control.has_trait("continuous_update"):  # sliders and text boxes; dropdowns and checkboxes have none
+                control.continuous_update = self.continuous_update
             control.observe(self._on_change, names="value")
 
     def values(self) -> dict[str, Any]:

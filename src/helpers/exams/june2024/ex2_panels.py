@@ -86,7 +86,7 @@ def nominal_readout(result) -> str:
 
 
 def _slider(value, lo, hi, step, label):
-    return widgets.FloatSlider(value=value, min=lo, max=hi, step=step, description=label, continuous_update=True,
+    return widgets.FloatSlider(value=value, min=lo, max=hi, step=step, description=label,
                                readout_format=".2f", layout=widgets.Layout(width="300px"))
 
 

@@ -144,7 +144,7 @@ def readout(result: PanelResult) -> str:
 
 def build_panel() -> Panel:
     slider = lambda value, lo, hi, step, text: widgets.FloatSlider(  # noqa: E731
-        value=value, min=lo, max=hi, step=step, description=text, continuous_update=False, readout_format=".2f")
+        value=value, min=lo, max=hi, step=step, description=text, readout_format=".2f")
     controls = {
         "K_P": slider(20.0, 1.0, 100.0, 1.0, "K_P"),
         "K_D": slider(4.0, 0.2, 20.0, 0.2, "K_D"),

@@ -241,7 +241,7 @@ def readout(view: FaultView) -> str:
 
 def build_panel() -> Panel:
     """Sliders for k1, the fault size, onset and shape; r1 plotted against u_f1 (and r2 below)."""
-    style = dict(continuous_update=False, style={"description_width": "initial"})
+    style = dict(style={"description_width": "initial"})
     controls = {
         "k1": widgets.FloatSlider(value=10.0, min=1.0, max=50.0, step=1.0, description="k1 [1/s]", **style),
         "size": widgets.FloatSlider(value=2.0, min=-5.0, max=5.0, step=0.5, description="fault size [N]", **style),
