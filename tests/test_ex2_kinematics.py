@@ -73,7 +73,7 @@ def test_bad_arm_input_is_a_clear_value_error():
     with pytest.raises(ValueError, match="> 0"):
         PlanarArm(2, (1, -1))
     arm = planar_arm(4)
-    with pytest.raises(ValueError, match="expected 4 joint angles"):
+    with pytest.raises(ValueError, match="q must have 4 entries"):
         arm.p([0, 1])
     with pytest.raises(ValueError, match="finite"):
         arm.J_p([0, np.nan, 0, 0])
@@ -103,5 +103,5 @@ def test_bad_ranges_are_a_clear_value_error():
         JointRanges((0.0, 1.0), (1.0, 1.0))
     with pytest.raises(ValueError, match="2 lower limits but 1 upper"):
         JointRanges((0.0, 1.0), (1.0,))
-    with pytest.raises(ValueError, match="expected 4 joint values"):
+    with pytest.raises(ValueError, match="q must have 4 entries"):
         EXAM_RANGES.H([0, 0])

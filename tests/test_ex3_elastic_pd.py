@@ -192,21 +192,21 @@ def test_settling_time_of_a_hand_made_signal():
     e = np.array([1, 0.5, 0.3, 0.05, 0.2, 0.01, 0.005, 0.002, 0.001, 0.0, 0.0])
     assert settling_time(t, e, 0.02) == pytest.approx(0.5)
     assert settling_time(t, e + 1, 0.02) == math.inf
-    with pytest.raises(ValueError, match="band must be positive"):
+    with pytest.raises(ValueError, match="band must be > 0"):
         settling_time(t, e, 0.0)
 
 
 def test_bad_gains_and_states_raise_clear_errors(sim):
-    with pytest.raises(ValueError, match="K_P must be diagonal positive definite"):
+    with pytest.raises(ValueError, match="K_P must be > 0 in every entry"):
         sim.closed_loop(VALUES, [20, -1], [5, 3], THETA_D)
-    with pytest.raises(ValueError, match="K_D needs 2 diagonal entries"):
+    with pytest.raises(ValueError, match="K_D must have 2 entries"):
         sim.closed_loop(VALUES, [20, 15], [5, 3, 1], THETA_D)
     with pytest.raises(ValueError, match="missing value for the parameter k2"):
         sim.closed_loop({k: v for k, v in VALUES.items() if k != "k2"}, 20, 5, THETA_D)
-    with pytest.raises(ValueError, match="K must be diagonal positive definite"):
+    with pytest.raises(ValueError, match="K must be > 0 in every entry"):
         sim.closed_loop({**VALUES, "k1": 0.0}, 20, 5, THETA_D)
     loop = sim.closed_loop(VALUES, 20, 5, THETA_D)
-    with pytest.raises(ValueError, match="x0 must be 8 finite numbers"):
+    with pytest.raises(ValueError, match="x0 must have 8 entries"):
         simulate(loop, np.zeros(7), 1.0)
-    with pytest.raises(ValueError, match="t_final must be a positive"):
+    with pytest.raises(ValueError, match="t_final must be > 0"):
         simulate(loop, np.zeros(8), -1.0)

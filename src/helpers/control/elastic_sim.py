@@ -22,25 +22,9 @@ import numpy as np
 import sympy as sp
 from scipy.integrate import odeint, solve_ivp
 
+from helpers.robots.checks import count, finite_number, finite_vector, positive, positive_vector
 from helpers.robots.elastic import ElasticJointRobot
 from helpers.control.elastic_pd import PDGains, closed_loop, lyapunov_gravity, pd_law
-
-
-def _diagonal(name: str, values, n: int) -> np.ndarray:
-    """A diagonal gain given as a scalar or n entries, checked positive definite."""
-    d = np.broadcast_to(np.asarray(values, dtype=float), (n,)).copy() if np.ndim(values) == 0 else np.asarray(values, dtype=float).reshape(-1)
-    if d.shape != (n,):
-        raise ValueError(f"{name} needs {n} diagonal entries, got {d.size}")
-    if not np.all(np.isfinite(d)) or np.any(d <= 0):
-        raise ValueError(f"{name} must be diagonal positive definite (every entry > 0), got {d}")
-    return d
-
-
-def _vector(name: str, values, n: int) -> np.ndarray:
-    v = np.asarray(values, dtype=float).reshape(-1)
-    if v.shape != (n,) or not np.all(np.isfinite(v)):
-        raise ValueError(f"{name} must be {n} finite numbers, got {values}")
-    return v
 
 
 class ElasticSimulator:
@@ -81,25 +65,23 @@ class ElasticSimulator:
         for s in self._params:
             v = values.get(s, values.get(s.name)) if isinstance(values, dict) else None
             if v is None:
-                raise ValueError(f"missing value for the parameter {s.name}")
-            if not np.isfinite(v):
-                raise ValueError(f"parameter {s.name} must be finite, got {v}")
-            out.append(float(v))
+                raise ValueError(f"values: missing value for the parameter {s.name}")
+            out.append(finite_number(v, f"parameter {s.name}"))
         p = np.array(out)
         n = self.robot.n
-        _diagonal("K", p[-2 * n:-n], n)
-        _diagonal("B_m", p[-n:], n)
+        positive_vector(p[-2 * n:-n], n, "K")
+        positive_vector(p[-n:], n, "B_m")
         return p
 
     def gravity(self, q, values: dict) -> np.ndarray:
         """g(q) of the links, numeric."""
-        return np.array(self._g(list(_vector("q", q, self.robot.n)), list(self.parameter_vector(values))), dtype=float)
+        return np.array(self._g(list(finite_vector(q, self.robot.n, "q")), list(self.parameter_vector(values))), dtype=float)
 
     def closed_loop(self, values: dict, K_P, K_D, theta_d, u_0=None) -> "NumericClosedLoop":
         n = self.robot.n
         return NumericClosedLoop(
-            self, self.parameter_vector(values), _diagonal("K_P", K_P, n), _diagonal("K_D", K_D, n),
-            _vector("theta_d", theta_d, n), np.zeros(n) if u_0 is None else _vector("u_0", u_0, n),
+            self, self.parameter_vector(values), positive_vector(K_P, n, "K_P"), positive_vector(K_D, n, "K_D"),
+            finite_vector(theta_d, n, "theta_d"), np.zeros(n) if u_0 is None else finite_vector(u_0, n, "u_0"),
         )
 
 
@@ -186,9 +168,8 @@ class Trajectory:
 def simulate(loop: NumericClosedLoop, x0, t_final: float, n_points: int = 2001,
              rtol: float = 1e-9, atol: float = 1e-12, method: str = "DOP853") -> Trajectory:
     """Integrate the closed loop from x0 over [0, t_final] with ``solve_ivp``; sample on n_points times."""
-    x0 = _vector("x0", x0, 4 * loop.n)
-    if not (t_final > 0 and math.isfinite(t_final)):
-        raise ValueError(f"t_final must be a positive number of seconds, got {t_final}")
+    x0, t_final = finite_vector(x0, 4 * loop.n, "x0"), positive(t_final, "t_final")
+    n_points, rtol, atol = count(n_points, "n_points", minimum=2), positive(rtol, "rtol"), positive(atol, "atol")
     t = np.linspace(0.0, t_final, n_points)
     sol = solve_ivp(loop.rhs, (0.0, t_final), x0, method=method, t_eval=t, rtol=rtol, atol=atol)
     if not sol.success:
@@ -203,9 +184,8 @@ def simulate_lsoda(loop: NumericClosedLoop, x0, t_final: float, n_points: int = 
 
     Without a C compiler it is ``simulate`` itself.
     """
-    x0 = _vector("x0", x0, 4 * loop.n)
-    if not (t_final > 0 and math.isfinite(t_final)):
-        raise ValueError(f"t_final must be a positive number of seconds, got {t_final}")
+    x0, t_final = finite_vector(x0, 4 * loop.n, "x0"), positive(t_final, "t_final")
+    n_points, rtol, atol = count(n_points, "n_points", minimum=2), positive(rtol, "rtol"), positive(atol, "atol")
     fast = loop.compiled_rhs()
     if fast is None:
         return simulate(loop, x0, t_final, n_points, rtol=rtol, atol=atol, method="LSODA")
@@ -220,9 +200,9 @@ def simulate_lsoda(loop: NumericClosedLoop, x0, t_final: float, n_points: int = 
 
 def settling_time(t, error, band: float) -> float:
     """The first time after which ``error`` stays within ``band`` (inf if it is still outside at the end)."""
-    t, error = np.asarray(t, dtype=float), np.asarray(error, dtype=float)
-    if band <= 0:
-        raise ValueError(f"the settling band must be positive, got {band}")
+    band = positive(band, "band")
+    t = finite_vector(t, None, "t")
+    error = finite_vector(error, t.size, "error")
     outside = np.nonzero(error > band)[0]
     if outside.size == 0:
         return float(t[0])
@@ -237,7 +217,7 @@ def gravity_compensated_reference(sim: ElasticSimulator, values: dict, q_d) -> t
     K (theta - q) = K_P (theta_d - theta) + u_0, whatever K_P.
     """
     n = sim.robot.n
-    q_d = _vector("q_d", q_d, n)
+    q_d = finite_vector(q_d, n, "q_d")
     p = sim.parameter_vector(values)
     g_d = sim.gravity(q_d, values)
     return q_d + g_d / p[-2 * n:-n], g_d
@@ -252,8 +232,9 @@ def gravity_gain_margin(sim: ElasticSimulator, values: dict, K_P, n_grid: int = 
     spectral norm of the symbolic Jacobian dg/dq.
     """
     n = sim.robot.n
+    n_grid = count(n_grid, "n_grid", minimum=2)
     p = sim.parameter_vector(values)
-    K, K_P = np.diag(p[-2 * n:-n]), np.diag(_diagonal("K_P", K_P, n))
+    K, K_P = np.diag(p[-2 * n:-n]), np.diag(positive_vector(K_P, n, "K_P"))
     A = np.block([[K, -K], [-K, K + K_P]])
     grid = np.meshgrid(*[np.linspace(-np.pi, np.pi, n_grid)] * n, indexing="ij")
     q = [g.ravel() for g in grid]

@@ -24,6 +24,7 @@ import numpy as np
 import sympy as sp
 from scipy.integrate import odeint, solve_ivp
 
+from helpers.robots.checks import count, finite_array, finite_number, finite_vector, nonnegative, positive, positive_vector
 from helpers.robots.lagrange import RobotModel
 
 SHAPES = ("none", "step", "ramp", "sinusoid")
@@ -48,11 +49,11 @@ class Fault:
     def __post_init__(self):
         if self.shape not in SHAPES:
             raise ValueError(f"fault shape must be one of {SHAPES}, got {self.shape!r}")
-        for name in ("size", "onset", "rise", "frequency"):
-            if not np.isfinite(getattr(self, name)):
-                raise ValueError(f"fault {name} must be finite")
-        if self.onset < 0 or self.rise <= 0 or self.frequency <= 0:
-            raise ValueError("fault onset must be >= 0, rise and frequency > 0")
+        finite_number(self.size, "fault size")
+        nonnegative(self.onset, "fault onset")
+        positive(self.rise, "fault rise")
+        positive(self.frequency, "fault frequency")
+        count(self.joint, "fault joint", minimum=0)
 
     def value(self, t):
         """The scalar u_f(t) (numpy arrays accepted)."""
@@ -103,6 +104,11 @@ class PDGravity:
     Kp: tuple
     Kd: tuple
 
+    def __post_init__(self):
+        q_d = finite_vector(self.q_d, None, "q_d")
+        positive_vector(self.Kp, q_d.size, "Kp")
+        positive_vector(self.Kd, q_d.size, "Kd")
+
     def __call__(self, model: RobotModel, values, q, qd) -> np.ndarray:
         q_d, Kp, Kd = (np.asarray(x, dtype=float) for x in (self.q_d, self.Kp, self.Kd))
         return Kp * (q_d - q) - Kd * qd + model.g_num(q, values)
@@ -120,19 +126,21 @@ class Simulation:
 
 
 
-def _checked_run(model: RobotModel, fault: Fault, q0, qd0, t_final: float, rate: float):
+def _checked_run(model: RobotModel, control, fault: Fault, q0, qd0, t_final: float, rate: float, rtol: float, atol: float):
     """The checked initial state and the sample times 0, 1/rate, ..., t_final of a simulation."""
     q0, qd0 = model.checked_vector(q0, "q0"), model.checked_vector(qd0, "qd0")
-    if not (np.isfinite(t_final) and t_final > 0 and np.isfinite(rate) and rate > 0):
-        raise ValueError(f"t_final and rate must be positive, got {t_final}, {rate}")
+    t_final, rate = positive(t_final, "t_final"), positive(rate, "rate")
+    positive(rtol, "rtol"), positive(atol, "atol")
     fault.vector(0.0, model.n)  # checks the joint index
+    if isinstance(control, PDGravity) and len(control.q_d) != model.n:
+        raise ValueError(f"control: q_d, Kp and Kd need {model.n} entries for this robot, got {len(control.q_d)}")
     return q0, qd0, np.arange(int(round(t_final * rate)) + 1) / rate
 
 def simulate(model: RobotModel, values, control, fault: Fault, q0, qd0, t_final: float, rate: float = 1000.0,
              rtol: float = 1e-10, atol: float = 1e-12) -> Simulation:
     """Integrate M qdd + c + g = u - u_f from (q0, qd0) and sample the signals at ``rate`` Hz."""
     n = model.n
-    q0, qd0, t = _checked_run(model, fault, q0, qd0, t_final, rate)
+    q0, qd0, t = _checked_run(model, control, fault, q0, qd0, t_final, rate, rtol, atol)
 
     def qdd(tk, x):
         q, qd = x[:n], x[n:]
@@ -204,7 +212,9 @@ def _vectorized_g(model: RobotModel):
 
 def command_along(model: RobotModel, values, control: PDGravity, q, qd) -> np.ndarray:
     """u_k = K_P (q_d - q_k) - K_D qd_k + g(q_k) on all samples at once (q, qd of shape (N, n))."""
-    q, qd = np.asarray(q, dtype=float), np.asarray(qd, dtype=float)
+    q, qd = np.atleast_2d(finite_array(q, "q")), np.atleast_2d(finite_array(qd, "qd"))
+    if q.shape != qd.shape or q.shape[1] != model.n:
+        raise ValueError(f"q and qd must both have shape (N, {model.n}), got {q.shape}, {qd.shape}")
     g = _vectorized_g(model)(q.T, model.param_values(values))
     g = np.stack(np.broadcast_arrays(*g, q[:, 0]), axis=1)[:, :model.n]
     q_d, Kp, Kd = (np.asarray(v, dtype=float) for v in (control.q_d, control.Kp, control.Kd))
@@ -222,7 +232,7 @@ def simulate_lsoda(model: RobotModel, values, control: PDGravity, fault: Fault, 
     if compiled is None:
         return simulate(model, values, control, fault, q0, qd0, t_final, rate, rtol, atol)
     n = model.n
-    q0, qd0, t = _checked_run(model, fault, q0, qd0, t_final, rate)
+    q0, qd0, t = _checked_run(model, control, fault, q0, qd0, t_final, rate, rtol, atol)
     fixed = [*model.param_values(values), *control.Kp, *control.Kd, *control.q_d]
     f, df = (m.bind_rest(fixed, copy=False) for m in compiled)
     moving = np.zeros(3 * n)  # (q, qd, u_f) at the time of the call

@@ -15,6 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from helpers.robots.checks import finite_vector
+
 
 @dataclass(frozen=True)
 class JointRanges:
@@ -24,12 +26,9 @@ class JointRanges:
     q_max: tuple
 
     def __post_init__(self):
-        q_min = np.asarray(self.q_min, dtype=float).reshape(-1)
-        q_max = np.asarray(self.q_max, dtype=float).reshape(-1)
+        q_min, q_max = finite_vector(self.q_min, None, "q_min"), finite_vector(self.q_max, None, "q_max")
         if q_min.shape != q_max.shape:
-            raise ValueError(f"{q_min.size} lower limits but {q_max.size} upper limits")
-        if not (np.all(np.isfinite(q_min)) and np.all(np.isfinite(q_max))):
-            raise ValueError("joint limits must be finite")
+            raise ValueError(f"q_min, q_max: {q_min.size} lower limits but {q_max.size} upper limits")
         if np.any(q_max <= q_min):
             bad = np.flatnonzero(q_max <= q_min) + 1
             raise ValueError(f"every range needs q_max > q_min; not so for joint(s) {bad.tolist()}")
@@ -51,10 +50,7 @@ class JointRanges:
         return np.array(self.q_max) - np.array(self.q_min)
 
     def _check(self, q) -> np.ndarray:
-        q = np.asarray(q, dtype=float).reshape(-1)
-        if q.size != self.N:
-            raise ValueError(f"expected {self.N} joint values, got {q.size}")
-        return q
+        return finite_vector(q, self.N, "q")
 
     def H(self, q) -> float:
         """H(q) = 1/(2N) sum ((q_i - qbar_i)/(q_M,i - q_m,i))^2."""

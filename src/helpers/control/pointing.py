@@ -39,6 +39,7 @@ import numpy as np
 import sympy as sp
 
 from helpers.control.joint_range import JointRanges
+from helpers.robots.checks import finite_array, finite_number, finite_vector, nonnegative, positive
 from helpers.robots.planar import PlanarArm
 
 #: Below this distance |p_t - p| [m] the target is taken as being at the end effector.
@@ -48,8 +49,8 @@ SINGULAR_TOL = 1e-6
 
 
 def wrap_angle(x):
-    """The angle x taken in (-pi, pi]."""
-    return np.pi - np.mod(np.pi - np.asarray(x, dtype=float), 2 * np.pi)
+    """The angle x taken in (-pi, pi] (x finite: a number or an array)."""
+    return np.pi - np.mod(np.pi - finite_array(x, "x"), 2 * np.pi)
 
 
 class PointingTask:
@@ -76,9 +77,7 @@ class PointingTask:
 
     def _check(self, q, p_t):
         q = self.arm.check_q(q)
-        p_t = np.asarray(p_t, dtype=float).reshape(-1)
-        if p_t.size != 2 or not np.all(np.isfinite(p_t)):
-            raise ValueError(f"the target p_t must be 2 finite numbers, got {p_t}")
+        p_t = finite_vector(p_t, 2, "p_t")
         distance = np.hypot(*(p_t - self.arm.p(q)))
         if distance < TARGET_TOL:
             raise ValueError(
@@ -111,9 +110,8 @@ def row_pinv(J_r, damping: float = 0.0) -> np.ndarray:
     A row with |J_r| < ``SINGULAR_TOL`` raises ValueError unless a damping lambda > 0 is given,
     in which case the damped least-squares inverse J_r^T / (J_r J_r^T + lambda^2) is returned.
     """
-    J_r = np.asarray(J_r, dtype=float).reshape(1, -1)
-    if damping < 0:
-        raise ValueError(f"damping must be >= 0, got {damping}")
+    J_r = finite_vector(J_r, None, "J_r").reshape(1, -1)
+    damping = nonnegative(damping, "damping")
     if damping > 0:
         return J_r[0] / (J_r[0] @ J_r[0] + damping**2)
     norm = np.linalg.norm(J_r)
@@ -127,6 +125,8 @@ def row_pinv(J_r, damping: float = 0.0) -> np.ndarray:
 
 def null_space_projector(J_r, J_r_pinv) -> np.ndarray:
     """I - J_r^# J_r, the orthogonal projector onto the null space of the task row."""
+    J_r = finite_vector(J_r, None, "J_r")
+    J_r_pinv = finite_vector(J_r_pinv, J_r.size, "J_r_pinv")
     return np.eye(J_r.size) - np.outer(J_r_pinv, J_r)
 
 
@@ -141,13 +141,11 @@ def qd_feedback(task: PointingTask, ranges: JointRanges, q, p_t, pd_t, k: float,
     """Eq. (10): qd = J_r^# (J_alpha_d pd_t - k e_r) - (I - J_r^# J_r) beta grad H(q).
 
     ``e_r`` defaults to ``task.error(q, p_t, wrap)``; a simulator that follows e_r continuously
-    passes its own value.
+    passes its own value. The gains are finite and >= 0: k > 0 makes e_r decay, beta > 0 descends H.
     """
-    pd_t = np.asarray(pd_t, dtype=float).reshape(-1)
-    if pd_t.size != 2 or not np.all(np.isfinite(pd_t)):
-        raise ValueError(f"the target velocity must be 2 finite numbers, got {pd_t}")
-    if e_r is None:
-        e_r = task.error(q, p_t, wrap)
+    k, beta = nonnegative(k, "k"), nonnegative(beta, "beta")
+    pd_t = finite_vector(pd_t, 2, "pd_t")
+    e_r = task.error(q, p_t, wrap) if e_r is None else finite_number(e_r, "e_r")
     J_r = task.J_r(q, p_t)
     J_r_pinv = row_pinv(J_r, damping)
     task_rate = task.J_alpha_d(q, p_t) @ pd_t - k * e_r
@@ -156,7 +154,6 @@ def qd_feedback(task: PointingTask, ranges: JointRanges, q, p_t, pd_t, k: float,
 
 def nominal_target(arm: PlanarArm, q, d: float) -> np.ndarray:
     """The target on the pointing half-line at distance d > 0: p_t = p(q) + d (cos alpha, sin alpha)."""
-    if not d > 0:
-        raise ValueError(f"the distance d along the pointing line must be > 0, got {d}")
+    d = positive(d, "d (the distance along the pointing line)")
     alpha = arm.alpha(q)
     return arm.p(q) + d * np.array([np.cos(alpha), np.sin(alpha)])

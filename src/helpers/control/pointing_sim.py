@@ -20,11 +20,12 @@ from scipy.integrate import solve_ivp
 
 from helpers.control.joint_range import JointRanges
 from helpers.control.pointing import PointingTask, qd_feedback, wrap_angle
+from helpers.robots.checks import count, finite_vector, nonnegative, positive
 
 
 def linear_target(p_t0, pd_t) -> tuple[Callable, Callable]:
     """A target moving at constant velocity: p_t(t) = p_t0 + pd_t t, and pd_t(t) = pd_t."""
-    p_t0, pd_t = np.asarray(p_t0, dtype=float), np.asarray(pd_t, dtype=float)
+    p_t0, pd_t = finite_vector(p_t0, 2, "p_t0"), finite_vector(pd_t, 2, "pd_t")
     return (lambda t: p_t0 + pd_t * t), (lambda t: pd_t)
 
 
@@ -58,8 +59,9 @@ def simulate_pointing(task: PointingTask, ranges: JointRanges, q0, p_t: Callable
     The run stops with a ValueError if the target comes within ``min_distance`` of the end effector
     (alpha_d is undefined there), or if J_r vanishes on the way (a singular task, see ``row_pinv``).
     """
-    if not t_final > 0:
-        raise ValueError(f"t_final must be > 0, got {t_final}")
+    t_final, n_samples = positive(t_final, "t_final"), count(n_samples, "n_samples", minimum=2)
+    k, beta, damping = nonnegative(k, "k"), nonnegative(beta, "beta"), nonnegative(damping, "damping")
+    rtol, atol, min_distance = positive(rtol, "rtol"), positive(atol, "atol"), nonnegative(min_distance, "min_distance")
     q0 = task.arm.check_q(q0)
     n = task.arm.n
     theta0 = task.alpha_d(q0, p_t(0.0))

@@ -29,6 +29,7 @@ import numpy as np
 import sympy as sp
 from scipy.signal import lfilter
 
+from helpers.robots.checks import finite_array, finite_vector, positive
 from helpers.robots.lagrange import RobotModel
 
 
@@ -62,15 +63,13 @@ def residual_rate(model: RobotModel) -> tuple[sp.Matrix, dict[str, tuple[sp.Symb
 
 def gain_matrix(K, n: int) -> np.ndarray:
     """K as an n x n matrix: a scalar k (K = k I), n diagonal gains, or a full matrix; all positive."""
-    K = np.asarray(K, dtype=float)
+    K = finite_array(K, "K")
     if K.ndim == 0:
         K = K * np.eye(n)
     elif K.shape == (n,):
         K = np.diag(K)
     if K.shape != (n, n):
         raise ValueError(f"K must be a scalar, {n} gains or a {n}x{n} matrix, got shape {K.shape}")
-    if not np.all(np.isfinite(K)):
-        raise ValueError("K must be finite")
     if not np.allclose(K, K.T) or np.linalg.eigvalsh(K).min() <= 0:
         raise ValueError(f"K must be symmetric positive definite, got {K.tolist()}")
     return K
@@ -98,7 +97,7 @@ class MomentumTerms:
 
     def along(self, q, qd, u) -> tuple[np.ndarray, np.ndarray]:
         """p_k and beta_k = u_k - alpha(q_k, qd_k) over sampled arrays of shape (N, n)."""
-        q, qd, u = (np.atleast_2d(np.asarray(x, dtype=float)) for x in (q, qd, u))
+        q, qd, u = (np.atleast_2d(finite_array(x, name)) for x, name in ((q, "q"), (qd, "qd"), (u, "u")))
         if not (q.shape == qd.shape == u.shape) or q.shape[1] != self.n:
             raise ValueError(f"q, qd and u must all have shape (N, {self.n}), got {q.shape}, {qd.shape}, {u.shape}")
         p = np.array([self.p(qk, qdk) for qk, qdk in zip(q, qd)])
@@ -107,7 +106,7 @@ class MomentumTerms:
 
     def along_vectorized(self, q, qd, u) -> tuple[np.ndarray, np.ndarray]:
         """``along`` with every sample at once: p(q, qd) and alpha(q, qd) evaluated on whole columns."""
-        q, qd, u = (np.atleast_2d(np.asarray(x, dtype=float)) for x in (q, qd, u))
+        q, qd, u = (np.atleast_2d(finite_array(x, name)) for x, name in ((q, "q"), (qd, "qd"), (u, "u")))
         if not (q.shape == qd.shape == u.shape) or q.shape[1] != self.n:
             raise ValueError(f"q, qd and u must all have shape (N, {self.n}), got {q.shape}, {qd.shape}, {u.shape}")
         if self._columns is None:
@@ -133,7 +132,7 @@ class MomentumResidual:
     def start(self, q0, qd0, u0) -> np.ndarray:
         """Take the sample at t = 0: store p(0), set the integral and r(0) to zero."""
         self.p0 = self.terms.p(q0, qd0)
-        beta0 = _finite(u0, self.terms.n, "u") - self.terms.alpha(q0, qd0)
+        beta0 = finite_vector(u0, self.terms.n, "u0") - self.terms.alpha(q0, qd0)
         self._last = (np.zeros(self.terms.n), beta0, np.zeros(self.terms.n))
         return self._last[2].copy()
 
@@ -141,9 +140,8 @@ class MomentumResidual:
         """Take the sample at t_k = t_{k-1} + dt and return r_k (trapezoidal update of the integral)."""
         if self._last is None:
             raise ValueError("call start(q0, qd0, u0) with the first sample before step()")
-        if not (np.isfinite(dt) and dt > 0):
-            raise ValueError(f"dt must be a positive number of seconds, got {dt}")
-        beta = _finite(u, self.terms.n, "u") - self.terms.alpha(q, qd)
+        dt = positive(dt, "dt")
+        beta = finite_vector(u, self.terms.n, "u") - self.terms.alpha(q, qd)
         self._last = trapezoid_update(self._last, beta, self.terms.p(q, qd) - self.p0, dt, self.K)
         return self._last[2].copy()
 
@@ -158,8 +156,7 @@ def trapezoid_update(last, beta, dp, dt, K):
 
 def residual_from_momentum(t, p, beta, K) -> np.ndarray:
     """r_k for all samples, from p_k and beta_k = u_k - alpha_k (the loop of ``MomentumResidual``)."""
-    t = np.asarray(t, dtype=float)
-    p, beta = np.asarray(p, dtype=float), np.asarray(beta, dtype=float)
+    t, p, beta = finite_array(t, "t"), finite_array(p, "p"), finite_array(beta, "beta")
     if t.ndim != 1 or p.shape != beta.shape or p.shape[0] != t.size:
         raise ValueError(f"t must be (N,), p and beta (N, n); got {t.shape}, {p.shape}, {beta.shape}")
     dt = np.diff(t)
@@ -190,20 +187,13 @@ def residual_scalar_gain(t, p, beta, k: float) -> np.ndarray:
     the Tustin discretization of rdot = k (beta - r - pdot); ``scipy.signal.lfilter`` runs it.
     Non-uniform samples fall back to the loop.
     """
-    t, p, beta = (np.asarray(x, dtype=float) for x in (t, p, beta))
+    k = positive(k, "k")
+    t, p, beta = finite_array(t, "t"), finite_array(p, "p"), finite_array(beta, "beta")
     dt = np.diff(t)
     if t.ndim != 1 or t.size < 2 or p.shape != beta.shape or p.shape[0] != t.size or not np.allclose(dt, dt[0], rtol=1e-9, atol=0):
         return residual_from_momentum(t, p, beta, k)
-    if not (np.isfinite(k) and k > 0):
-        raise ValueError(f"k must be positive, got {k}")
     a = dt.mean() / 2
     w = np.zeros_like(p)
     w[1:] = a * (beta[:-1] + beta[1:]) - np.diff(p, axis=0)
     return k * lfilter([1.0], [1 + a * k, -(1 - a * k)], w, axis=0)
 
-
-def _finite(x, n: int, name: str) -> np.ndarray:
-    x = np.asarray(x, dtype=float).reshape(-1)
-    if x.shape != (n,) or not np.all(np.isfinite(x)):
-        raise ValueError(f"{name} must be {n} finite numbers, got {x}")
-    return x

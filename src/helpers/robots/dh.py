@@ -21,6 +21,8 @@ from dataclasses import dataclass
 
 import sympy as sp
 
+from helpers.robots.checks import count, finite_expr
+
 JOINT_TYPES = ("R", "P")
 
 
@@ -37,6 +39,8 @@ class DHRow:
     def __post_init__(self):
         if self.joint not in JOINT_TYPES:
             raise ValueError(f"joint type must be 'R' or 'P', got {self.joint!r}")
+        for name in ("alpha", "a", "d", "theta"):
+            finite_expr(getattr(self, name), name)
 
 
 @dataclass(frozen=True)
@@ -68,8 +72,7 @@ class DHTable:
 
 def joint_symbols(n: int, name: str = "q") -> tuple[sp.Symbol, ...]:
     """The real symbols q1, ..., qn (or another ``name``)."""
-    if n < 1:
-        raise ValueError(f"a robot needs at least one joint, got n = {n}")
+    n = count(n, "n (the number of joints)")
     return tuple(sp.symbols(f"{name}1:{n + 1}", real=True))
 
 

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
+from helpers.robots.checks import count
 from helpers.robots.dh import dh_table, joint_symbols
 from helpers.robots.lagrange import RobotModel, potential_energy_dh
 from helpers.robots.moving_frames import LinkInertia, kinetic_energy, moving_frames, velocity_symbols
@@ -98,6 +99,7 @@ class ElasticJointRobot:
 
 def diagonal_symbols(name: str, n: int, **assumptions) -> sp.Matrix:
     """diag(name1, ..., namen) with positive symbols: a diagonal, positive definite matrix."""
+    n = count(n, "n")
     return sp.diag(*sp.symbols(f"{name}1:{n + 1}", positive=True, **assumptions))
 
 

@@ -22,6 +22,7 @@ from typing import Callable
 import numpy as np
 import sympy as sp
 
+from helpers.robots import checks
 from helpers.robots.dh import DHTable, forward_kinematics
 from helpers.robots.moving_frames import LinkInertia
 
@@ -63,7 +64,9 @@ def potential_energy_dh(table: DHTable, links: list[LinkInertia], g0: sp.Matrix)
 
     ``g0`` is the gravity acceleration vector in the base frame, e.g. (0, 0, -9.81).
     """
-    g0 = sp.Matrix(g0)
+    g0 = checks.expr_vector(g0, 3, "g0")
+    if len(links) != table.n:
+        raise ValueError(f"links: {table.n} joints but inertial data for {len(links)} links")
     U = 0
     for T0i, link in zip(forward_kinematics(table), links):
         p_c = T0i[:3, 3] + T0i[:3, :3] * sp.Matrix(link.r_c)
@@ -111,29 +114,14 @@ class RobotModel:
         return self._numeric[name]
 
     def param_values(self, values) -> list[float]:
-        """The parameter values in the order of ``params``, from a dict or a sequence; ValueError if any is missing."""
+        """The parameter values in the order of ``params``, from a dict or a sequence; ValueError if any is missing or not finite."""
         if not self.params:
             return []
-        if values is None:
-            raise ValueError(f"this model needs values for its parameters {self.params}")
-        if isinstance(values, dict):
-            missing = [p for p in self.params if p not in values]
-            if missing:
-                raise ValueError(f"missing parameter values for {missing}")
-            values = [values[p] for p in self.params]
-        values = [float(v) for v in values]
-        if len(values) != len(self.params):
-            raise ValueError(f"expected {len(self.params)} parameter values, got {len(values)}")
-        return values
+        return checks.parameter_values(self.params, values)
 
     def checked_vector(self, x, name: str) -> np.ndarray:
         """``x`` as a float vector of n finite entries, or a ValueError that names it."""
-        x = np.asarray(x, dtype=float).reshape(-1)
-        if x.shape != (self.n,):
-            raise ValueError(f"{name} must have {self.n} entries, got {x.shape[0]}")
-        if not np.all(np.isfinite(x)):
-            raise ValueError(f"{name} must be finite, got {x}")
-        return x
+        return checks.finite_vector(x, self.n, name)
 
     def M_num(self, q, values=None) -> np.ndarray:
         f = self._function("M", self.M, (self.q, self.params))

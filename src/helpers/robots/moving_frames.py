@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
+from helpers.robots.checks import expr_vector, inertia_tensor, positive_expr
 from helpers.robots.dh import DHTable, r_prev_in_moving, rotation
 
 Z = sp.Matrix([0, 0, 1])
@@ -30,7 +31,8 @@ class LinkInertia:
     """Inertial data of link i, in its own DH frame i.
 
     ``m``: mass; ``r_c``: ^ir_ci, the CoM position from the origin O_i; ``I_c``: ^iI_ci, the 3x3
-    inertia tensor about the CoM.
+    inertia tensor about the CoM. Checked where numbers or assumptions decide (``helpers.robots.checks``):
+    m > 0, r_c finite, I_c symmetric with a diagonal >= 0, positive semidefinite when numeric.
     """
 
     m: sp.Expr
@@ -38,13 +40,9 @@ class LinkInertia:
     I_c: sp.Matrix
 
     def __post_init__(self):
-        if sp.Matrix(self.r_c).shape != (3, 1):
-            raise ValueError(f"r_c must be a 3-vector, got shape {sp.Matrix(self.r_c).shape}")
-        I_c = sp.Matrix(self.I_c)
-        if I_c.shape != (3, 3):
-            raise ValueError(f"I_c must be 3x3, got shape {I_c.shape}")
-        if (I_c - I_c.T) != sp.zeros(3, 3):
-            raise ValueError("I_c must be symmetric")
+        positive_expr(self.m, "m")
+        expr_vector(self.r_c, 3, "r_c")
+        inertia_tensor(self.I_c, "I_c")
 
 
 @dataclass(frozen=True)

@@ -43,6 +43,8 @@ import numpy as np
 import sympy as sp
 from sympy.polys.rings import ring
 
+from helpers.robots.checks import finite_number, finite_vector
+
 # ---------------------------------------------------------------------------------------------
 # Canonical form of one entry of M(q)
 # ---------------------------------------------------------------------------------------------
@@ -265,7 +267,7 @@ class LinearParametrization:
         """The regressor at one (q, qdd), lambdified once."""
         if "Y" not in self._numeric:
             self._numeric["Y"] = sp.lambdify((self.q, self.qdd), self.Y, modules="numpy", cse=True)
-        q, qdd = _vector(q, len(self.q), "q"), _vector(qdd, len(self.q), "qdd")
+        q, qdd = finite_vector(q, len(self.q), "q"), finite_vector(qdd, len(self.q), "qdd")
         return np.array(self._numeric["Y"](q, qdd), dtype=float).reshape(len(self.q), -1)
 
     def rho_num(self, values: dict) -> np.ndarray:
@@ -275,16 +277,8 @@ class LinearParametrization:
             raise ValueError(f"missing parameter values for {sorted(map(str, missing))}")
         if "rho" not in self._numeric:
             self._numeric["rho"] = sp.lambdify((self.params,), self.rho, modules="numpy", cse=True)
-        return np.array(self._numeric["rho"]([float(values.get(p, 0.0)) for p in self.params]), dtype=float).reshape(-1)
-
-
-def _vector(x, n: int, name: str) -> np.ndarray:
-    x = np.asarray(x, dtype=float).reshape(-1)
-    if x.shape != (n,):
-        raise ValueError(f"{name} must have {n} entries, got {x.shape[0]}")
-    if not np.all(np.isfinite(x)):
-        raise ValueError(f"{name} must be finite, got {x}")
-    return x
+        numbers = [finite_number(values.get(p, 0.0), str(p)) for p in self.params]
+        return np.array(self._numeric["rho"](numbers), dtype=float).reshape(-1)
 
 
 def acceleration_symbols(q) -> tuple[sp.Symbol, ...]:

@@ -20,6 +20,7 @@ import numpy as np
 import pinocchio as pin
 import sympy as sp
 
+from helpers.robots import checks
 from helpers.robots.dh import DHTable
 from helpers.robots.moving_frames import LinkInertia
 
@@ -62,18 +63,19 @@ class PinocchioBuilder:
             raise ValueError(f"the robot also depends on {sorted(map(str, free))}: add them to params")
         self._f = sp.lambdify([self.params], exprs, modules="numpy")
 
-    def model(self, values) -> pin.Model:
-        """The model for ``values``: a dict {symbol: number} or a sequence in the order of params."""
-        if isinstance(values, dict):
-            missing = [p for p in self.params if p not in values]
-            if missing:
-                raise ValueError(f"missing parameter values for {sorted(map(str, missing))}")
-            values = [values[p] for p in self.params]
-        if len(values) != len(self.params):
-            raise ValueError(f"expected {len(self.params)} parameter values, got {len(values)}")
-        x = np.array(self._f([float(v) for v in values]), dtype=float)
+    def model(self, values, physical: bool = True) -> pin.Model:
+        """The model for ``values``: a dict {symbol: number} or a sequence in the order of params.
+
+        With ``physical`` every link must get a mass > 0 and a positive semidefinite inertia tensor
+        (``checks.inertia_tensor``); ``physical=False`` allows any numbers (a rank computation).
+        """
+        x = np.array(self._f(checks.parameter_values(self.params, values)), dtype=float)
         if not np.all(np.isfinite(x)):
-            raise ValueError("the parameter values give non-finite link data")
+            raise ValueError("values: the parameter values give non-finite link data")
+        if physical:
+            for i in range(self.table.n):
+                checks.positive(x[17 * i + 4], f"values: the mass of link {i + 1}")
+                checks.inertia_tensor(x[17 * i + 8: 17 * i + 17].reshape(3, 3).tolist(), f"values: I_c of link {i + 1}")
         model = pin.Model()
         parent, placement = 0, pin.SE3.Identity()
         for i, row in enumerate(self.table.rows):
@@ -94,9 +96,7 @@ def pinocchio_model(table: DHTable, links: list[LinkInertia], values: dict) -> p
 
 def crba_M(model: pin.Model, q, data: pin.Data | None = None) -> np.ndarray:
     """M(q) from Pinocchio's CRBA (a copy: Pinocchio reuses its buffer)."""
-    q = np.asarray(q, dtype=float).reshape(-1)
-    if q.shape != (model.nq,):
-        raise ValueError(f"q must have {model.nq} entries, got {q.shape[0]}")
+    q = checks.finite_vector(q, model.nq, "q")
     data = data or model.createData()
     return np.array(pin.crba(model, data, q), copy=True)
 
@@ -125,7 +125,7 @@ def coefficient_count(table: DHTable, links: list[LinkInertia], params, paramete
     build = PinocchioBuilder(table, links, params)
     models = []
     for _ in range(K):
-        model = build.model(rng.uniform(0.2, 1.0, len(params)))
+        model = build.model(rng.uniform(0.2, 1.0, len(params)), physical=False)  # any numbers span the same functions
         models.append((model, model.createData()))
     return inertial_term_rank(lambda q, k: crba_M(models[k][0], q, models[k][1]), table.n, K,
                               state_samples=max(12, K // table.n + 4))

@@ -17,6 +17,7 @@ import numpy as np
 import sympy as sp
 from sympy.simplify.fu import TR10i
 
+from helpers.robots.checks import count, finite_vector, positive_vector
 from helpers.robots.dh import dh_table, rotation, r_prev_in_moving
 
 
@@ -42,14 +43,10 @@ class PlanarArm:
     """A planar nR arm with link lengths ``lengths`` (unit links by default)."""
 
     def __init__(self, n: int = 4, lengths=None):
-        if int(n) != n or n < 1:
-            raise ValueError(f"a planar arm needs n >= 1 joints, got {n}")
-        n = int(n)
-        lengths = (1.0,) * n if lengths is None else tuple(float(l) for l in np.ravel(lengths))
+        n = count(n, "n (the number of joints)")
+        lengths = (1.0,) * n if lengths is None else tuple(positive_vector(np.ravel(lengths), len(np.ravel(lengths)), "lengths"))
         if len(lengths) != n:
-            raise ValueError(f"{n} joints but {len(lengths)} link lengths")
-        if not all(np.isfinite(lengths)) or min(lengths) <= 0:
-            raise ValueError(f"link lengths must be finite and > 0, got {lengths}")
+            raise ValueError(f"lengths: {n} joints but {len(lengths)} link lengths")
         self.n, self.lengths = n, lengths
         sym_lengths = [sp.Integer(1) if l == 1 else sp.nsimplify(l) for l in lengths]
         self.table = dh_table([(0, l, 0, None) for l in sym_lengths], "R" * n)
@@ -63,12 +60,7 @@ class PlanarArm:
 
     def check_q(self, q) -> np.ndarray:
         """q as a float array of length n; a ValueError if it has the wrong size or is not finite."""
-        q = np.asarray(q, dtype=float).reshape(-1)
-        if q.size != self.n:
-            raise ValueError(f"expected {self.n} joint angles, got {q.size}")
-        if not np.all(np.isfinite(q)):
-            raise ValueError(f"joint angles must be finite, got {q}")
-        return q
+        return finite_vector(q, self.n, "q")
 
     def p(self, q) -> np.ndarray:
         """End-effector position p(q) = f_p(q), shape (2,)."""
