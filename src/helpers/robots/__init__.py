@@ -5,5 +5,6 @@ recursion, T_i and M(q)), ``lagrange`` (Christoffel symbols, S, c = S qd, g = dU
 ``RobotModel``), ``parametrization`` (a minimal linear parametrization M(q) qdd = Y(q, qdd) rho),
 ``codegen`` (numeric M(q) as C or flat Python), ``planar`` (planar nR kinematics), ``elastic``
 (elastic-joint robots), ``catalog`` (a planar 2R, a PUMA-like 6R), ``pr_robot`` (the PR robot under
-gravity) and ``pinocchio_model`` (the same DH robot in Pinocchio, an independent check of M(q)).
+gravity), ``pinocchio_model`` (the same DH robot in Pinocchio, an independent check of M(q)) and
+``checks`` (the input checks of this layer and of ``helpers.control``: a ValueError naming the input).
 """
