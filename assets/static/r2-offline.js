@@ -62,3 +62,45 @@
   if (document.readyState === "loading") document.addEventListener("DOMContentLoaded", start);
   else start();
 })();
+
+// Long formulas stay inside the column. MathJax 3 cannot break an inline formula, so one that is
+// wider than its line (a phone, a narrow column) becomes a box of its own that scrolls sideways
+// (.r2-wide-math in r2-offline.css), instead of running past the column. Checked again on resize;
+// document.documentElement.dataset.r2MathFitted is set once the typeset page has been checked.
+(function () {
+  "use strict";
+  function lineWidth(el) {
+    var block = el.parentElement;
+    while (block && getComputedStyle(block).display.indexOf("inline") === 0) block = block.parentElement;
+    if (!block) return Infinity;
+    var s = getComputedStyle(block);
+    return block.clientWidth - parseFloat(s.paddingLeft) - parseFloat(s.paddingRight);
+  }
+
+  function fit() {
+    document.querySelectorAll('mjx-container:not([display="true"])').forEach(function (m) {
+      m.classList.remove("r2-wide-math");
+      var width = m.getBoundingClientRect().width;
+      if (width > lineWidth(m) + 0.5) m.classList.add("r2-wide-math");
+    });
+    document.documentElement.dataset.r2MathFitted = "true";
+  }
+
+  function whenTypeset() {
+    var tries = 0;
+    (function wait() {
+      var mj = window.MathJax;
+      if (mj && mj.startup && mj.startup.promise) { mj.startup.promise.then(fit); return; }
+      if (!document.querySelector('script[src*="mathjax"]') || ++tries > 600) { fit(); return; }
+      setTimeout(wait, 50);
+    })();
+  }
+
+  var timer = null;
+  window.addEventListener("resize", function () {
+    clearTimeout(timer);
+    timer = setTimeout(fit, 100);
+  });
+  if (document.readyState === "loading") document.addEventListener("DOMContentLoaded", whenTypeset);
+  else whenTypeset();
+})();

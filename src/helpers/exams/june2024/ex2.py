@@ -118,16 +118,23 @@ def comparison_rows(task: PointingTask, ranges: JointRanges = EXAM_RANGES, d: fl
     return rows
 
 
-def format_rows(rows) -> str:
-    """The comparison as a fixed-width text table (4 decimals)."""
-    def fmt(x):
-        x = np.atleast_1d(x).ravel()
-        return " ".join(f"{round(v, 4) + 0.0:8.4f}" for v in x)
+def format_rows(rows, per_line: int = 4) -> str:
+    """The comparison as a fixed-width text table (4 decimals), narrow enough for the book's column.
 
-    lines = [f"{'quantity':28s} {'':8s} values"]
+    Each quantity has a line of its own, then its printed and computed values, ``per_line`` numbers
+    to a line (J_p's 2 x 4 entries take two lines each), and the verdict after the computed ones.
+    """
+    def fmt(x) -> list[str]:
+        x = [f"{round(v, 4) + 0.0:9.4f}" for v in np.atleast_1d(x).ravel()]
+        return ["".join(x[i:i + per_line]) for i in range(0, len(x), per_line)]
+
+    lines = ["quantity: printed and computed values (4 decimals)"]
     for name, printed, value, verdict in rows:
-        lines.append(f"{name:28s} printed  {fmt(printed)}")
-        lines.append(f"{'':28s} computed {fmt(value)}   {verdict}")
+        lines.append(name)
+        for label, values in (("printed", fmt(printed)), ("computed", fmt(value))):
+            for k, chunk in enumerate(values):
+                lines.append(f"  {label if k == 0 else '':9s}{chunk}")
+        lines[-1] = f"{lines[-1]:{11 + 9 * per_line}s}   {verdict}"
     return "\n".join(lines)
 
 
