@@ -207,6 +207,7 @@ CASES = [
     ("Fault rise", lambda v: fault(shape="ramp", rise=v), POSITIVE, "rise"),
     ("Fault frequency", lambda v: fault(shape="sinusoid", frequency=v), POSITIVE, "frequency"),
     ("Fault joint", lambda v: fault(joint=v), (-1, 0.5, NAN), "joint"),
+    ("Fault.value t", lambda v: fault().value(v), SCALAR + ([0.0, NAN],), "t"),
     ("PDGravity Kp", lambda v: fault_sim.PDGravity(**{**CONTROL, "Kp": v}), POSITIVE + ((1.0, 2.0, 3.0),), "Kp"),
     ("PDGravity Kd", lambda v: fault_sim.PDGravity(**{**CONTROL, "Kd": v}), POSITIVE, "Kd"),
     ("PDGravity q_d", lambda v: fault_sim.PDGravity(**{**CONTROL, "q_d": v}), vectors(2)[:2], "q_d"),

@@ -56,8 +56,8 @@ class Fault:
         count(self.joint, "fault joint", minimum=0)
 
     def value(self, t):
-        """The scalar u_f(t) (numpy arrays accepted)."""
-        t = np.asarray(t, dtype=float)
+        """The scalar u_f(t) (numpy arrays accepted; every t finite)."""
+        t = finite_array(t, "t")
         tau = t - self.onset
         on = tau >= 0
         if self.shape == "none":
