@@ -26,6 +26,13 @@ cannot see it. A callable ``alt(result) -> str`` is asked again on every update,
 sliders with the numbers of the picture. It becomes the picture's ``tooltip`` (the ``title`` of its
 ``<img>``, which is its accessible name) in the book and in JupyterLab (``PanelImage``).
 
+Sliders follow the drag. ``Panel`` sets ``continuous_update`` on every control that has it, from its
+own ``continuous_update`` argument (True by default): the picture is recomputed while the handle
+moves, not only on release. That is right while one update (compute + draw + PNG) stays under
+``LIVE_UPDATE_MS`` at the 95th percentile, which ``benchmarks/bench_sliders.py`` measures for every
+control of every panel and ``make bench`` checks against each panel's declaration. A panel slower
+than that passes ``continuous_update=False``, in this one place.
+
 CSS classes for the book and the browser tests: ``r2-panel`` (the whole panel), ``r2-readout``
 (the text readout), ``r2-error`` (added to the readout while it shows an error), ``r2-kernel-note``
 (a note that the static book reveals: the sliders need a live kernel).
@@ -65,6 +72,9 @@ class PanelImage(widgets.Image):
 
     description = Unicode("", help="Always empty: lets the view show the tooltip").tag(sync=True)
 
+
+#: A panel follows the drag (continuous_update) while its update stays under this, p95 [ms].
+LIVE_UPDATE_MS = 30.0
 
 BACKGROUNDS_KEPT = 12  # rendered backgrounds a panel keeps (about 0.7 MB each at 6.5 x 4.5 in, 80 dpi)
 
@@ -133,12 +143,14 @@ class Panel:
         figsize=(6.0, 4.0),
         dpi: int = 80,
         alt: str | Callable[[Any], str] | None = None,
+        continuous_update: bool = True,
     ):
         if draw is not None and not (callable(alt) or (isinstance(alt, str) and alt.strip())):
             raise ValueError("Panel: alt must say what the picture shows (a text, or alt(result) -> text) "
                              f"when the panel draws one, got {alt!r}")
         self.alt = alt
         self.controls = controls
+        self.continuous_update = bool(continuous_update)
         self.compute = compute
         self.draw = draw
         self.readout = readout
@@ -154,6 +166,8 @@ class Panel:
         # view_key -> (the rendered figure without its animated artists, those artists in drawing order)
         self._backgrounds: OrderedDict = OrderedDict()
         for control in controls.values():
+            if control.has_trait("continuous_update"):  # sliders and text boxes; dropdowns and checkboxes have none
+                control.continuous_update = self.continuous_update
             control.observe(self._on_change, names="value")
 
     def values(self) -> dict[str, Any]:
@@ -166,7 +180,7 @@ class Panel:
             result = self.compute(**values)
         except ValueError as exc:
             self.error = str(exc)
-            self.text.value = f"&#9888; {self.error}"
+            self.text.value = f"&#9888; {html.escape(self.error)}"
             self.text.add_class("r2-error")
             return None
         self.error = None

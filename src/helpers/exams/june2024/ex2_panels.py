@@ -94,7 +94,7 @@ def case_alt(result) -> str:
 
 
 def _slider(value, lo, hi, step, label):
-    return widgets.FloatSlider(value=value, min=lo, max=hi, step=step, description=label, continuous_update=True,
+    return widgets.FloatSlider(value=value, min=lo, max=hi, step=step, description=label,
                                readout_format=".2f", layout=widgets.Layout(width="300px"))
 
 
