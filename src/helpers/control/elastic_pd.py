@@ -167,3 +167,30 @@ def lasalle_link_rest(robot: ElasticJointRobot, gains: PDGains) -> list[dict]:
     rest = {v: 0 for v in robot.qd}
     link = robot.link_equation(sp.zeros(n, 1)).subs(rest).subs(q_of_theta)
     return [dict(zip(robot.theta, s)) for s in sp.linsolve([sp.expand(e) for e in link], robot.theta)]
+
+
+def V_dot_residual_polynomial(robot: ElasticJointRobot, gains: PDGains, gravity_compensation=None, V=None) -> sp.Expr:
+    """``V_dot_residual`` without M^{-1}: fast for n = 3, and a polynomial in sin q_i, cos q_i.
+
+    For a V whose velocity part is 1/2 qd^T M(q) qd, dV/dqd = M qd (checked: ValueError otherwise),
+    so the link accelerations enter Vdot only through qd^T M qdd = qd^T r, with r = -(S qd + g +
+    K (q - theta)) from (2):
+
+        Vdot = dV/dq qd + dV/dtheta theta_dot + dV/dtheta_dot thetadd + qd^T r,
+
+    thetadd from (3) with the law (4) (+ the constant ``gravity_compensation``). Returns Vdot minus
+    (-theta_dot^T K_D theta_dot), expanded: zero when the proof holds.
+    """
+    V = lyapunov(robot, gains) if V is None else V
+    L, qd = robot.links, sp.Matrix(robot.qd)
+    momentum = sp.Matrix([sp.diff(V, v) for v in robot.qd]) - L.M * qd
+    if momentum.applyfunc(sp.expand) != sp.zeros(robot.n, 1):
+        raise ValueError("V: its velocity part is not 1/2 qd^T M(q) qd (dV/dqd != M qd)")
+    r = -(L.S * qd + L.g + robot.K * robot.deflection())
+    thetadd = robot.motor_accelerations(pd_torque(robot, gains, gravity_compensation))
+    positions = (*robot.q, *robot.theta)
+    rates = (*robot.qd, *robot.theta_dot)
+    V_dot = (sum((sp.diff(V, x) * v for x, v in zip(positions, rates)), sp.Integer(0))
+             + sum((sp.diff(V, w) * a for w, a in zip(robot.theta_dot, thetadd)), sp.Integer(0))
+             + (qd.T * r)[0])
+    return sp.expand(V_dot - damping_power(robot, gains))

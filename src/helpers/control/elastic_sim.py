@@ -261,3 +261,44 @@ def gravity_gain_margin(sim: ElasticSimulator, values: dict, K_P, n_grid: int = 
     J = np.stack(entries, axis=-1).reshape(-1, n, n)
     alpha = np.linalg.norm(J, ord=2, axis=(1, 2)).max()
     return float(np.linalg.eigvalsh(A)[0]), float(alpha)
+
+
+def gravity_equilibrium(sim: ElasticSimulator, values: dict, K_P, theta_d, u_0=None, q0=None) -> tuple[np.ndarray, np.ndarray]:
+    """The rest point (q_e, theta_e) of PD (+ a constant torque u_0) under gravity.
+
+    It solves g(q) + K (q - theta) = 0 and K (theta - q) = K_P (theta_d - theta) + u_0. The second
+    gives theta = (K + K_P)^{-1} (K q + K_P theta_d + u_0); the first is then n equations in q,
+
+        g(q) + K q - K (K + K_P)^{-1} (K q + K_P theta_d + u_0) = 0,
+
+    solved by scipy ``root`` (hybr) from q0 (default theta_d) and polished by Newton steps, with the
+    Jacobian dg/dq + K - K (K + K_P)^{-1} K. Unique when lambda_min(A) > alpha (``gravity_gain_margin``). A ValueError
+    if the iteration does not converge.
+    """
+    from scipy.optimize import root
+
+    n = sim.robot.n
+    p = sim.parameter_vector(values)
+    k, k_P = p[-2 * n:-n], _diagonal("K_P", K_P, n)
+    theta_d = _vector("theta_d", theta_d, n)
+    u_0 = np.zeros(n) if u_0 is None else _vector("u_0", u_0, n)
+    q0 = theta_d if q0 is None else _vector("q0", q0, n)
+    w = k / (k + k_P)  # K (K + K_P)^{-1}, diagonal
+
+    def theta_of(q):
+        return (k * q + k_P * theta_d + u_0) / (k + k_P)
+
+    def residual(q):
+        return np.array(sim._g(list(q), list(p)), dtype=float) + k * q - k * theta_of(q)
+
+    def jacobian(q):
+        dg = np.array(sim._dg(list(q), list(p)), dtype=float).reshape(n, n)
+        return dg + np.diag(k - w * k)
+
+    q = root(residual, q0, jac=jacobian, method="hybr", tol=1e-12).x
+    for _ in range(4):  # polish with Newton steps (hybr may stop short of full precision)
+        q = q - np.linalg.solve(jacobian(q), residual(q))
+    error = float(np.max(np.abs(residual(q))))
+    if not error <= 1e-9 * max(1.0, float(np.max(k))):
+        raise ValueError(f"no equilibrium found from q0 = {q0}: max residual {error:.1e}")
+    return q, theta_of(q)

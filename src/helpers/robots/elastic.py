@@ -101,22 +101,24 @@ def diagonal_symbols(name: str, n: int, **assumptions) -> sp.Matrix:
     return sp.diag(*sp.symbols(f"{name}1:{n + 1}", positive=True, **assumptions))
 
 
-def planar_2r_links(gravity: bool = False) -> tuple[RobotModel, sp.Expr]:
-    """The rigid links of a planar 2R arm from its DH table, with symbolic masses, lengths and inertias.
+def planar_links(n: int, gravity: bool = False) -> tuple[RobotModel, sp.Expr]:
+    """The rigid links of a planar nR arm from its DH table, with symbolic masses, lengths and inertias.
 
     Link i has length l_i, mass m_i, its CoM at distance d_i from joint i on the link axis and
     inertia I_i about the z axis through the CoM. With ``gravity`` the arm moves in a vertical plane,
     gravity g0 along -y_0, and U(q) comes from ``potential_energy_dh``. Returns the model and U.
+    The parameters are ordered l_1..l_n, d_1..d_n, m_1..m_n, I_1..I_n (then g0).
     """
-    l1, l2, d1, d2, m1, m2, I1, I2 = sp.symbols("l1 l2 d1 d2 m1 m2 I1 I2", positive=True)
-    q = joint_symbols(2)
-    table = dh_table([(0, l1, 0, None), (0, l2, 0, None)], "RR", q)
-    links = [
-        LinkInertia(m1, sp.Matrix([d1 - l1, 0, 0]), sp.diag(0, 0, I1)),
-        LinkInertia(m2, sp.Matrix([d2 - l2, 0, 0]), sp.diag(0, 0, I2)),
-    ]
+    if int(n) != n or n < 1:
+        raise ValueError(f"a planar arm needs n >= 1 links, got n = {n}")
+    n = int(n)
+    names = [f"{name}{i}" for name in ("l", "d", "m", "I") for i in range(1, n + 1)]
+    params = list(sp.symbols(names, positive=True))
+    l, d, m, I = (params[k * n:(k + 1) * n] for k in range(4))
+    q = joint_symbols(n)
+    table = dh_table([(0, l_i, 0, None) for l_i in l], "R" * n, q)
+    links = [LinkInertia(m[i], sp.Matrix([d[i] - l[i], 0, 0]), sp.diag(0, 0, I[i])) for i in range(n)]
     qd = velocity_symbols(q)
-    params = [l1, l2, d1, d2, m1, m2, I1, I2]
     U = 0
     if gravity:
         g0 = sp.Symbol("g0", positive=True)
@@ -125,6 +127,11 @@ def planar_2r_links(gravity: bool = False) -> tuple[RobotModel, sp.Expr]:
     T = kinetic_energy(moving_frames(table, links, qd))
     model = RobotModel.from_energies(T, U, q, qd, params)
     return model, U
+
+
+def planar_2r_links(gravity: bool = False) -> tuple[RobotModel, sp.Expr]:
+    """The rigid links of the planar 2R arm of the notebook: ``planar_links(2, gravity)``."""
+    return planar_links(2, gravity)
 
 
 def elastic_robot(links: RobotModel, U: sp.Expr = sp.Integer(0)) -> ElasticJointRobot:
@@ -138,6 +145,11 @@ def elastic_robot(links: RobotModel, U: sp.Expr = sp.Integer(0)) -> ElasticJoint
         theta_dot=joint_symbols(n, "thetadot"),
         U=sp.sympify(U),
     )
+
+
+def planar_elastic(n: int, gravity: bool = False) -> ElasticJointRobot:
+    """A planar nR arm (``planar_links``) with elastic joints."""
+    return elastic_robot(*planar_links(n, gravity))
 
 
 def planar_2r_elastic(gravity: bool = False) -> ElasticJointRobot:
