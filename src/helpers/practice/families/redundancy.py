@@ -1,0 +1,490 @@
+"""Family ex2: redundancy resolution of a planar nR arm by the projected gradient, with a moving target.
+
+A 3R-5R arm with random link lengths sits at a configuration q inside random joint ranges; the
+extra degrees of freedom keep the joints near mid-range (``JointRanges``: H(q) and grad H). The
+primary task is either
+
+- ``pointing``: the exam's task, the last link pointed at a moving target p_t (``control.pointing``:
+  e_r = alpha_d - alpha, J_r, commands (9) and (10)); or
+- ``position``: the end effector on the moving target (``control.position_task``: e = p_t - p,
+  J_p, commands (9p) and (10p)).
+
+Asked: p(q), grad H(q), the task Jacobian, the task error, the command without feedback (9) and with
+feedback (10). Verified, independently of the library's lambdified kinematics: p and e by numpy
+geometry (``ui.drawing.planar_joint_positions``), the task Jacobian by central differences of that
+geometry, the error rates produced by both commands at t = 0 by finite differences along the
+command, and a closed-loop ``solve_ivp`` run in which the error, re-measured from the geometry,
+follows e(0) e^{-kt}. Rejected: the target within ``MIN_TARGET_DISTANCE`` of the end effector, a
+task Jacobian with smallest singular value below ``MIN_SINGULAR_VALUE`` (at q or along the
+closed-loop run), a wrapped pointing error within 0.1 rad of +-pi, a position target out of reach.
+"""
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from helpers.control.joint_range import JointRanges
+from helpers.control.pointing import PointingTask, qd_feedback, qd_projected_gradient, wrap_angle
+from helpers.control.pointing_sim import linear_target, simulate_pointing
+from helpers.control.position_sim import simulate_position
+from helpers.control.position_task import PositionTask, qd_position_feedback, qd_position_projected_gradient
+from helpers.practice.families._markdown import column, matrix, num, pi_multiple, pi_row, row
+from helpers.practice.variant import Check, Variant, number_answer, vector_answer
+from helpers.robots.planar import planar_arm
+from helpers.ui.drawing import planar_joint_positions
+
+#: Below this distance [m] between target and end effector a draw is rejected (alpha_d ill-conditioned).
+MIN_TARGET_DISTANCE = 0.3
+#: Below this smallest singular value of the task Jacobian a draw is rejected (near a singularity).
+MIN_SINGULAR_VALUE = 0.2
+#: Along the closed-loop run the same bounds, relaxed by this factor.
+RUN_RELAXATION = 0.5
+#: A position target must stay within this fraction of the reach sum(l_i).
+MAX_REACH_FRACTION = 0.85
+#: Closed-loop check: max |e(t) - e(0) e^{-kt}| <= RUN_TOL * max(1, |e(0)|).
+RUN_TOL = 1e-6
+#: Finite-difference checks: step and bound.
+FD_STEP, FD_TOL = 1e-6, 1e-6
+N_SAMPLES = 61
+
+
+@dataclass(frozen=True)
+class Params:
+    """Statement data, SI units (angles in rad)."""
+
+    n: int
+    lengths: tuple[float, ...]
+    q_min: tuple[float, ...]
+    q_max: tuple[float, ...]
+    q: tuple[float, ...]
+    task: str                      # "pointing" or "position"
+    p_t: tuple[float, float]
+    pd_t: tuple[float, float]
+    k: float
+    beta: float
+    wrap: bool = True              # pointing error taken in (-pi, pi] (False: atan2(...) - sum q, as the exam)
+
+    @property
+    def ranges(self) -> JointRanges:
+        return JointRanges(self.q_min, self.q_max)
+
+    @property
+    def t_final(self) -> float:
+        """Closed-loop horizon: two time constants 2/k, within [1, 2] s (short: the check holds at every t)."""
+        return float(np.clip(2.0 / self.k, 1.0, 2.0))
+
+
+@dataclass
+class Solution:
+    p: np.ndarray
+    H: float
+    grad_H: np.ndarray
+    J: np.ndarray                  # J_r (n,) or J_p (2, n)
+    e: float | np.ndarray          # e_r or p_t - p
+    qd_H: np.ndarray               # (9) / (9p)
+    qd: np.ndarray                 # (10) / (10p)
+    alpha: float | None = None     # pointing only
+    alpha_d: float | None = None
+    J_alpha_d: np.ndarray | None = None
+
+
+# ---------------------------------------------------------------------------------------------------
+# Library objects, built once per arm
+# ---------------------------------------------------------------------------------------------------
+@lru_cache(maxsize=64)
+def _task(n: int, lengths: tuple, kind: str):
+    arm = planar_arm(n, lengths)
+    return PointingTask(arm) if kind == "pointing" else PositionTask(arm)
+
+
+def task_of(params: Params):
+    return _task(params.n, params.lengths, params.task)
+
+
+def _error(task, params: Params, q, p_t) -> float | np.ndarray:
+    if params.task == "pointing":
+        return task.error(q, p_t, params.wrap)
+    return task.error(q, p_t)
+
+
+def _jacobian(task, params: Params, q, p_t) -> np.ndarray:
+    return task.J_r(q, p_t) if params.task == "pointing" else task.J(q)
+
+
+def _commands(task, params: Params, q, p_t, pd_t, e=None):
+    """(qd_H, qd): the commands without and with feedback at (q, p_t, pd_t)."""
+    ranges = params.ranges
+    if params.task == "pointing":
+        qd_H = qd_projected_gradient(task, ranges, q, p_t, pd_t, params.beta)
+        qd = qd_feedback(task, ranges, q, p_t, pd_t, params.k, params.beta, e_r=e, wrap=params.wrap)
+    else:
+        qd_H = qd_position_projected_gradient(task, ranges, q, p_t, pd_t, params.beta)
+        qd = qd_position_feedback(task, ranges, q, p_t, pd_t, params.k, params.beta, e=e)
+    return qd_H, qd
+
+
+def sigma_min(J) -> float:
+    """The smallest singular value of the task Jacobian (|J_r| for a row)."""
+    return float(np.linalg.svd(np.atleast_2d(J), compute_uv=False)[-1])
+
+
+@lru_cache(maxsize=8)
+def closed_loop(params: Params):
+    """The closed-loop run of (10)/(10p) from q with the target p_t + pd_t t (cached: reject and verify share it)."""
+    task = task_of(params)
+    p_t, pd_t = linear_target(params.p_t, params.pd_t)
+    if params.task == "pointing":
+        return simulate_pointing(task, params.ranges, params.q, p_t, pd_t, params.k, params.beta, params.t_final,
+                                 wrap=params.wrap, n_samples=N_SAMPLES, min_distance=MIN_TARGET_DISTANCE * RUN_RELAXATION)
+    return simulate_position(task, params.ranges, params.q, p_t, pd_t, params.k, params.beta, params.t_final,
+                             n_samples=N_SAMPLES)
+
+
+# ---------------------------------------------------------------------------------------------------
+# Independent geometry (numpy only)
+# ---------------------------------------------------------------------------------------------------
+def geometry_p(params: Params, q) -> np.ndarray:
+    """p(q) = sum_i l_i (cos, sin)(q_1 + ... + q_i), by ``ui.drawing``'s numpy forward kinematics."""
+    return planar_joint_positions(q, params.lengths)[-1]
+
+
+def geometry_error(params: Params, q, p_t) -> float | np.ndarray:
+    """The task error from geometry alone: atan2 of the line of sight minus sum q, or p_t - p."""
+    p_t = np.asarray(p_t, dtype=float)
+    delta = p_t - geometry_p(params, q)
+    if params.task == "position":
+        return delta
+    e = np.arctan2(delta[1], delta[0]) - np.sum(q)
+    return float(wrap_angle(e)) if params.wrap else float(e)
+
+
+def geometry_jacobian(params: Params, q, p_t) -> np.ndarray:
+    """The task Jacobian by central differences of the geometric error: J_r = de_r/dq, or J_p = -de/dq."""
+    sign = 1.0 if params.task == "pointing" else -1.0
+    q = np.asarray(q, dtype=float)
+    columns = []
+    for i in range(q.size):
+        h = np.zeros(q.size)
+        h[i] = FD_STEP
+        columns.append(sign * _difference(params, geometry_error(params, q + h, p_t), geometry_error(params, q - h, p_t)) / (2 * FD_STEP))
+    return np.stack(columns, axis=-1)
+
+
+def _difference(params: Params, a, b):
+    """a - b for errors; for pointing errors taken mod 2 pi into (-pi, pi] (a finite difference never jumps a branch)."""
+    d = np.asarray(a, dtype=float) - np.asarray(b, dtype=float)
+    return wrap_angle(d) if params.task == "pointing" else d
+
+
+# ---------------------------------------------------------------------------------------------------
+# The family
+# ---------------------------------------------------------------------------------------------------
+class RedundancyFamily:
+    key = "ex2"
+    title = "Redundancy resolution of a planar arm with a moving target"
+
+    def draw(self, rng: np.random.Generator) -> Params:
+        n = int(rng.integers(3, 6))
+        lengths = tuple(float(x) / 10 for x in rng.integers(5, 16, n))
+        step = np.pi / 12                                 # ranges and q on a 15 degree grid
+        mid = rng.integers(-6, 7, n)
+        half = rng.choice([2, 3, 4, 6], n)
+        q_min, q_max = (mid - half) * step, (mid + half) * step
+        q = tuple(float(step * rng.integers(lo, hi + 1)) for lo, hi in zip(mid - half, mid + half))
+        task = str(rng.choice(["pointing", "position"]))
+        p = planar_joint_positions(q, lengths)[-1]
+        phi = rng.uniform(-np.pi, np.pi)
+        if task == "pointing":
+            r = rng.uniform(1.0, 2.5)
+            pd_t = tuple(float(x) / 10 for x in rng.integers(-10, 11, 2))
+        else:
+            r = rng.uniform(0.3, 1.0)
+            pd_t = tuple(float(x) / 10 for x in rng.integers(-3, 4, 2))
+        p_t = tuple(round(float(x), 1) + 0.0 for x in p + r * np.array([np.cos(phi), np.sin(phi)]))
+        k = float(rng.integers(2, 21)) / 10
+        beta = float(rng.integers(1, 21))
+        return Params(n, lengths, tuple(map(float, q_min)), tuple(map(float, q_max)), q, task, p_t, pd_t, k, beta)
+
+    def reject(self, params: Params) -> str | None:
+        if params.task not in ("pointing", "position"):
+            return f"unknown task {params.task!r}"
+        if not (params.k > 0 and params.beta >= 0):
+            return f"gains need k > 0 and beta >= 0, got k = {params.k}, beta = {params.beta}"
+        if params.task == "pointing" and not np.any(params.pd_t):
+            return "a pointing target at rest"
+        q, p_t = np.array(params.q), np.array(params.p_t)
+        if np.any(q < np.array(params.q_min) - 1e-12) or np.any(q > np.array(params.q_max) + 1e-12):
+            return "q outside its joint ranges"
+        distance = float(np.hypot(*(p_t - geometry_p(params, q))))
+        if distance < MIN_TARGET_DISTANCE:
+            return f"the target is {distance:.2f} m from the end effector (< {MIN_TARGET_DISTANCE} m)"
+        pd_t, p_0 = np.array(params.pd_t), geometry_p(params, q)
+        speed2 = float(pd_t @ pd_t)
+        t_closest = float(np.clip((p_0 - p_t) @ pd_t / speed2, 0.0, params.t_final)) if speed2 > 0 else 0.0
+        passing = float(np.hypot(*(p_t + pd_t * t_closest - p_0)))
+        if params.task == "pointing" and passing < 2 * MIN_TARGET_DISTANCE:
+            return f"the target passes {passing:.2f} m from the initial end-effector position (< {2 * MIN_TARGET_DISTANCE} m)"
+        reach = MAX_REACH_FRACTION * sum(params.lengths)
+        if params.task == "position":
+            ends = (p_t, p_t + np.array(params.pd_t) * params.t_final)
+            if max(np.hypot(*x) for x in ends) > reach:
+                return f"the target leaves {MAX_REACH_FRACTION:.0%} of the reach"
+        # Cheap checks on numpy geometry first: the sympy-derived task is built only for a draw that passes them.
+        J = geometry_jacobian(params, q, p_t)
+        if sigma_min(J) < MIN_SINGULAR_VALUE:
+            return f"near a singularity: smallest singular value of the task Jacobian {sigma_min(J):.3f}"
+        if params.task == "pointing" and params.wrap and abs(geometry_error(params, q, p_t)) > np.pi - 0.1:
+            return "the pointing error is within 0.1 rad of +-pi (its wrapped value is ambiguous)"
+        task = task_of(params)
+        try:
+            run = closed_loop(params)
+        except ValueError as err:
+            return f"the closed loop fails: {err}"
+        worst = min(sigma_min(_jacobian(task, params, qi, pi)) for qi, pi in zip(run.q, run.p_t))
+        if worst < RUN_RELAXATION * MIN_SINGULAR_VALUE:
+            return f"the closed loop passes near a singularity (smallest singular value {worst:.3f})"
+        if params.task == "position" and max(np.hypot(*x) for x in run.p_t) > reach:
+            return "the target leaves the reach during the run"
+        return None
+
+    def solve(self, params: Params) -> Solution:
+        task, ranges = task_of(params), params.ranges
+        q, p_t, pd_t = np.array(params.q), np.array(params.p_t), np.array(params.pd_t)
+        arm = task.arm
+        e = _error(task, params, q, p_t)
+        qd_H, qd = _commands(task, params, q, p_t, pd_t)
+        sol = Solution(arm.p(q), ranges.H(q), ranges.grad_H(q), _jacobian(task, params, q, p_t), e, qd_H, qd)
+        if params.task == "pointing":
+            sol.alpha, sol.alpha_d, sol.J_alpha_d = arm.alpha(q), task.alpha_d(q, p_t), task.J_alpha_d(q, p_t)
+        return sol
+
+    def verify(self, params: Params, solution: Solution) -> list[Check]:
+        q, p_t, pd_t = np.array(params.q), np.array(params.p_t), np.array(params.pd_t)
+        checks = []
+        # p and e from numpy geometry.
+        gap = max(np.max(np.abs(solution.p - geometry_p(params, q))),
+                  np.max(np.abs(_difference(params, solution.e, geometry_error(params, q, p_t)))))
+        checks.append(Check("p and e vs numpy geometry", bool(gap <= 1e-12), f"max difference {gap:.1e} (bound 1e-12)", float(gap), 1e-12))
+        # The task Jacobian by central differences of the geometric error: J_r = de_r/dq, J_p = -de/dq.
+        J_fd = geometry_jacobian(params, q, p_t)
+        gap = float(np.max(np.abs(J_fd - solution.J)))
+        checks.append(Check("task Jacobian vs central differences", gap <= FD_TOL,
+                            f"max |J - J_fd| = {gap:.1e} (bound {FD_TOL:.0e})", gap, FD_TOL))
+        # The error rates of both commands at t = 0: e_dot = 0 without feedback, -k e with it.
+        rates = []
+        for qd, expected in ((solution.qd_H, 0.0 * np.asarray(solution.e)), (solution.qd, -params.k * np.asarray(solution.e))):
+            e_plus = geometry_error(params, q + FD_STEP * qd, p_t + FD_STEP * pd_t)
+            e_minus = geometry_error(params, q - FD_STEP * qd, p_t - FD_STEP * pd_t)
+            rates.append(float(np.max(np.abs(_difference(params, e_plus, e_minus) / (2 * FD_STEP) - expected))))
+        gap = max(rates)
+        checks.append(Check("e_dot(0) = 0 under (9), -k e(0) under (10) (finite differences)", gap <= FD_TOL,
+                            f"max deviation {gap:.1e} (bound {FD_TOL:.0e})", gap, FD_TOL))
+        # The closed loop: e(t) re-measured from geometry follows e(0) e^{-kt}.
+        run = closed_loop(params)
+        measured = np.array([geometry_error(params, qi, pi) for qi, pi in zip(run.q, run.p_t)])
+        if params.task == "pointing":
+            measured = solution.e + np.concatenate([[0.0], np.cumsum(_difference(params, measured[1:], measured[:-1]))])
+        e0 = np.asarray(solution.e, dtype=float)
+        expected = e0[None, ...] * np.exp(-params.k * run.t).reshape(-1, *([1] * e0.ndim))
+        gap = float(np.max(np.abs(measured.reshape(expected.shape) - expected)))
+        bound = RUN_TOL * max(1.0, float(np.max(np.abs(e0))))
+        checks.append(Check("closed loop: e(t) = e(0) exp(-k t)", gap <= bound,
+                            f"solve_ivp over {params.t_final:g} s ({run.t.size} samples): max |e(t) - e(0) e^(-kt)| "
+                            f"= {gap:.1e} (bound {bound:.0e})", gap, bound))
+        return checks
+
+    def variant(self, seed: int, params: Params, solution: Solution, checks) -> Variant:
+        pointing = params.task == "pointing"
+        data = {
+            "n": params.n,
+            "link_lengths": [round(x, 12) for x in params.lengths],
+            "q": [round(x, 12) for x in params.q],
+            "q_min": [round(x, 12) for x in params.q_min],
+            "q_max": [round(x, 12) for x in params.q_max],
+            "task": params.task,
+            "p_t": [round(x, 12) for x in params.p_t],
+            "pd_t": [round(x, 12) for x in params.pd_t],
+            "k": round(params.k, 12),
+            "beta": round(params.beta, 12),
+        }
+        if pointing:
+            data["error_wrapped"] = params.wrap
+        J_label = r"\boldsymbol J_r(\boldsymbol q)" if pointing else r"\boldsymbol J_p(\boldsymbol q)"
+        answers = [
+            vector_answer("p", r"\boldsymbol p(\boldsymbol q)", solution.p, "m"),
+            vector_answer("grad_H", r"\nabla H(\boldsymbol q)", solution.grad_H, "1/rad"),
+            vector_answer("J", J_label, solution.J, "" if pointing else "m",
+                          note="" if pointing else "row by row: (J_11, ..., J_1n, J_21, ..., J_2n)"),
+            (number_answer("e_r", r"e_r = \alpha_d - \alpha", solution.e, "rad") if pointing
+             else vector_answer("e", r"\boldsymbol e = \boldsymbol p_t - \boldsymbol p", solution.e, "m")),
+            vector_answer("qd_H", r"\dot{\boldsymbol q}_H", solution.qd_H, "rad/s", note="the command without feedback"),
+            vector_answer("qd", r"\dot{\boldsymbol q}", solution.qd, "rad/s", note="the command with feedback gain k"),
+        ]
+        return Variant(self.key, seed, self.title, data, statement(params), solution_text(params, solution),
+                       tuple(answers), tuple(checks), draw_figure=lambda fig: draw_figure(fig, params))
+
+
+FAMILY = RedundancyFamily()
+
+
+# ---------------------------------------------------------------------------------------------------
+# Text and figure
+# ---------------------------------------------------------------------------------------------------
+def _ranges_tex(params: Params) -> str:
+    return r",\quad ".join(
+        f"q_{i} \\in \\left[{pi_multiple(lo)},\\ {pi_multiple(hi)}\\right]"
+        for i, (lo, hi) in enumerate(zip(params.q_min, params.q_max), start=1))
+
+
+def statement(params: Params) -> str:
+    n, pointing = params.n, params.task == "pointing"
+    J_name = r"\boldsymbol J_r" if pointing else r"\boldsymbol J_p"
+    error_name = "$e_r$ [rad]" if pointing else r"$\boldsymbol e$ [m]"
+    lines = [
+        f"Consider the {n}R planar robot of the figure, with link lengths "
+        f"$\\boldsymbol l = {row(params.lengths, 1)}$ m and D-H joint variables $q_i$ "
+        "(the end effector points along the direction $\\alpha = q_1 + \\dots + q_n$ of the last link).",
+        "",
+    ]
+    if pointing:
+        lines += [
+            "The primary task is to **point the last link at a moving target** $\\boldsymbol p_t(t)$ in the plane "
+            "$(x_0, y_0)$: $\\alpha$ must follow the direction $\\alpha_d = \\operatorname{atan2}(p_{ty} - p_y,\\ p_{tx} - p_x)$ "
+            "of the line of sight from the end effector $\\boldsymbol p(\\boldsymbol q)$ to the target. "
+            "The task Jacobian $\\boldsymbol J_r(\\boldsymbol q)$ ($1\\times n$) is the one of the task equation "
+            "$\\boldsymbol J_r\\dot{\\boldsymbol q} = \\boldsymbol J_{\\alpha_d}\\dot{\\boldsymbol p}_t$, with "
+            "$\\dot\\alpha_d = \\boldsymbol J_{\\alpha_d}(\\dot{\\boldsymbol p} - \\dot{\\boldsymbol p}_t)$, and the pointing error is "
+            "$e_r = \\alpha_d - \\alpha$"
+            + (", taken in $(-\\pi, \\pi]$." if params.wrap else " with $\\alpha_d$ from $\\operatorname{atan2} \\in (-\\pi, \\pi]$ (not wrapped)."),
+        ]
+    else:
+        lines += [
+            "The primary task is to **bring the end effector $\\boldsymbol p(\\boldsymbol q)$ onto a moving target** "
+            "$\\boldsymbol p_t(t)$ in the plane $(x_0, y_0)$; the task Jacobian is $\\boldsymbol J_p(\\boldsymbol q) = "
+            "\\partial\\boldsymbol p/\\partial\\boldsymbol q$ ($2\\times n$) and the task error is "
+            "$\\boldsymbol e = \\boldsymbol p_t - \\boldsymbol p(\\boldsymbol q)$.",
+        ]
+    lines += [
+        "",
+        "The extra degrees of freedom keep the joints close to the middle of their ranges",
+        "",
+        f"$$ {_ranges_tex(params)} $$",
+        "",
+        "by the projected gradient of $H(\\boldsymbol q) = \\frac{1}{2n}\\sum_{i=1}^{n}\\left(\\frac{q_i - \\bar q_i}{q_{M,i} - q_{m,i}}\\right)^2$, "
+        "$\\bar q_i = (q_{m,i} + q_{M,i})/2$, with step $\\beta$: the null-space term is "
+        "$-(\\boldsymbol I - \\boldsymbol J^\\#\\boldsymbol J)\\,\\beta\\nabla H(\\boldsymbol q)$.",
+        "",
+        f"The robot is at $\\boldsymbol q = {pi_row(params.q)}$ rad; the target is at "
+        f"$\\boldsymbol p_t = {row(params.p_t, 1)}$ m and moves with $\\dot{{\\boldsymbol p}}_t = {row(params.pd_t, 1)}$ m/s. "
+        f"Gains: $k = {num(params.k, 1)}$ s$^{{-1}}$, $\\beta = {num(params.beta, 0)}$.",
+        "",
+        "Compute, at this instant:",
+        "",
+        "1. the end-effector position $\\boldsymbol p(\\boldsymbol q)$ [m] and the gradient $\\nabla H(\\boldsymbol q)$;",
+        f"2. the task Jacobian ${J_name}(\\boldsymbol q)$;",
+        f"3. the task error {error_name};",
+        "4. the joint velocity $\\dot{\\boldsymbol q}_H$ [rad/s] of the projected-gradient command that realizes the "
+        "task velocity with no error feedback;",
+        "5. the command $\\dot{\\boldsymbol q}$ [rad/s] with error feedback of gain $k$, so that the task error "
+        "obeys $\\dot e = -k e$.",
+    ]
+    return "\n".join(lines) + "\n"
+
+
+def solution_text(params: Params, s: Solution) -> str:
+    pointing = params.task == "pointing"
+    lines = [
+        f"**Kinematics.** $\\boldsymbol p(\\boldsymbol q) = \\sum_i l_i(\\cos(q_1 + \\dots + q_i),\\ \\sin(q_1 + \\dots + q_i)) "
+        f"= {row(s.p)}$ m, $\\boldsymbol J_p = \\partial\\boldsymbol p/\\partial\\boldsymbol q$, $H(\\boldsymbol q) = {num(s.H)}$, "
+        f"$\\nabla H(\\boldsymbol q) = \\frac1n\\left(\\frac{{q_i - \\bar q_i}}{{(q_{{M,i}} - q_{{m,i}})^2}}\\right)_i = {row(s.grad_H)}$.",
+        "",
+    ]
+    if pointing:
+        lines += [
+            f"**Task.** $\\alpha = {num(s.alpha)}$ rad, $\\alpha_d = {num(s.alpha_d)}$ rad, and with "
+            "$r^2 = \\|\\boldsymbol p_t - \\boldsymbol p\\|^2$, "
+            f"$\\boldsymbol J_{{\\alpha_d}} = (p_{{ty}} - p_y,\\ -(p_{{tx}} - p_x))/r^2 = {row(s.J_alpha_d)}$ m$^{{-1}}$. "
+            "The task equation $\\dot e_r = \\boldsymbol J_r\\dot{\\boldsymbol q} - \\boldsymbol J_{\\alpha_d}\\dot{\\boldsymbol p}_t$ has",
+            "",
+            f"$$ \\boldsymbol J_r = \\boldsymbol J_{{\\alpha_d}}\\boldsymbol J_p(\\boldsymbol q) - \\boldsymbol J_\\alpha = {row(s.J)},"
+            f"\\qquad e_r = \\alpha_d - \\alpha = {num(s.e)}\\ \\text{{rad}}. $$",
+            "",
+            "**Commands.** With $\\boldsymbol J_r^\\# = \\boldsymbol J_r^T/(\\boldsymbol J_r\\boldsymbol J_r^T)$,",
+            "",
+            "$$ \\dot{\\boldsymbol q}_H = \\boldsymbol J_r^\\#\\boldsymbol J_{\\alpha_d}\\dot{\\boldsymbol p}_t - "
+            "(\\boldsymbol I - \\boldsymbol J_r^\\#\\boldsymbol J_r)\\beta\\nabla H "
+            f"= {row(s.qd_H)}\\ \\text{{rad/s}}, $$",
+            "",
+            "$$ \\dot{\\boldsymbol q} = \\boldsymbol J_r^\\#(\\boldsymbol J_{\\alpha_d}\\dot{\\boldsymbol p}_t - k\\,e_r) - "
+            "(\\boldsymbol I - \\boldsymbol J_r^\\#\\boldsymbol J_r)\\beta\\nabla H "
+            f"= {row(s.qd)}\\ \\text{{rad/s}}, $$",
+            "",
+            "so that $\\dot e_r = -k\\,e_r$ ($\\boldsymbol J_r\\boldsymbol J_r^\\# = 1$).",
+        ]
+    else:
+        lines += [
+            "**Task.**",
+            "",
+            f"$$ \\boldsymbol J_p(\\boldsymbol q) = {matrix(s.J)},\\qquad \\boldsymbol e = \\boldsymbol p_t - \\boldsymbol p = {column(s.e)}\\ \\text{{m}}. $$",
+            "",
+            "**Commands.** With $\\boldsymbol J_p^\\# = \\boldsymbol J_p^T(\\boldsymbol J_p\\boldsymbol J_p^T)^{-1}$,",
+            "",
+            "$$ \\dot{\\boldsymbol q}_H = \\boldsymbol J_p^\\#\\dot{\\boldsymbol p}_t - "
+            "(\\boldsymbol I - \\boldsymbol J_p^\\#\\boldsymbol J_p)\\beta\\nabla H "
+            f"= {row(s.qd_H)}\\ \\text{{rad/s}}, $$",
+            "",
+            "$$ \\dot{\\boldsymbol q} = \\boldsymbol J_p^\\#(\\dot{\\boldsymbol p}_t + k\\,\\boldsymbol e) - "
+            "(\\boldsymbol I - \\boldsymbol J_p^\\#\\boldsymbol J_p)\\beta\\nabla H "
+            f"= {row(s.qd)}\\ \\text{{rad/s}}, $$",
+            "",
+            "so that $\\dot{\\boldsymbol e} = \\dot{\\boldsymbol p}_t - \\boldsymbol J_p\\dot{\\boldsymbol q} = -k\\,\\boldsymbol e$ "
+            "($\\boldsymbol J_p\\boldsymbol J_p^\\# = \\boldsymbol I$).",
+        ]
+    lines += [
+        "",
+        f"**Check.** In a closed-loop simulation over {params.t_final:g} s, with the target moving as "
+        "$\\boldsymbol p_t + \\dot{\\boldsymbol p}_t t$, the task error re-measured from the arm's geometry follows "
+        "$e(0)\\,e^{-kt}$.",
+    ]
+    return "\n".join(lines) + "\n"
+
+
+def draw_figure(fig, params: Params) -> None:
+    """The arm at q with its joint labels, the target p_t with its velocity, and (pointing) the ray and line of sight."""
+    from helpers.ui.drawing import draw_base, draw_planar_arm
+
+    ax = fig.add_subplot()
+    q, p_t, pd_t = np.array(params.q), np.array(params.p_t), np.array(params.pd_t)
+    pts = planar_joint_positions(q, params.lengths)
+    if params.task == "pointing":
+        from helpers.exams.june2024.ex2_figures import draw_pointing_scene
+
+        draw_pointing_scene(ax, planar_arm(params.n, params.lengths), q, p_t, ray_length=0.6 * max(params.lengths))
+    else:
+        draw_base(ax)
+        draw_planar_arm(ax, q, params.lengths)
+        ax.plot(*np.array([pts[-1], p_t]).T, color="0.35", lw=1.2, ls="--", label=r"error $e = p_t - p$")
+        ax.plot([p_t[0]], [p_t[1]], marker="*", ms=16, color="#e67e22", mec="k", mew=0.6, ls="none", label="target $p_t$")
+    for i, (x, y) in enumerate(pts[:-1], start=1):
+        ax.annotate(f"$q_{i}$", (x, y), xytext=(8, -14), textcoords="offset points", fontsize=10)
+    if np.any(pd_t):
+        ax.annotate("", xy=p_t + 0.5 * pd_t, xytext=p_t, arrowprops=dict(arrowstyle="->", color="#e67e22", lw=1.8))
+        ax.annotate(r"$\dot p_t$", p_t + 0.5 * pd_t, xytext=(4, 4), textcoords="offset points", fontsize=10)
+    everything = np.vstack([pts, p_t, p_t + 0.5 * pd_t])
+    lo, hi = everything.min(axis=0) - 0.4, everything.max(axis=0) + 0.4
+    ax.set(xlim=(lo[0], hi[0]), ylim=(lo[1], hi[1]), xlabel="$x_0$ [m]", ylabel="$y_0$ [m]", aspect="equal")
+    ax.grid(alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+
+
+def june2024_params() -> Params:
+    """The exam's second case (``helpers.exams.june2024.ex2``): the 4R unit arm, its ranges, q0, p_t = (0, 2.5),
+    pd_t = (-1, -1), k = 0.2, beta = 20, and the unwrapped error as printed."""
+    from helpers.exams.june2024 import ex2
+
+    ranges = ex2.EXAM_RANGES
+    return Params(4, (1.0, 1.0, 1.0, 1.0), tuple(ranges.q_min), tuple(ranges.q_max), tuple(map(float, ex2.Q0)),
+                  "pointing", tuple(map(float, ex2.P_T_SECOND)), tuple(map(float, ex2.PD_T)), float(ex2.K),
+                  float(ex2.BETA), wrap=False)
