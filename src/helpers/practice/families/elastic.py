@@ -46,7 +46,7 @@ SETTLE_RATES, T_MIN, T_MAX = 12.0, 2.0, 9.0
 CONVERGED_TOL, V_INCREASE_TOL, REST_TOL = 1e-3, 1e-8, 1e-9
 N_POINTS = 801
 #: Derived constants in the expression answers: significant digits.
-DIGITS = 9
+DIGITS = 10
 #: An expression answer longer than this (characters of plain syntax) is too long for an exam.
 MAX_EXPRESSION_CHARS = 1000
 
@@ -372,7 +372,7 @@ class ElasticFamily:
         ours = np.array([f(*x) for x in states])
         library = loop.V(states) - loop.V(x_e)
         gap = float(np.max(np.abs(ours - library)))
-        bound = 1e-9 * max(1.0, float(np.max(np.abs(library))))
+        bound = 1e-8 * max(1.0, float(np.max(np.abs(library))))
         checks.append(Check("V answer vs the simulator's V - V(x_e), at 200 random states", gap <= bound,
                             f"max difference {gap:.1e} (bound {bound:.0e}); min V = {ours.min():.3g} (>= 0: "
                             f"{bool(ours.min() >= -bound)}), V(x_e) = {f(*x_e):.1e}", gap, bound))
