@@ -125,8 +125,8 @@ def test_statement_and_solution_text(variants):
         assert "K_P" in v.statement and "$$" in v.statement
         q_e = answers(v)["q_e"].value
         assert f"{q_e[0]:.4f}" in v.solution
-        V_text = answers(v)["V"].expression
-        assert V_text in v.solution and V_text not in v.statement
+        V_text = "".join(answers(v)["V"].expression.split())
+        assert V_text in "".join(v.solution.split()) and V_text not in "".join(v.statement.split())
 
 
 def test_figure_draws(variants):

@@ -48,3 +48,25 @@ def pi_multiple(x: float, max_denominator: int = 12) -> str:
 def pi_row(v) -> str:
     """A vector of angles as multiples of pi: (0, \\frac{\\pi}{2}, ...)."""
     return "(" + ",\\ ".join(pi_multiple(x) for x in np.ravel(v)) + ")"
+
+
+def wrap_plain(text: str, width: int = 88) -> str:
+    """A long plain-syntax expression broken into lines of at most ~``width`` characters, only before a
+    top-level `` + `` or `` - `` (outside parentheses), so that every line reads as a sum of whole terms."""
+    pieces, depth, start = [], 0, 0
+    for i, ch in enumerate(text):
+        depth += ch == "("
+        depth -= ch == ")"
+        if depth == 0 and text.startswith((" + ", " - "), i) and i > start:
+            pieces.append(text[start:i])
+            start = i + 1
+    pieces.append(text[start:])
+    lines, line = [], ""
+    for piece in pieces:
+        if line and len(line) + 1 + len(piece) > width:
+            lines.append(line)
+            line = "    " + piece
+        else:
+            line = f"{line} {piece}" if line else piece
+    lines.append(line)
+    return "\n".join(lines)

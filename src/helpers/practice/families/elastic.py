@@ -32,7 +32,7 @@ from helpers.control.elastic_pd import (PDGains, V_dot_residual_polynomial, damp
                                         lyapunov_gravity)
 from helpers.control.elastic_sim import (ElasticSimulator, gravity_compensated_reference, gravity_equilibrium,
                                          gravity_gain_margin, simulate)
-from helpers.practice.families._markdown import diag, num, pi_row, row
+from helpers.practice.families._markdown import diag, num, pi_row, row, wrap_plain
 from helpers.practice.variant import Check, Variant, expression_answer, number_answer, plain, vector_answer
 from helpers.robots.elastic import planar_elastic
 
@@ -426,7 +426,7 @@ class ElasticFamily:
                 number_answer("k_min", r"k_{\min}", solution.k_min, "N m/rad"),
             ]
         return Variant(self.key, seed, self.title, data, statement(params), solution_text(params, solution),
-                       tuple(answers), tuple(checks), draw_figure=lambda fig: draw_figure(fig, params, solution))
+                       tuple(answers), tuple(checks), draw_figure=figure_of(params, solution))
 
 
 FAMILY = ElasticFamily()
@@ -539,7 +539,7 @@ def solution_text(params: Params, s: Solution) -> str:
         + (" + \\text{const}" if g else "") + "$; for these data",
         "",
         "```text",
-        f"V = {V_text}",
+        wrap_plain(f"V = {V_text}"),
         "```",
         "",
         "Since $\\dot{\\boldsymbol M} - 2\\boldsymbol S$ is skew-symmetric, along the closed loop",
@@ -570,6 +570,17 @@ def solution_text(params: Params, s: Solution) -> str:
         "reaches $\\boldsymbol x_e$ with $V$ non-increasing.",
     ]
     return "\n".join(lines) + "\n"
+
+
+def figure_of(params: Params, solution: Solution):
+    """``draw_figure(fig)`` for the variant, with its alt text as the attribute ``alt`` (read by the exam writer)."""
+    def draw(fig):
+        draw_figure(fig, params, solution)
+
+    draw.alt = (f"The planar {params.n}R arm with elastic joints: the desired link pose q_d in grey, the motor "
+                "positions theta_e faint red and the links at rest at q_e in blue"
+                + (", with gravity g0 pointing down." if params.gravity else ", in a horizontal plane."))
+    return draw
 
 
 def draw_figure(fig, params: Params, solution: Solution) -> None:

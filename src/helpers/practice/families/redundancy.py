@@ -291,7 +291,7 @@ class RedundancyFamily:
         gap = float(np.max(np.abs(measured.reshape(expected.shape) - expected)))
         bound = RUN_TOL * max(1.0, float(np.max(np.abs(e0))))
         checks.append(Check("closed loop: e(t) = e(0) exp(-k t)", gap <= bound,
-                            f"solve_ivp over {params.t_final:g} s ({run.t.size} samples): max |e(t) - e(0) e^(-kt)| "
+                            f"solve_ivp over {params.t_final:.2f} s ({run.t.size} samples): max |e(t) - e(0) e^(-kt)| "
                             f"= {gap:.1e} (bound {bound:.0e})", gap, bound))
         return checks
 
@@ -323,7 +323,7 @@ class RedundancyFamily:
             vector_answer("qd", r"\dot{\boldsymbol q}", solution.qd, "rad/s", note="the command with feedback gain k"),
         ]
         return Variant(self.key, seed, self.title, data, statement(params), solution_text(params, solution),
-                       tuple(answers), tuple(checks), draw_figure=lambda fig: draw_figure(fig, params))
+                       tuple(answers), tuple(checks), draw_figure=figure_of(params))
 
 
 FAMILY = RedundancyFamily()
@@ -444,11 +444,24 @@ def solution_text(params: Params, s: Solution) -> str:
         ]
     lines += [
         "",
-        f"**Check.** In a closed-loop simulation over {params.t_final:g} s, with the target moving as "
+        f"**Check.** In a closed-loop simulation over {params.t_final:.2f} s, with the target moving as "
         "$\\boldsymbol p_t + \\dot{\\boldsymbol p}_t t$, the task error re-measured from the arm's geometry follows "
         "$e(0)\\,e^{-kt}$.",
     ]
     return "\n".join(lines) + "\n"
+
+
+def figure_of(params: Params):
+    """``draw_figure(fig)`` for the variant, with its alt text as the attribute ``alt`` (read by the exam writer)."""
+    def draw(fig):
+        draw_figure(fig, params)
+
+    what = ("its last link pointing along alpha and the line of sight to the target" if params.task == "pointing"
+            else "the error from its end effector to the target")
+    draw.alt = (f"The {params.n}R planar arm at q = ({', '.join(f'{x:.3f}' for x in params.q)}) rad with its joint "
+                f"labels, {what}, the target at p_t = ({params.p_t[0]:g}, {params.p_t[1]:g}) m and an arrow for its "
+                f"velocity ({params.pd_t[0]:g}, {params.pd_t[1]:g}) m/s.")
+    return draw
 
 
 def draw_figure(fig, params: Params) -> None:
