@@ -20,7 +20,7 @@ closed-loop run), a wrapped pointing error within 0.1 rad of +-pi, a position ta
 """
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
