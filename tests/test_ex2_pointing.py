@@ -5,7 +5,6 @@ differences; the hand-derived geometric row J_r,i = -(p_t - p).(p - o_{i-1}) / r
 i); the command (10) solved as an equality-constrained least-squares problem through its KKT system;
 hand-derived exact values of the nominal case; the printed numbers that agree.
 """
-import timeit
 
 import numpy as np
 import pytest
@@ -13,7 +12,7 @@ import pytest
 from helpers.ui.drawing import planar_joint_positions
 from helpers.exams.june2024.ex2 import BETA, K, P_T_SECOND, PD_T, PRINTED, Q0, exam_task, nominal_case, qd_as_printed, \
     second_case
-from helpers.exams.june2024.ex2_panels import nominal_compute, nominal_panel, second_case_compute, second_case_panel
+from helpers.exams.june2024.ex2_panels import nominal_panel, second_case_panel
 from helpers.exams.june2024.ex2 import EXAM_RANGES
 from helpers.control.pointing import PointingTask, qd_feedback, qd_projected_gradient, row_pinv, wrap_angle
 from helpers.robots.planar import PlanarArm
@@ -148,11 +147,8 @@ def test_wrap_angle_is_in_minus_pi_pi():
     assert wrap_angle(-3.8063) == pytest.approx(-3.8063 + 2 * np.pi)
 
 
-def test_panels_compute_fast_and_show_errors_as_messages():
-    seconds = timeit.timeit(lambda: second_case_compute(TASK, BETA, K, 0.0, 2.5, -1.0, -1.0, False), number=200) / 200
-    assert seconds < 1e-3
-    seconds = timeit.timeit(lambda: nominal_compute(TASK, 1.0, BETA), number=200) / 200
-    assert seconds < 1e-3
+def test_panels_show_their_readout_and_errors_as_messages():
+    # (their speed is measured by make bench, benchmarks/bench_sliders.py: no timed test here)
     panel = second_case_panel(TASK)
     panel.widget()
     assert "-3.8063" in panel.text.value and "1.2270" in panel.text.value

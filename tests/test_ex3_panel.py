@@ -30,5 +30,6 @@ def test_panel_shows_a_non_positive_gain_as_a_message():
     assert "settling time" in panel.text.value
     panel.controls["K_P"].min = -5.0
     panel.controls["K_P"].value = -1.0
-    assert "K_P must be > 0 in every entry" in panel.text.value
+    assert "K_P must be &gt; 0 in every entry" in panel.text.value  # the message, HTML-escaped
+    assert "K_P must be > 0 in every entry" in panel.error
     assert "r2-error" in panel.text._dom_classes

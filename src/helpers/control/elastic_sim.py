@@ -260,10 +260,10 @@ def gravity_equilibrium(sim: ElasticSimulator, values: dict, K_P, theta_d, u_0=N
 
     n = sim.robot.n
     p = sim.parameter_vector(values)
-    k, k_P = p[-2 * n:-n], _diagonal("K_P", K_P, n)
-    theta_d = _vector("theta_d", theta_d, n)
-    u_0 = np.zeros(n) if u_0 is None else _vector("u_0", u_0, n)
-    q0 = theta_d if q0 is None else _vector("q0", q0, n)
+    k, k_P = p[-2 * n:-n], positive_vector(K_P, n, "K_P")
+    theta_d = finite_vector(theta_d, n, "theta_d")
+    u_0 = np.zeros(n) if u_0 is None else finite_vector(u_0, n, "u_0")
+    q0 = theta_d if q0 is None else finite_vector(q0, n, "q0")
     w = k / (k + k_P)  # K (K + K_P)^{-1}, diagonal
 
     def theta_of(q):

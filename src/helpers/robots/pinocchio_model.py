@@ -101,14 +101,16 @@ class PinocchioBuilder:
         return model
 
 
-def link_velocities(builder: PinocchioBuilder, values, q, qd) -> list[dict[str, np.ndarray | float]]:
-    """Per link i, from Pinocchio alone: ^iw_i, ^iv_i, ^iv_ci (in DH frame i) and T_i (module docstring)."""
+def link_velocities(builder: PinocchioBuilder, values, q, qd, physical: bool = True) -> list[dict[str, np.ndarray | float]]:
+    """Per link i, from Pinocchio alone: ^iw_i, ^iv_i, ^iv_ci (in DH frame i) and T_i (module docstring).
+
+    ``physical`` as in ``PinocchioBuilder.model``."""
     q, qd = (np.asarray(x, dtype=float).reshape(-1) for x in (q, qd))
     n = builder.table.n
     if q.shape != (n,) or qd.shape != (n,):
         raise ValueError(f"q and qd must have {n} entries, got {q.size} and {qd.size}")
     x = builder.numbers(values)
-    model = builder.model(values)
+    model = builder.model(values, physical)
     data = model.createData()
     pin.forwardKinematics(model, data, q, qd)
     out = []

@@ -317,7 +317,7 @@ def _positive_definite_ratio(R: Robot, rng: np.random.Generator) -> float:
     worst = math.inf
     for _ in range(3):
         values = _parameter_values(R.params, rng)
-        model = builder.model(values)
+        model = builder.model(values, physical=False)  # the numbers the checks below use
         M = crba_M(model, rng.uniform(-math.pi, math.pi, R.table.n))
         eig = np.linalg.eigvalsh(M)
         worst = min(worst, eig[0] / eig[-1])
@@ -446,7 +446,7 @@ class _Reference:
     def quantity(self, name: str, point: dict) -> float:
         """The answered quantity ``name`` (M12, c1, g2, T3, w3_x, vc3_y, ...) from Pinocchio at ``point``."""
         values, g0, q, qd, _ = self.state(point)
-        model = self.builder.model(values)
+        model = self.builder.model(values, physical=False)  # an identity check: any numbers do
         data = model.createData()
         n = len(q)
         kind, index = name.rstrip("0123456789_xyz"), name[len(name.rstrip("0123456789_xyz")):]
@@ -458,7 +458,7 @@ class _Reference:
         if kind == "g":
             model.gravity = pin.Motion(np.array([0.0, 0.0, -g0]), np.zeros(3))
             return float(pin.computeGeneralizedGravity(model, data, q)[int(index) - 1])
-        links = link_velocities(self.builder, values, q, qd)
+        links = link_velocities(self.builder, values, q, qd, physical=False)
         if kind == "T":
             return float(links[int(index) - 1]["T"])
         link, axis = index.split("_")
@@ -478,7 +478,7 @@ def _verify(params: Params, sol: Solution) -> list[Check]:
     for _ in range(5):
         values = _parameter_values(ref.params, rng)
         q, qdd = rng.uniform(-math.pi, math.pi, n), rng.normal(size=n)
-        M_pin = crba_M(ref.builder.model(values), q)
+        M_pin = crba_M(ref.builder.model(values, physical=False), q)
         scale = max(1.0, float(np.abs(M_pin).max()))
         err_M = max(err_M, float(np.abs(np.array(M_f(q, values), dtype=float) - M_pin).max()) / scale)
         rho = sol.par.rho_num(dict(zip(ref.params, values)))
@@ -604,7 +604,7 @@ def _dh_markdown(R: Robot) -> str:
     q = R.table.q
     lines = [r"| $i$ | joint | $\alpha_i$ | $a_i$ | $d_i$ | $\theta_i$ |", "|:-:|:-:|:-:|:-:|:-:|:-:|"]
     for i, row in enumerate(R.table.rows, start=1):
-        lines.append(f"| {i} | {'revolute' if row.joint == 'R' else 'prismatic'} | ${sp.latex(row.alpha)}$ | "
+        lines.append(f"| {i} | {'revolute' if row.joint == 'R' else 'prismatic'} | ${sp.latex(row.alpha, fold_short_frac=True)}$ | "
                      f"${_l(row.a, q)}$ | ${_l(row.d, q)}$ | ${_l(row.theta, q)}$ |")
     return "\n".join(lines)
 

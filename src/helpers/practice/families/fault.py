@@ -309,7 +309,7 @@ class _Reference:
         g0 = point.get(G0.name, float(self.fill.uniform(0.5, 2.0)))
         q = np.array([point.get(s.name, float(self.fill.uniform(-math.pi, math.pi))) for s in S.table.q])
         qd = np.array([point.get(f"qd{i}", float(self.fill.uniform(-2, 2))) for i in (1, 2)])
-        model = self.builder.model(values)
+        model = self.builder.model(values, physical=False)  # an identity check: any numbers do
         data = model.createData()
         model.gravity = pin.Motion(g0 * self.gravity, np.zeros(3))
         kind, i = name.rstrip("0123456789"), int(name[-1]) - 1
