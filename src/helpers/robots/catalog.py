@@ -23,6 +23,8 @@ typed in here as the independent reference (3 minimal coefficients).
 
 with two inertial models: ``simple`` (CoM on the x_i axis, principal axes along frame i: 5
 parameters a link) and ``generic`` (CoM anywhere, full inertia tensor: 10 parameters a link).
+``lengths`` fixes some of a2, a3, d3, d4 to numbers, e.g. ``PUMA560_LENGTHS``, Corke's values in
+metres as exact rationals: a2 = 0.4318 = 2159/5000, a3 = 0.0203, d3 = 0.15005, d4 = 0.4318.
 """
 from __future__ import annotations
 
@@ -31,7 +33,7 @@ from dataclasses import dataclass
 import sympy as sp
 
 from helpers.robots.dh import DHTable, dh_table
-from helpers.robots.moving_frames import LinkInertia, inertia_from_steps, moving_frames, velocity_symbols
+from helpers.robots.moving_frames import LinkInertia, inertia_matrix
 
 
 @dataclass(frozen=True)
@@ -43,8 +45,7 @@ class Robot:
 
     def inertia_matrix(self) -> sp.Matrix:
         """M(q) by the moving-frames recursion of the shared core."""
-        qd = velocity_symbols(self.table.q)
-        return inertia_from_steps(moving_frames(self.table, self.links, qd), self.links, qd)
+        return inertia_matrix(self.table, self.links)
 
 
 l1, l2, d1, d2, m1, m2 = sp.symbols("l1 l2 d1 d2 m1 m2", positive=True)
@@ -66,15 +67,37 @@ def planar_2r_textbook_M(q) -> sp.Matrix:
                       [M12, I2z + m2 * d2**2]])
 
 
-def puma_like_6r(inertia: str = "simple") -> Robot:
-    """The 6R arm of the module docstring, with ``simple`` or ``generic`` link inertias."""
+PUMA560_LENGTHS = {"a2": sp.Rational(2159, 5000), "a3": sp.Rational(203, 10000), "d3": sp.Rational(3001, 20000),
+                   "d4": sp.Rational(2159, 5000)}
+
+
+def _exact(name: str, value) -> sp.Rational:
+    """A length as an exact rational (a float through its shortest decimal form: 0.4318 -> 2159/5000)."""
+    x = sp.Rational(str(value)) if isinstance(value, float) else sp.sympify(value)
+    if not (x.is_Rational and x > 0):
+        raise ValueError(f"length {name} must be a positive number, got {value!r}")
+    return x
+
+
+def puma_like_6r(inertia: str = "simple", lengths: dict | None = None) -> Robot:
+    """The 6R arm of the module docstring, with ``simple`` or ``generic`` link inertias.
+
+    ``lengths``: {name: number} for some of a2, a3, d3, d4 (e.g. ``PUMA560_LENGTHS``), which then
+    are numbers in the DH table and not parameters; the others stay symbols.
+    """
     if inertia not in ("simple", "generic"):
         raise ValueError(f"inertia must be 'simple' or 'generic', got {inertia!r}")
-    a2, a3, d3, d4 = sp.symbols("a2 a3 d3 d4", positive=True)
+    a2, a3, d3, d4 = symbols = sp.symbols("a2 a3 d3 d4", positive=True)
+    lengths = dict(lengths or {})
+    unknown = set(lengths) - {"a2", "a3", "d3", "d4"}
+    if unknown:
+        raise ValueError(f"lengths may fix a2, a3, d3, d4, got {sorted(unknown)}")
+    fixed = {sym: _exact(sym.name, lengths[sym.name]) for sym in symbols if sym.name in lengths}
+    a2, a3, d3, d4 = (fixed.get(sym, sym) for sym in symbols)
     pi = sp.pi
     table = dh_table([(pi / 2, 0, 0, None), (0, a2, 0, None), (-pi / 2, a3, d3, None),
                       (pi / 2, 0, d4, None), (-pi / 2, 0, 0, None), (0, 0, 0, None)], "RRRRRR")
-    links, params = [], [a2, a3, d3, d4]
+    links, params = [], [x for x in (a2, a3, d3, d4) if isinstance(x, sp.Symbol)]
     for i in range(1, 7):
         m = sp.Symbol(f"m{i}", positive=True)
         if inertia == "simple":
@@ -88,4 +111,5 @@ def puma_like_6r(inertia: str = "simple") -> Robot:
             I = sp.Matrix(3, 3, lambda j, k: sp.Symbol(f"I_{i}{names[(min(j, k), max(j, k))]}", real=True))
             links.append(LinkInertia(m, r, I))
             params += [m, *r, *[I[j, k] for j, k in names]]
-    return Robot(f"PUMA-like 6R ({inertia} links)", table, links, tuple(params))
+    name = f"PUMA-like 6R ({inertia} links{', numeric lengths' if fixed else ''})"
+    return Robot(name, table, links, tuple(params))

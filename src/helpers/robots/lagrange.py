@@ -13,6 +13,18 @@ where (De Luca's notation, Robotics 2)
 
 This module is the shared core that Exercises 1, 3 and 4 use; ``RobotModel`` bundles the symbolic
 terms with their lambdified (numpy) versions, so numeric code never calls sympy.
+
+Two ways in, one model out:
+
+* ``RobotModel.from_energies(T, U, ...)``: from any T(q, qd) and U(q); every term expanded.
+* ``RobotModel.from_dh(table, links, g0)``: straight from a DH table, the fast path. M comes from
+  the Jacobians of the moving-frames velocities, the Christoffel symbols from dM/dq and g from
+  the gradient of U, all on exact polynomials (``dh_ring``); M and g are expanded, while S and c
+  stay collected on the Christoffel symbols (S_ij = sum_k c_ijk qd_k, c_i = sum_jk c_ijk qd_j qd_k).
+
+Both give the same M, S, c and g after ``sympy.expand``. The functions below (Hessian, Christoffel,
+gradient on expressions) are the expression path: ``from_energies`` falls back on them for energies
+that are not polynomial with rational coefficients in sin, cos, the joint variables and parameters.
 """
 from __future__ import annotations
 
@@ -23,6 +35,8 @@ import numpy as np
 import sympy as sp
 
 from helpers.robots.dh import DHTable, forward_kinematics
+from helpers.robots.dh_ring import (DHRing, NotPolynomial, build_ring, christoffel_polys, inertia_polys, link_jacobians,
+                                    potential_polys)
 from helpers.robots.moving_frames import LinkInertia
 
 
@@ -92,14 +106,52 @@ class RobotModel:
     @classmethod
     def from_energies(cls, T: sp.Expr, U: sp.Expr, q, qd, params=()) -> "RobotModel":
         """Derive M = Hessian of T in qd, then c and S from the Christoffel symbols, and g = dU/dq."""
-        from helpers.robots.moving_frames import inertia_from_kinetic_energy
-
         q, qd = tuple(q), tuple(qd)
-        M = inertia_from_kinetic_energy(sp.expand(T), qd).applyfunc(sp.expand)
-        S = coriolis_matrix(M, q, qd)
-        c = (S * sp.Matrix(qd)).applyfunc(sp.expand)
-        g = gravity_vector(U, q)
+        try:
+            M, S, c, g = _terms_from_energy_polys(T, U, q, qd)
+        except NotPolynomial:
+            M, S, c, g = _terms_from_energy_exprs(T, U, q, qd)
         return cls(q, qd, M, c, g, S, tuple(params))
+
+    @classmethod
+    def from_dh(cls, table: DHTable, links: list[LinkInertia], g0=None, params=None) -> "RobotModel":
+        """The full model M, S, c, g of a DH robot, by the fast path of the module docstring.
+
+        ``g0``: gravity in the base frame (e.g. (0, 0, -g0)); None for no gravity. ``params``: the
+        symbols left free (default: all of them but q, sorted by name). The terms equal, after
+        ``sympy.expand``, those of ``from_energies(kinetic_energy(moving_frames(...)),
+        potential_energy_dh(...))``; data that are not polynomial with rational coefficients (Floats)
+        go that way.
+        """
+        from helpers.robots.moving_frames import kinetic_energy, moving_frames, velocity_symbols
+
+        if len(links) != table.n:
+            raise ValueError(f"{table.n} joints but inertial data for {len(links)} links")
+        q, qd, n = table.q, velocity_symbols(table.q), table.n
+        g0 = None if g0 is None else sp.Matrix(g0)
+        if g0 is not None and g0.shape != (3, 1):
+            raise ValueError(f"g0 must be a 3-vector, got shape {g0.shape}")
+        try:
+            R = build_ring(table, links, qd, extra=list(g0) if g0 is not None else ())
+            M_polys = inertia_polys(R, link_jacobians(R, table, links), links)
+            U = potential_polys(R, table, links, g0) if g0 is not None else R.ring.zero
+        except NotPolynomial:
+            T = kinetic_energy(moving_frames(table, links, qd))
+            U = potential_energy_dh(table, links, g0) if g0 is not None else 0
+            model = cls.from_energies(T, U, q, qd, ())
+            M, S, c, g = model.M, model.S, model.c, model.g
+        else:
+            M = R.symmetric_matrix(M_polys, n)
+            C = {key: R.expr(p) for key, p in christoffel_polys(R, M_polys, n).items()}
+            sym = lambda i, j, k: C[(i, min(j, k), max(j, k))]  # noqa: E731
+            S = sp.Matrix(n, n, lambda i, j: sp.Add(*[qd[k] * sym(i, j, k) for k in range(n)]))
+            c = sp.Matrix([sp.Add(*[(1 if j == k else 2) * qd[j] * qd[k] * C[(i, j, k)]
+                                    for j in range(n) for k in range(j, n)]) for i in range(n)])
+            g = sp.Matrix([R.expr(R.diff_q(U, k)) for k in range(n)])
+        if params is None:
+            free = set().union(*(x.free_symbols for x in (*M, *g))) - set(q) - set(qd)
+            params = sorted(free, key=lambda x: x.name)
+        return cls(tuple(q), tuple(qd), M, c, g, S, tuple(params))
 
     @property
     def n(self) -> int:
@@ -179,3 +231,40 @@ class RobotModel:
         keep = tuple(p for p in self.params if p not in values)
         sub = lambda m: m.subs(values)  # noqa: E731
         return RobotModel(self.q, self.qd, sub(self.M), sub(self.c), sub(self.g), sub(self.S), keep)
+
+
+def _terms_from_energy_exprs(T, U, q, qd):
+    """M, S, c, g from T and U on expressions: the Hessian of the expanded T, ``coriolis_matrix``, ``gravity_vector``."""
+    from helpers.robots.moving_frames import inertia_from_kinetic_energy
+
+    M = inertia_from_kinetic_energy(sp.expand(T), qd).applyfunc(sp.expand)
+    S = coriolis_matrix(M, q, qd)
+    c = (S * sp.Matrix(qd)).applyfunc(sp.expand)
+    g = gravity_vector(U, q)
+    return M, S, c, g
+
+
+def _terms_from_energy_polys(T, U, q, qd):
+    """M, S, c, g of ``from_energies`` computed on polynomials, each expanded as the expression path has them.
+
+    M_ab = d^2 T / dqd_a dqd_b, c_ijk from dM/dq, S_ij = sum_k c_ijk qd_k, c = S qd, g = dU/dq.
+    Raises NotPolynomial when T or U is not a polynomial in its sin/cos atoms and symbols.
+    """
+    R = DHRing(q, [sp.sympify(T), sp.sympify(U)], qd)
+    n = len(q)
+    T, U = R.poly(T), R.poly(U)
+    first = [R.diff_gen(T, x) for x in qd]
+    M_polys = {(a, b): R.diff_gen(first[a], qd[b]) for a in range(n) for b in range(a, n)}
+    if any(R.diff_gen(p, x) for p in M_polys.values() for x in qd):
+        raise NotPolynomial("T is not quadratic in qd")
+    C = christoffel_polys(R, M_polys, n)
+    qd_polys = [R.gen_polys[R.index[x]] for x in qd]
+    sym = lambda i, j, k: C[(i, min(j, k), max(j, k))]  # noqa: E731
+    zero = R.ring.zero
+    S_polys = [[sum((sym(i, j, k) * qd_polys[k] for k in range(n)), zero) for j in range(n)] for i in range(n)]
+    c_polys = [sum((S_polys[i][j] * qd_polys[j] for j in range(n)), zero) for i in range(n)]
+    M = R.symmetric_matrix(M_polys, n)
+    S = R.matrix(S_polys)
+    c = sp.Matrix([R.expr(p) for p in c_polys])
+    g = sp.Matrix([R.expr(R.diff_q(U, k)) for k in range(n)])
+    return M, S, c, g
