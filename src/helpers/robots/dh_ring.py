@@ -60,6 +60,66 @@ class NotPolynomial(ValueError):
     """An expression is not a polynomial with rational coefficients in the ring's generators."""
 
 
+def to_poly(expr, ring, index: dict):
+    """``expr`` as an element of ``ring``, whose generator i is the expression k with index[k] = i.
+
+    Linear in the size of an expanded expression (each term read once, its exponents summed
+    directly), and correct for any expression that is a polynomial in the generators, expanded or
+    not; NotPolynomial otherwise (a Float, another function, a negative power, ...).
+    """
+    expr = sp.sympify(expr)
+    n, QQ = ring.ngens, ring.domain
+    terms = {}
+
+    def add(m, c):
+        v = terms.get(m, 0) + c
+        if v:
+            terms[m] = v
+        else:
+            terms.pop(m, None)
+
+    for term in sp.Add.make_args(expr):
+        coeff, factors = term.as_coeff_mul()
+        if not coeff.is_Rational:
+            raise NotPolynomial(f"{term} has a coefficient that is not rational")
+        exps = [0] * n
+        for f in factors:
+            i = index.get(f)
+            if i is not None:
+                exps[i] += 1
+            elif f.is_Pow and f.exp.is_Integer and f.exp > 0 and f.base in index:
+                exps[index[f.base]] += int(f.exp)
+            else:
+                for m, c in _rebuild(term, ring, index).items():
+                    add(m, c)
+                break
+        else:
+            if coeff:
+                add(tuple(exps), QQ(int(coeff.p), int(coeff.q)))
+    p = ring.zero
+    p.update(terms)
+    return p
+
+
+def _rebuild(expr, ring, index):
+    """Any polynomial expression (nested sums and products), by ring arithmetic."""
+    i = index.get(expr)
+    if i is not None:
+        return ring.gens[i]
+    if expr.is_Rational:
+        return ring.ground_new(ring.domain(int(expr.p), int(expr.q)))
+    if expr.is_Add:
+        return to_poly(expr, ring, index)
+    if expr.is_Mul:
+        out = ring.one
+        for a in expr.args:
+            out = out * _rebuild(a, ring, index)
+        return out
+    if expr.is_Pow and expr.exp.is_Integer and expr.exp > 0:
+        return _rebuild(expr.base, ring, index) ** int(expr.exp)
+    raise NotPolynomial(f"{expr} is not a polynomial in {ring.symbols}")
+
+
 class DHRing:
     """Q[sin/cos atoms, other symbols, qd] for one robot, with exact conversions both ways and d/dq_k."""
 
@@ -95,58 +155,7 @@ class DHRing:
 
     def poly(self, expr):
         """``expr`` as a ring element (it need not be expanded); NotPolynomial if it is not one."""
-        expr = sp.sympify(expr)
-        n, index, QQ = len(self.gens), self.index, self._qq
-        terms = {}
-        for term in sp.Add.make_args(expr):
-            coeff, factors = term.as_coeff_mul()
-            if not coeff.is_Rational:
-                raise NotPolynomial(f"{term} has a coefficient that is not rational")
-            exps = [0] * n
-            simple = True
-            for f in factors:
-                i = index.get(f)
-                if i is not None:
-                    exps[i] += 1
-                    continue
-                if f.is_Pow and f.exp.is_Integer and f.exp > 0 and f.base in index:
-                    exps[index[f.base]] += int(f.exp)
-                    continue
-                simple = False
-                break
-            if simple:
-                if coeff:
-                    m = tuple(exps)
-                    v = terms.get(m, 0) + QQ(int(coeff.p), int(coeff.q))
-                    if v:
-                        terms[m] = v
-                    else:
-                        terms.pop(m, None)
-            else:
-                for m, c in self._rebuild(term).items():
-                    v = terms.get(m, 0) + c
-                    if v:
-                        terms[m] = v
-                    else:
-                        terms.pop(m, None)
-        return self.new(terms)
-
-    def _rebuild(self, expr):
-        i = self.index.get(expr)
-        if i is not None:
-            return self.gen_polys[i]
-        if expr.is_Rational:
-            return self.ring.ground_new(self._qq(int(expr.p), int(expr.q)))
-        if expr.is_Add:
-            return self.poly(expr)
-        if expr.is_Mul:
-            out = self.ring.one
-            for a in expr.args:
-                out = out * self._rebuild(a)
-            return out
-        if expr.is_Pow and expr.exp.is_Integer and expr.exp > 0:
-            return self._rebuild(expr.base) ** int(expr.exp)
-        raise NotPolynomial(f"{expr} is not a polynomial in {self.gens}")
+        return to_poly(expr, self.ring, self.index)
 
     def _power(self, i: int, e: int) -> tuple:
         """(gen_i**e, its compare_key), cached."""

@@ -20,7 +20,8 @@ linear span (over the rationals) of all the p_ikf: every p_ikf = sum_l K_ikf,l r
 that is M(q) qdd = Y(q, qdd) rho identically. The parametrization is minimal: the rho_l are
 linearly independent functions of the parameters and the columns of Y are linearly independent
 functions of (q, qdd). The certificate of the second fact is numeric: Y stacked over random
-samples (q, qdd) has full column rank (``rank_certificate``).
+samples (q, qdd), each column scaled to unit norm, has full column rank (``rank_certificate``,
+which also reports the margin: the smallest singular value relative to the largest).
 
 Among the many bases of the span, the code picks the coefficients with the fewest terms: the
 distinct p_ikf are scanned from the shortest, each is kept when it is independent of those kept
@@ -29,19 +30,23 @@ before, and then a kept coefficient is replaced by (rho_a + t rho_b) whenever th
 printed solution, with no expression typed in.
 
 No trigsimp is used: the canonical form is a polynomial remainder modulo s_i^2 + c_i^2 - 1 (a
-Groebner basis, so the remainder is unique), computed in sympy's sparse polynomial rings. A 6R arm
-is parametrized in about a second.
+Groebner basis, so the remainder is unique), computed in sympy's sparse polynomial rings: each
+entry is read term by term into the ring (``dh_ring.to_poly``) and s_i^2 is replaced by 1 - c_i^2
+directly (``TrigRing.reduce``). A 6R arm with generic links is parametrized in well under a second.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 from fractions import Fraction
-from math import gcd
+from functools import cached_property
+from math import comb, gcd
 from typing import Callable
 
 import numpy as np
 import sympy as sp
 from sympy.polys.rings import ring
+
+from helpers.robots.dh_ring import NotPolynomial, to_poly
 
 # ---------------------------------------------------------------------------------------------
 # Canonical form of one entry of M(q)
@@ -51,12 +56,25 @@ from sympy.polys.rings import ring
 def joint_kinds(M: sp.Matrix, q) -> tuple[str, ...]:
     """'R' for a q_i found inside cos/sin in M, 'P' for a q_i that appears only polynomially."""
     trig_args = set()
-    for atom in M.atoms(sp.sin, sp.cos):
+    for atom in _trig_atoms(M):
         trig_args |= atom.args[0].free_symbols
     kinds = []
     for qi in q:
         kinds.append("R" if qi in trig_args else "P")
     return tuple(kinds)
+
+
+def _trig_atoms(M) -> set:
+    """The sin and cos atoms of the entries of M (``M.atoms(sin, cos)``, without entering their arguments)."""
+    found, seen, stack = set(), set(), list(M)
+    while stack:
+        e = stack.pop()
+        if isinstance(e, (sp.sin, sp.cos)):
+            found.add(e)
+        elif e.args and e not in seen:
+            seen.add(e)
+            stack.extend(e.args)
+    return found
 
 
 @dataclass(frozen=True)
@@ -88,29 +106,71 @@ class TrigRing:
     def canonical(self, expr: sp.Expr):
         """The entry as a ring element, reduced modulo s_i^2 + c_i^2 = 1 (no s_i squared left)."""
         expr = sp.sympify(expr)
-        replace = {}
-        for atom in expr.atoms(sp.sin, sp.cos):
-            replace[atom] = sp.expand_trig(atom)
-        expr = sp.expand(expr.xreplace(replace)) if replace else sp.expand(expr)
-        gens = self.ring.symbols
-        nr = sum(k == "R" for k in self.kinds)
-        revolute = [qi for qi, k in zip(self.q, self.kinds) if k == "R"]
-        to_gens = {}
-        for i, qi in enumerate(revolute):
-            to_gens[sp.sin(qi)] = gens[i]
-            to_gens[sp.cos(qi)] = gens[nr + i]
-        expr = expr.xreplace(to_gens)
-        leftover = expr.free_symbols - set(gens)
-        if leftover or expr.has(sp.sin, sp.cos):
-            raise ValueError(
-                "M(q) must be a polynomial in cos q_i, sin q_i (revolute), q_i (prismatic) and the "
-                f"parameters {self.params}; it also contains {sorted(map(str, leftover)) or 'other trigonometric terms'}"
-            )
+        index = self._index_map
         try:
-            p = self.ring.from_expr(expr)
-        except (ValueError, sp.PolynomialError) as exc:
-            raise ValueError(f"an entry of M(q) is not polynomial in the parameters: {exc}") from None
-        return p.rem(list(self.unit_circle)) if self.unit_circle else p
+            p = to_poly(expr, self.ring, index)
+        except NotPolynomial:
+            trig = expr.atoms(sp.sin, sp.cos)
+            if trig <= set(index):
+                p = None
+            else:  # sin(q2 + q3), cos(2 q1), ...: expanded into sin q_i, cos q_i first
+                expr = sp.expand(expr.xreplace({atom: sp.expand_trig(atom) for atom in trig}))
+                try:
+                    p = to_poly(expr, self.ring, index)
+                except NotPolynomial:
+                    p = None
+        if p is None:
+            leftover = expr.free_symbols - set(index)
+            if leftover or not expr.atoms(sp.sin, sp.cos) <= set(index):
+                raise ValueError(
+                    "M(q) must be a polynomial in cos q_i, sin q_i (revolute), q_i (prismatic) and the "
+                    f"parameters {self.params}; it also contains {sorted(map(str, leftover)) or 'other trigonometric terms'}"
+                )
+            raise ValueError(f"an entry of M(q) is not polynomial in the parameters: {expr}")
+        return self.reduce(p)
+
+    @cached_property
+    def _index_map(self) -> dict:
+        return self._index()
+
+    def _index(self) -> dict:
+        """{sin q_i, cos q_i, q_i (prismatic), parameter: generator position}."""
+        revolute = [qi for qi, k in zip(self.q, self.kinds) if k == "R"]
+        prismatic = [qi for qi, k in zip(self.q, self.kinds) if k == "P"]
+        nr = len(revolute)
+        index = {sp.sin(qi): i for i, qi in enumerate(revolute)}
+        index.update({sp.cos(qi): nr + i for i, qi in enumerate(revolute)})
+        index.update({x: 2 * nr + i for i, x in enumerate(prismatic + list(self.params))})
+        return index
+
+    def reduce(self, p):
+        """p modulo s_i^2 + c_i^2 - 1: s_i^e = s_i^(e mod 2) (1 - c_i^2)^(e div 2), until no s_i is squared.
+
+        The remainder of p by the Groebner basis {s_i^2 + c_i^2 - 1} (lex, s_i first), hence unique.
+        """
+        nr = len(self.unit_circle)
+        terms = dict(p)
+        for i in range(nr):
+            if not any(m[i] >= 2 for m in terms):
+                continue
+            out = {}
+            for mono, coeff in terms.items():
+                e = mono[i]
+                if e < 2:
+                    out[mono] = out.get(mono, 0) + coeff
+                    continue
+                h, r = divmod(e, 2)
+                base = list(mono)
+                base[i] = r
+                for j in range(h + 1):
+                    m = list(base)
+                    m[nr + i] += 2 * j
+                    m = tuple(m)
+                    out[m] = out.get(m, 0) + coeff * ((-1) ** j * comb(h, j))
+            terms = {m: c for m, c in out.items() if c}
+        q = self.ring.zero
+        q.update(terms)
+        return q
 
     def split(self, p) -> dict[tuple, dict[tuple, object]]:
         """{function monomial: {parameter monomial: coefficient}}, the decomposition (1)."""
@@ -122,7 +182,10 @@ class TrigRing:
 
     def function_expr(self, mono: tuple) -> sp.Expr:
         """The function f(q) of a function monomial, with sin, cos and q_i."""
-        return sp.Mul(*(e**x for e, x in zip(self.function_exprs, mono) if x))
+        cache = self.__dict__.setdefault("_function_cache", {})
+        if mono not in cache:
+            cache[mono] = sp.Mul(*(e**x for e, x in zip(self.function_exprs, mono) if x))
+        return cache[mono]
 
     def param_expr(self, poly: dict) -> sp.Expr:
         """A parameter polynomial {monomial: coefficient} as a sympy expression."""
@@ -228,7 +291,11 @@ def _fewer_terms(basis: list[dict], max_rounds: int = 20) -> list[dict]:
                 if a == b:
                     continue
                 best = basis[a]
-                for m in set(basis[a]) & set(basis[b]):
+                common = set(basis[a]) & set(basis[b])
+                # a + t b keeps at least |a| + |b| - 2 |common| terms: skip pairs that cannot shorten a
+                if not common or len(basis[a]) + len(basis[b]) - 2 * len(common) > len(best):
+                    continue
+                for m in common:
                     candidate = _axpy(basis[a], -basis[a][m] / basis[b][m], basis[b])
                     if candidate and _key(candidate) < _key(best):
                         best = candidate
@@ -348,10 +415,10 @@ def minimal_parametrization(M: sp.Matrix, q, params=None, qdd=None) -> LinearPar
     for (i, k, mono), c in coords.items():
         f = TR.function_expr(mono)
         for l, t in c.items():
-            term = sp.Rational(t.numerator, t.denominator) * f
-            Y[i][position[l]].append(term * qdd[k])
+            t = sp.Rational(t.numerator, t.denominator)
+            Y[i][position[l]].append(sp.Mul(t, f, qdd[k]))
             if k != i:
-                Y[k][position[l]].append(term * qdd[i])
+                Y[k][position[l]].append(sp.Mul(t, f, qdd[i]))
     Y = sp.Matrix([[sp.Add(*terms) for terms in row] for row in Y])
     rho = sp.Matrix([TR.param_expr(basis[l]) for l in order])
     functions = tuple(sorted({TR.function_expr(mono) for d in entries.values() for mono in d}, key=sp.default_sort_key))
@@ -368,25 +435,37 @@ def _random_states(n: int, samples: int, seed: int):
     return rng.uniform(-np.pi, np.pi, (samples, n)), rng.normal(size=(samples, n))
 
 
-def stacked_rank(blocks: list[np.ndarray], rtol: float = 1e-9) -> tuple[int, np.ndarray]:
-    """Numeric rank of the stacked matrix (singular values above rtol * the largest) and its singular values."""
+def stacked_rank(blocks: list[np.ndarray], rtol: float = 1e-9, scale_columns: bool = False) -> tuple[int, np.ndarray]:
+    """Numeric rank of the stacked matrix (singular values above rtol * the largest) and its singular values.
+
+    With ``scale_columns`` each column is first divided by its norm (a zero column stays zero), so
+    the rank does not depend on the units of the columns: a column that is small because its
+    coefficient is large (e.g. 5075000000 I_2zz for numeric lengths) is not mistaken for a dependent one.
+    """
     W = np.vstack(blocks)
+    if scale_columns:
+        norms = np.linalg.norm(W, axis=0)
+        W = W / np.where(norms > 0, norms, 1.0)
     sv = np.linalg.svd(W, compute_uv=False)
     return int(np.sum(sv > rtol * sv[0])), sv
 
 
-def rank_certificate(par: LinearParametrization, samples: int | None = None, seed: int = 0) -> dict:
+def rank_certificate(par: LinearParametrization, samples: int | None = None, seed: int = 0, rtol: float = 1e-9) -> dict:
     """Rank of Y(q, qdd) stacked over random (q, qdd): equal to the number of coefficients iff minimal.
 
-    Returns the rank, the number of coefficients, and the ratio of the smallest to the largest
-    singular value (far from 0 for a minimal parametrization).
+    The columns of the stacked Y are scaled to unit norm first (``stacked_rank``), so that the
+    verdict holds whatever the size of the coefficients. Returns the rank, the number of
+    coefficients, ``minimal``, and the margin: the r-th singular value over the largest
+    (``smallest_over_largest_sv``, also ``margin``), far above ``rtol`` for a minimal
+    parametrization and near the rounding error (1e-16) for a dependent one.
     """
     n, r = len(par.q), par.n_coefficients
     samples = samples or max(10, 3 * r // n + 5)
     Q, QDD = _random_states(n, samples, seed)
-    rank, sv = stacked_rank([par.Y_num(q, qdd) for q, qdd in zip(Q, QDD)])
-    return {"rank": rank, "coefficients": r, "minimal": rank == r, "smallest_over_largest_sv": float(sv[r - 1] / sv[0]),
-            "samples": samples}
+    rank, sv = stacked_rank([par.Y_num(q, qdd) for q, qdd in zip(Q, QDD)], rtol=rtol, scale_columns=True)
+    margin = float(sv[min(r, len(sv)) - 1] / sv[0])
+    return {"rank": rank, "coefficients": r, "minimal": rank == r, "smallest_over_largest_sv": margin,
+            "margin": margin, "rtol": rtol, "samples": samples}
 
 
 def inertial_term_rank(M_of: Callable[[np.ndarray, int], np.ndarray], n: int, parameter_samples: int,
