@@ -30,6 +30,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from itertools import compress
 
+import numpy as np
 import sympy as sp
 from sympy.core.basic import Basic, ordering_of_classes
 from sympy.polys.rings import ring as poly_ring
@@ -362,3 +363,44 @@ def potential_polys(R: DHRing, table: DHTable, links, g0) -> object:
         p_c = [o[a] + _dot(Rot[a], r_c, zero) for a in range(3)]
         U = U - R.poly(link.m) * _dot(g, p_c, zero)
     return U
+
+
+class PolyEvaluator:
+    """Many ring elements evaluated at once with numpy, from their exponents: no code is generated.
+
+    For the thousands of terms of the Christoffel symbols of a 6R arm, ``lambdify`` (with or
+    without cse) spends 10-20 s writing and compiling code; this reads the terms in a fraction
+    of a second and evaluates all of them in about a millisecond:
+
+        value_p = sum_t coeff_t prod_g x_g^e_tg,   x = the generators at (q, params).
+    """
+
+    def __init__(self, R: DHRing, polys: list, args: tuple):
+        used = sorted({i for p in polys for mono in p for i in compress(R._positions, mono)})
+        local = {i: j for j, i in enumerate(used)}
+        self._gens = sp.lambdify(args, [R.gens[i] for i in used], modules="numpy") if used else None
+        gen, exponent, coeff, poly_of_term, starts, has_factors = [], [], [], [], [], []
+        for index, p in enumerate(polys):
+            for mono, c in p.items():
+                support = [i for i in compress(R._positions, mono)]
+                starts.append(len(gen))
+                has_factors.append(bool(support))
+                gen += [local[i] for i in support]
+                exponent += [mono[i] for i in support]
+                coeff.append(float(c.numerator) / float(c.denominator))
+                poly_of_term.append(index)
+        self._gen, self._exponent = np.array(gen, dtype=np.intp), np.array(exponent, dtype=np.intp)
+        self._powers = np.arange(int(self._exponent.max()) + 1 if len(exponent) else 1)
+        self._flat = self._gen * len(self._powers) + self._exponent  # the entry (g, e) of the table of powers
+        self._coeff, self._poly = np.array(coeff), np.array(poly_of_term, dtype=np.intp)
+        self._has = np.array(has_factors, dtype=bool)
+        self._starts = np.array(starts, dtype=np.intp)[self._has]
+        self._n = len(polys)
+
+    def __call__(self, *args) -> np.ndarray:
+        terms = self._coeff.copy()
+        if self._gens is not None and len(self._gen):
+            x = np.asarray(self._gens(*args), dtype=float).reshape(-1)
+            table = x[:, None] ** self._powers  # x_g^e for every generator and exponent used
+            terms[self._has] *= np.multiply.reduceat(np.take(table.ravel(), self._flat), self._starts)
+        return np.bincount(self._poly, weights=terms, minlength=self._n)

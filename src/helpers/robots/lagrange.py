@@ -35,8 +35,8 @@ import numpy as np
 import sympy as sp
 
 from helpers.robots.dh import DHTable, forward_kinematics
-from helpers.robots.dh_ring import (DHRing, NotPolynomial, build_ring, christoffel_polys, inertia_polys, link_jacobians,
-                                    potential_polys)
+from helpers.robots.dh_ring import (DHRing, NotPolynomial, PolyEvaluator, build_ring, christoffel_polys, inertia_polys,
+                                    link_jacobians, potential_polys)
 from helpers.robots.moving_frames import LinkInertia
 
 
@@ -131,6 +131,8 @@ class RobotModel:
         g0 = None if g0 is None else sp.Matrix(g0)
         if g0 is not None and g0.shape != (3, 1):
             raise ValueError(f"g0 must be a 3-vector, got shape {g0.shape}")
+        table, links, g0 = _exact_data(table, links, g0)
+        christoffel = None
         try:
             R = build_ring(table, links, qd, extra=list(g0) if g0 is not None else ())
             M_polys = inertia_polys(R, link_jacobians(R, table, links), links)
@@ -142,16 +144,22 @@ class RobotModel:
             M, S, c, g = model.M, model.S, model.c, model.g
         else:
             M = R.symmetric_matrix(M_polys, n)
-            C = {key: R.expr(p) for key, p in christoffel_polys(R, M_polys, n).items()}
+            C_polys = christoffel_polys(R, M_polys, n)
+            C = {key: R.expr(p) for key, p in C_polys.items()}
             sym = lambda i, j, k: C[(i, min(j, k), max(j, k))]  # noqa: E731
             S = sp.Matrix(n, n, lambda i, j: sp.Add(*[qd[k] * sym(i, j, k) for k in range(n)]))
             c = sp.Matrix([sp.Add(*[(1 if j == k else 2) * qd[j] * qd[k] * C[(i, j, k)]
                                     for j in range(n) for k in range(j, n)]) for i in range(n)])
             g = sp.Matrix([R.expr(R.diff_q(U, k)) for k in range(n)])
+            christoffel = (R, C_polys)
         if params is None:
             free = set().union(*(x.free_symbols for x in (*M, *g))) - set(q) - set(qd)
             params = sorted(free, key=lambda x: x.name)
-        return cls(tuple(q), tuple(qd), M, c, g, S, tuple(params))
+        model = cls(tuple(q), tuple(qd), M, c, g, S, tuple(params))
+        if christoffel is not None:  # S_num and c_num contract one lambdified array of the c_ijk
+            numeric = _ChristoffelNumeric(christoffel, tuple(q), tuple(params), n)
+            model._numeric["S"], model._numeric["c"] = numeric.S, numeric.c
+        return model
 
     @property
     def n(self) -> int:
@@ -231,6 +239,56 @@ class RobotModel:
         keep = tuple(p for p in self.params if p not in values)
         sub = lambda m: m.subs(values)  # noqa: E731
         return RobotModel(self.q, self.qd, sub(self.M), sub(self.c), sub(self.g), sub(self.S), keep)
+
+
+class _ChristoffelNumeric:
+    """S(q, qd) = C(q) qd and c = S qd from the array C[i, j, k] = c_ijk, evaluated on its polynomials.
+
+    ``lambdify`` of the Christoffel symbols of a 6R arm takes 10-20 s; ``PolyEvaluator`` reads them
+    in a fraction of a second (built on first use) and evaluates them in about a millisecond.
+    """
+
+    def __init__(self, christoffel, q, params, n: int):
+        (self._R, self._C), self._args, self._n, self._f = christoffel, (q, params), n, None
+        self._keys = sorted(self._C)
+        flat = lambda i, j, k: (i * n + j) * n + k  # noqa: E731
+        self._at = np.array([flat(i, j, k) for i, j, k in self._keys])
+        self._mirror = np.array([flat(i, k, j) for i, j, k in self._keys])
+
+    def _array(self, q, values) -> np.ndarray:
+        if self._f is None:
+            self._f = PolyEvaluator(self._R, [self._C[key] for key in self._keys], self._args)
+        values = self._f(np.asarray(q, dtype=float), list(values))
+        C = np.zeros(self._n**3)
+        C[self._at] = values
+        C[self._mirror] = values
+        return C.reshape((self._n,) * 3)
+
+    def S(self, q, qd, values) -> np.ndarray:
+        return self._array(q, values) @ np.asarray(qd, dtype=float)
+
+    def c(self, q, qd, values) -> np.ndarray:
+        qd = np.asarray(qd, dtype=float)
+        return self.S(q, qd, values) @ qd
+
+
+def _exact_data(table: DHTable, links: list[LinkInertia], g0):
+    """The DH rows, links and g0 with every Float replaced by the rational of its decimal form."""
+    def exact(e):
+        e = sp.sympify(e)
+        floats = e.atoms(sp.Float)
+        return e.xreplace({f: sp.Rational(str(f)) for f in floats}) if floats else e
+
+    data = [x for row in table.rows for x in (row.alpha, row.a, row.d, row.theta)]
+    data += [x for link in links for x in (link.m, *sp.Matrix(link.r_c), *sp.Matrix(link.I_c))]
+    data += list(g0) if g0 is not None else []
+    if not any(sp.sympify(x).atoms(sp.Float) for x in data):
+        return table, links, g0
+    from helpers.robots.dh import DHRow
+
+    rows = tuple(DHRow(exact(r.alpha), exact(r.a), exact(r.d), exact(r.theta), r.joint) for r in table.rows)
+    links = [LinkInertia(exact(L.m), sp.Matrix(L.r_c).applyfunc(exact), sp.Matrix(L.I_c).applyfunc(exact)) for L in links]
+    return DHTable(rows, table.q), links, (g0.applyfunc(exact) if g0 is not None else None)
 
 
 def _terms_from_energy_exprs(T, U, q, qd):
