@@ -7,11 +7,14 @@ Robots (standard DH, the same tables and link inertias for both):
 * 2R: ``ex1_robots.planar_2r``;   3R: the exam's arm (``exam_3r``, cylinder links);
 * 4R, 5R, 6R: the PUMA-like arm of ``ex1_robots`` (simple links) cut after joint 4, 5, 6.
 
-For each robot and each tool: the seconds to derive M(q), its size (``count_ops``), and the seconds
+For each robot and each tool: the seconds to derive M(q), its size (``count_ops``), the seconds
 of the minimal parametrization of M(q) qdd (``parametrization.minimal_parametrization``; mechanics
-has none, so it runs on mechanics' M, expanded first). Kane's method (``KanesMethod.kanes_equations``)
+has none, so it runs on mechanics' M, expanded first), and the seconds of the full model with
+gravity: the helpers' ``RobotModel.from_dh`` (M, S, c, g) beside Kane's equations with gravity
+loads (M and the forcing vector, -(c + g)). Kane's method (``KanesMethod.kanes_equations``)
 forms the whole equations of motion, not M alone: a user of mechanics has no cheaper way to M.
-Both M(q) are compared numerically at random parameters and q (the max difference is a figure).
+Both M(q), and both c + g, are compared numerically at random parameters, q and qd (the max
+differences are figures).
 The helpers' 3R and 6R figures with more detail are in ``bench_symbolic`` (the Exercise 1 owner's).
 
 Each derivation runs in its own subprocess with a time limit, so a runaway does not stall the run.
@@ -60,8 +63,26 @@ def helpers_M(table, links):
     return inertia_from_steps(moving_frames(table, links, qd), links, qd)
 
 
+def helpers_full(table, links, g, params):
+    from helpers.robots.lagrange import RobotModel
+
+    return RobotModel.from_dh(table, links, sp.Matrix([0, 0, -g]), tuple(params) + (g,))
+
+
 def mechanics_M(table, links):
     """M(q) by Kane's method: DH frames as body-fixed Z-X rotations, CoM and inertia in frame i."""
+    return mechanics_kane(table, links)[0].mass_matrix.xreplace(mechanics_kane.back)
+
+
+def mechanics_full(table, links, g):
+    """Kane's equations with gravity -g z_0 on every CoM: M(q) and forcing(q, u) = -(c + g)(q, qd)."""
+    kane, back, u = mechanics_kane(table, links, g)
+    to_qd = {ui: sp.Symbol(f"qd{i + 1}", real=True) for i, ui in enumerate(u)}
+    return kane.mass_matrix.xreplace(back), kane.forcing.xreplace(back).xreplace(to_qd)
+
+
+def mechanics_kane(table, links, g=None):
+    """The KanesMethod object after kanes_equations, the map back to the helpers' q, and the speeds u."""
     import sympy.physics.mechanics as me
 
     n = table.n
@@ -85,9 +106,11 @@ def mechanics_M(table, links):
         bodies.append(me.RigidBody(f"B{i}", C, F, link.m, (dyadic, C)))
         frame, origin = F, O_i
     kane = me.KanesMethod(N, q_ind=q, u_ind=u, kd_eqs=[qi.diff() - ui for qi, ui in zip(q, u)])
-    kane.kanes_equations(bodies, [])
+    loads = [] if g is None else [(b.masscenter, -b.mass * g * N.z) for b in bodies]
+    kane.kanes_equations(bodies, loads)
     back = {qi: s for qi, s in zip(q, table.q)}
-    return kane.mass_matrix.xreplace(back)
+    mechanics_kane.back = back
+    return kane, back, u
 
 
 def one(robot_name: str, tool: str) -> dict:
@@ -102,11 +125,26 @@ def one(robot_name: str, tool: str) -> dict:
     start = time.perf_counter()
     par = minimal_parametrization(M.applyfunc(sp.expand), table.q, params)
     t_par = time.perf_counter() - start
+    g = sp.Symbol("g0", positive=True)
+    start = time.perf_counter()
+    if tool == "helpers":
+        model = helpers_full(table, links, g, params)
+        t_full = time.perf_counter() - start
+        cg = lambda qv, qdv, p: model.c_num(qv, qdv, p) + model.g_num(qv, p)  # noqa: E731
+    else:
+        _, forcing = mechanics_full(table, links, g)
+        t_full = time.perf_counter() - start
+        qd = sp.symbols(f"qd1:{table.n + 1}", real=True)
+        f_forcing = sp.lambdify((table.q, qd, tuple(params) + (g,)), forcing, modules="numpy", cse=True)
+        cg = lambda qv, qdv, p: -np.asarray(f_forcing(qv, qdv, p), dtype=float).reshape(-1)  # noqa: E731
     rng = np.random.default_rng(1)
     f = sp.lambdify((table.q, params), M, modules="numpy", cse=True)
     samples = [(rng.uniform(-np.pi, np.pi, table.n), rng.uniform(0.2, 1.5, len(params))) for _ in range(3)]
-    return {"M_s": t_M, "ops": ops, "par_s": t_par, "coefficients": par.n_coefficients,
-            "M_samples": [np.asarray(f(qv, p), dtype=float).tolist() for qv, p in samples]}
+    qds = [rng.normal(size=table.n) for _ in samples]
+    return {"M_s": t_M, "ops": ops, "par_s": t_par, "coefficients": par.n_coefficients, "full_s": t_full,
+            "M_samples": [np.asarray(f(qv, p), dtype=float).tolist() for qv, p in samples],
+            "cg_samples": [np.asarray(cg(qv, qdv, list(p) + [9.81]), dtype=float).tolist()
+                           for (qv, p), qdv in zip(samples, qds)]}
 
 
 def _subprocess(robot_name, tool, timeout):
@@ -134,14 +172,18 @@ def run(timeout: float = TIMEOUT) -> dict:
             figures[f"{label}: minimal parametrization"] = (r["par_s"], "s")
             figures[f"{label}: M(q) + parametrization"] = (r["M_s"] + r["par_s"], "s")
             figures[f"{label}: minimal coefficients"] = (r["coefficients"], "coefficients")
+            figures[f"{label}: full model with gravity"] = (r["full_s"], "s")
         if all(results.values()):
             a, b = (np.array(results[t]["M_samples"]) for t in TOOLS)
             figures[f"{name}: max |M_helpers - M_mechanics| (3 random samples)"] = (float(np.abs(a - b).max()), "")
+            a, b = (np.array(results[t]["cg_samples"]) for t in TOOLS)
+            figures[f"{name}: max |(c + g)_helpers - (c + g)_mechanics| (3 random samples)"] = (float(np.abs(a - b).max()), "")
     return figures
 
 
 def summary(figures: dict) -> str:
-    head = f"{'robot':6s} {'tool':10s} {'M(q) s':>9s} {'ops':>8s} {'param. s':>9s} {'total s':>9s} {'coeffs':>7s}"
+    head = (f"{'robot':6s} {'tool':10s} {'M(q) s':>9s} {'ops':>8s} {'param. s':>9s} {'total s':>9s} {'coeffs':>7s}"
+            f" {'full s':>8s}")
     lines = [head]
     for name in ROBOTS:
         for tool in TOOLS:
@@ -152,10 +194,11 @@ def summary(figures: dict) -> str:
             g = lambda k: figures[f"{label}: {k}"][0]  # noqa: E731
             lines.append(f"{name:6s} {tool:10s} {g('derive M(q)'):9.2f} {g('operations in M(q)'):8d} "
                          f"{g('minimal parametrization'):9.2f} {g('M(q) + parametrization'):9.2f} "
-                         f"{g('minimal coefficients'):7d}")
+                         f"{g('minimal coefficients'):7d} {g('full model with gravity'):8.2f}")
         key = f"{name}: max |M_helpers - M_mechanics| (3 random samples)"
         if key in figures:
-            lines.append(f"{'':6s} agreement: max |difference| = {figures[key][0]:.1e}")
+            cg = figures[f"{name}: max |(c + g)_helpers - (c + g)_mechanics| (3 random samples)"][0]
+            lines.append(f"{'':6s} agreement: max |difference| = {figures[key][0]:.1e} (M), {cg:.1e} (c + g)")
     return "\n".join(lines)
 
 

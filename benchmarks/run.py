@@ -6,11 +6,11 @@ Sections (one module each, ``run()`` -> {figure: (value, unit)}):
 
     notebooks  bench_notebooks   each notebook in a fresh kernel, and the total
     sliders    bench_sliders     per control: compute, draw (+ PNG) and total, median and p95
-    symbolic   bench_symbolic    the helpers' M(q) + minimal parametrization, exam 3R and 6R (Exercise 1)
+    symbolic   bench_symbolic    the helpers' M(q) + minimal parametrization and full model, exam 3R and 6R
     mechanics  bench_mechanics   2R..6R, helpers beside sympy.physics.mechanics (Kane)
     numeric    bench_numeric     us per M(q) call: lambdified, generated C, Pinocchio CRBA, Robotics Toolbox
 
-The targets of issue 8 are checked at the end (met / missed, by how much).
+The targets of issues 8 and 14 are checked at the end (met / missed, by how much).
 """
 from __future__ import annotations
 
@@ -80,6 +80,16 @@ def targets(results: dict) -> list[dict]:
             add(f"6R {kind} links: M(q) + minimal parametrization",
                 _value(s, f"6R {kind} links: derive M(q)") + _value(s, f"6R {kind} links: minimal parametrization"),
                 10.0, "s")
+        # issue 14: well ahead of SymPyBotics
+        add("issue 14: exam 3R, M(q) + minimal parametrization", _value(s, "exam 3R: M(q) + minimal parametrization"),
+            0.1, "s")
+        for robot in ("6R generic links", "6R generic links, numeric lengths"):
+            add(f"issue 14: {robot}: M(q) + minimal parametrization",
+                _value(s, f"{robot}: M(q) + minimal parametrization"), 2.0, "s")
+            add(f"issue 14: {robot}: full model M, S, c, g", _value(s, f"{robot}: full model M, S, c, g (from_dh)"),
+                2.0, "s")
+        add("issue 14: 6R all parameters numeric: full model M, S, c, g",
+            _value(s, "6R all parameters numeric: full model M, S, c, g (from_dh)"), 2.0, "s")
     if "numeric" in results:
         n = results["numeric"]
         for robot in ("3R", "6R"):
