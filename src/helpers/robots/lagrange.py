@@ -29,6 +29,7 @@ that are not polynomial with rational coefficients in sin, cos, the joint variab
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from itertools import compress
 from typing import Callable
 
 import numpy as np
@@ -132,7 +133,7 @@ class RobotModel:
         if g0 is not None and g0.shape != (3, 1):
             raise ValueError(f"g0 must be a 3-vector, got shape {g0.shape}")
         table, links, g0 = _exact_data(table, links, g0)
-        christoffel = None
+        christoffel, default = None, params is None
         try:
             R = build_ring(table, links, qd, extra=list(g0) if g0 is not None else ())
             M_polys = inertia_polys(R, link_jacobians(R, table, links), links)
@@ -150,13 +151,18 @@ class RobotModel:
             S = sp.Matrix(n, n, lambda i, j: sp.Add(*[qd[k] * sym(i, j, k) for k in range(n)]))
             c = sp.Matrix([sp.Add(*[(1 if j == k else 2) * qd[j] * qd[k] * C[(i, j, k)]
                                     for j in range(n) for k in range(j, n)]) for i in range(n)])
-            g = sp.Matrix([R.expr(R.diff_q(U, k)) for k in range(n)])
+            g_polys = [R.diff_q(U, k) for k in range(n)]
+            g = sp.Matrix([R.expr(p) for p in g_polys])
             christoffel = (R, C_polys)
-        if params is None:
-            free = set().union(*(x.free_symbols for x in (*M, *g))) - set(q) - set(qd)
-            params = sorted(free, key=lambda x: x.name)
+            if default:  # the generators that occur, read off the exponents
+                used = {i for p in (*M_polys.values(), *g_polys) for mono in p for i in compress(R._positions, mono)}
+                params = {R.gens[i] for i in used if isinstance(R.gens[i], sp.Symbol)}
+        if default:
+            if params is None:
+                params = set().union(*(x.free_symbols for x in (*M, *g)))
+            params = sorted(set(params) - set(q) - set(qd), key=lambda x: x.name)
         model = cls(tuple(q), tuple(qd), M, c, g, S, tuple(params))
-        if christoffel is not None:  # S_num and c_num contract one lambdified array of the c_ijk
+        if christoffel is not None:  # S_num and c_num evaluate the c_ijk on their polynomials
             numeric = _ChristoffelNumeric(christoffel, tuple(q), tuple(params), n)
             model._numeric["S"], model._numeric["c"] = numeric.S, numeric.c
         return model
