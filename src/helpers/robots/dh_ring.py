@@ -139,7 +139,7 @@ class DHRing:
                      + self.qd)
         self.ring, *self.gen_polys = poly_ring(self.gens, sp.QQ, sp.lex)
         self.index = {g: i for i, g in enumerate(self.gens)}
-        self._powers, self._numbers = {}, {}
+        self._powers, self._numbers, self._terms, self._factors = {}, {}, {}, {}
         self._mul_key = _class_key(sp.Mul)
         self._positions = range(len(self.gens))
         self._qq = sp.QQ
@@ -181,23 +181,15 @@ class DHRing:
         """
         if not p:
             return sp.S.Zero
-        terms, number, mul_key = [], None, self._mul_key
+        terms, number, cache = [], None, self._terms
         for mono, coeff in p.items():
-            c, c_key = self._number(coeff)
-            factors = [self._power(i, mono[i]) for i in compress(self._positions, mono)]
-            if not factors:
-                number = c
-                continue
-            if len(factors) > 1:
-                factors.sort(key=lambda f: f[1])
-            if c is sp.S.One and len(factors) == 1:
-                terms.append(factors[0])
-            elif c is sp.S.One:
-                terms.append((sp.Mul._from_args([f[0] for f in factors], True),
-                              (mul_key, len(factors), *[f[1] for f in factors])))
+            term = cache.get((mono, coeff))
+            if term is None:
+                term = cache[(mono, coeff)] = self._term(mono, coeff)
+            if term[1] is None:
+                number = term[0]
             else:
-                terms.append((sp.Mul._from_args([c, *[f[0] for f in factors]], True),
-                              (mul_key, len(factors) + 1, c_key, *[f[1] for f in factors])))
+                terms.append(term)
         if not terms:
             return number
         if len(terms) == 1 and number is None:
@@ -207,6 +199,23 @@ class DHRing:
         if number is not None:
             args.insert(0, number)
         return sp.Add._from_args(args)
+
+    def _term(self, mono, coeff) -> tuple:
+        """(c * prod gen_i^e_i as a canonical Mul, its compare_key); (c, None) for a constant."""
+        c, c_key = self._number(coeff)
+        factors = self._factors.get(mono)
+        if factors is None:
+            factors = sorted((self._power(i, mono[i]) for i in compress(self._positions, mono)), key=lambda f: f[1])
+            self._factors[mono] = factors
+        if not factors:
+            return c, None
+        if c is sp.S.One and len(factors) == 1:
+            return factors[0]
+        if c is sp.S.One:
+            return (sp.Mul._from_args([f[0] for f in factors], True),
+                    (self._mul_key, len(factors), *[f[1] for f in factors]))
+        return (sp.Mul._from_args([c, *[f[0] for f in factors]], True),
+                (self._mul_key, len(factors) + 1, c_key, *[f[1] for f in factors]))
 
     def matrix(self, rows) -> sp.Matrix:
         """A list of lists of ring elements as a sympy Matrix."""
