@@ -134,6 +134,8 @@ class DHRing:
         for f in list(functions):  # d sin(x)/dq = cos(x) dx/dq: both of each pair are generators
             functions |= {sp.sin(f.args[0]), sp.cos(f.args[0])}
         functions = {f for f in functions if isinstance(f, (sp.sin, sp.cos))}
+        if any(f.free_symbols & set(self.qd) for f in functions):
+            raise NotPolynomial("a joint velocity appears inside sin or cos")
         symbols = (symbols | set(self.q)) - set(self.qd)
         self.gens = (tuple(sorted(functions, key=sp.default_sort_key)) + tuple(sorted(symbols, key=sp.default_sort_key))
                      + self.qd)
