@@ -42,12 +42,21 @@ def cylindrical_rpr():
     return table, links
 
 
+def twisted_3r():
+    """The exam's arm with a symbolic twist beta between joints 2 and 3: cos(beta), sin(beta) are generators too."""
+    beta = sp.Symbol("beta", real=True)
+    rows = [(r.alpha, r.a, r.d, None) for r in E.TABLE.rows]
+    rows[1] = (beta, rows[1][1], rows[1][2], None)
+    return dh_table(rows, "RRR"), E.links()
+
+
 ROBOTS = {
     "2R": lambda: (planar_2r().table, planar_2r().links),
     "exam 3R": lambda: (E.TABLE, E.links()),
     "3R generic": lambda: cut(puma_like_6r("generic"), 3)[:2],
     "4R": lambda: cut(puma_like_6r("simple"), 4)[:2],
     "RPR": cylindrical_rpr,
+    "3R with a symbolic twist": twisted_3r,
 }
 
 
