@@ -23,8 +23,8 @@ import sympy as sp
 from helpers.exams.june2024 import ex1 as E
 from helpers.ui.latex import pretty_matrix
 from helpers.robots.catalog import PUMA560_LENGTHS, puma_like_6r
-from helpers.robots.lagrange import RobotModel
-from helpers.robots.moving_frames import inertia_matrix
+from helpers.robots.lagrange import RobotModel, potential_energy_dh
+from helpers.robots.moving_frames import inertia_matrix, kinetic_energy, moving_frames, velocity_symbols
 from helpers.robots.parametrization import minimal_parametrization, rank_certificate
 
 G0 = sp.Matrix([0, 0, -sp.Symbol("g0", positive=True)])
@@ -84,6 +84,14 @@ def run() -> dict:
     _, t_full, c_full = _timed(lambda: RobotModel.from_dh(robot.table, links, sp.Matrix([0, 0, -sp.Rational(981, 100)])))
     figures["6R all parameters numeric: full model M, S, c, g (from_dh)"] = (t_full, "s")
     figures["6R all parameters numeric: full model M, S, c, g (from_dh), CPU"] = (c_full, "s CPU")
+    # last: its 60,000 expanded terms of S and c would slow the garbage collector for the others
+    robot = puma_like_6r("generic")
+    qd = velocity_symbols(robot.table.q)
+    T = kinetic_energy(moving_frames(robot.table, robot.links, qd))
+    U = potential_energy_dh(robot.table, robot.links, G0)
+    _, t_energies, c_energies = _timed(lambda: RobotModel.from_energies(T, U, robot.table.q, qd, robot.params))
+    figures["6R generic links: full model by from_energies(T, U), every term expanded"] = (t_energies, "s")
+    figures["6R generic links: full model by from_energies(T, U), every term expanded, CPU"] = (c_energies, "s CPU")
     return figures
 
 

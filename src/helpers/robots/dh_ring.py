@@ -27,6 +27,8 @@ a sqrt, 1/m, ...) raises ``NotPolynomial``; the callers then fall back to the ex
 """
 from __future__ import annotations
 
+import gc
+from contextlib import contextmanager
 from dataclasses import dataclass
 from itertools import compress
 
@@ -55,6 +57,21 @@ def compare_key(e) -> tuple:
     the args of Add and Mul (``_args_sortkey``) costs one tuple comparison instead of a recursion."""
     content = e._hashable_content()
     return (_class_key(type(e)), len(content), *[compare_key(x) if isinstance(x, Basic) else x for x in content])
+
+
+@contextmanager
+def collector_paused():
+    """Pause the cyclic garbage collector while tens of thousands of (acyclic) terms are built.
+
+    Its full collections rescan every expression made so far: about 20 % of ``from_dh`` on a 6R.
+    """
+    was_enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was_enabled:
+            gc.enable()
 
 
 class NotPolynomial(ValueError):

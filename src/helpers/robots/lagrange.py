@@ -36,8 +36,8 @@ import numpy as np
 import sympy as sp
 
 from helpers.robots.dh import DHTable, forward_kinematics
-from helpers.robots.dh_ring import (DHRing, NotPolynomial, PolyEvaluator, build_ring, christoffel_polys, inertia_polys,
-                                    link_jacobians, potential_polys)
+from helpers.robots.dh_ring import (DHRing, NotPolynomial, PolyEvaluator, build_ring, christoffel_polys, collector_paused,
+                                    inertia_polys, link_jacobians, potential_polys)
 from helpers.robots.moving_frames import LinkInertia
 
 
@@ -134,33 +134,34 @@ class RobotModel:
             raise ValueError(f"g0 must be a 3-vector, got shape {g0.shape}")
         table, links, g0 = _exact_data(table, links, g0)
         christoffel, default = None, params is None
-        try:
-            R = build_ring(table, links, qd, extra=list(g0) if g0 is not None else ())
-            M_polys = inertia_polys(R, link_jacobians(R, table, links), links)
-            U = potential_polys(R, table, links, g0) if g0 is not None else R.ring.zero
-        except NotPolynomial:
-            T = kinetic_energy(moving_frames(table, links, qd))
-            U = potential_energy_dh(table, links, g0) if g0 is not None else 0
-            model = cls.from_energies(T, U, q, qd, ())
-            M, S, c, g = model.M, model.S, model.c, model.g
-        else:
-            M = R.symmetric_matrix(M_polys, n)
-            C_polys = christoffel_polys(R, M_polys, n)
-            C = {key: R.expr(p) for key, p in C_polys.items()}
-            sym = lambda i, j, k: C[(i, min(j, k), max(j, k))]  # noqa: E731
-            S = sp.Matrix(n, n, lambda i, j: sp.Add(*[qd[k] * sym(i, j, k) for k in range(n)]))
-            c = sp.Matrix([sp.Add(*[(1 if j == k else 2) * qd[j] * qd[k] * C[(i, j, k)]
-                                    for j in range(n) for k in range(j, n)]) for i in range(n)])
-            g_polys = [R.diff_q(U, k) for k in range(n)]
-            g = sp.Matrix([R.expr(p) for p in g_polys])
-            christoffel = (R, C_polys)
-            if default:  # the generators that occur, read off the exponents
-                used = {i for p in (*M_polys.values(), *g_polys) for mono in p for i in compress(R._positions, mono)}
-                params = {R.gens[i] for i in used if isinstance(R.gens[i], sp.Symbol)}
-        if default:
-            if params is None:
-                params = set().union(*(x.free_symbols for x in (*M, *g)))
-            params = sorted(set(params) - set(q) - set(qd), key=lambda x: x.name)
+        with collector_paused():
+            try:
+                R = build_ring(table, links, qd, extra=list(g0) if g0 is not None else ())
+                M_polys = inertia_polys(R, link_jacobians(R, table, links), links)
+                U = potential_polys(R, table, links, g0) if g0 is not None else R.ring.zero
+            except NotPolynomial:
+                T = kinetic_energy(moving_frames(table, links, qd))
+                U = potential_energy_dh(table, links, g0) if g0 is not None else 0
+                model = cls.from_energies(T, U, q, qd, ())
+                M, S, c, g = model.M, model.S, model.c, model.g
+            else:
+                M = R.symmetric_matrix(M_polys, n)
+                C_polys = christoffel_polys(R, M_polys, n)
+                C = {key: R.expr(p) for key, p in C_polys.items()}
+                sym = lambda i, j, k: C[(i, min(j, k), max(j, k))]  # noqa: E731
+                S = sp.Matrix(n, n, lambda i, j: sp.Add(*[qd[k] * sym(i, j, k) for k in range(n)]))
+                c = sp.Matrix([sp.Add(*[(1 if j == k else 2) * qd[j] * qd[k] * C[(i, j, k)]
+                                        for j in range(n) for k in range(j, n)]) for i in range(n)])
+                g_polys = [R.diff_q(U, k) for k in range(n)]
+                g = sp.Matrix([R.expr(p) for p in g_polys])
+                christoffel = (R, C_polys)
+                if default:  # the generators that occur, read off the exponents
+                    used = {i for p in (*M_polys.values(), *g_polys) for mono in p for i in compress(R._positions, mono)}
+                    params = {R.gens[i] for i in used if isinstance(R.gens[i], sp.Symbol)}
+            if default:
+                if params is None:
+                    params = set().union(*(x.free_symbols for x in (*M, *g)))
+                params = sorted(set(params) - set(q) - set(qd), key=lambda x: x.name)
         model = cls(tuple(q), tuple(qd), M, c, g, S, tuple(params))
         if christoffel is not None:  # S_num and c_num evaluate the c_ijk on their polynomials
             numeric = _ChristoffelNumeric(christoffel, tuple(q), tuple(params), n)
