@@ -24,15 +24,23 @@ repository:
   branch: main
 
 sphinx:
-  # offline_book (src/offline_book): drops a CDN stylesheet link of matplotlib's animations and
-  # a duplicated sphinx-thebe script, so that every page loads only the book's own files.
-  extra_extensions: [sphinx_proof, sphinx_exercise, offline_book]
+  # Merge sphinx.config into the Sphinx settings that Jupyter Book derives from this file (instead of
+  # replacing them): html_theme_options below adds one key to the theme options that `html:` and
+  # `repository:` produce (home page, repository and launch buttons) and keeps them.
+  recursive_update: true
+  # offline_book (src/offline_book): drops a duplicated sphinx-thebe script. (matplotlib's animations
+  # need no CDN: the notebooks show them with helpers.ui.animation.animation_html.)
+  # offline_book.edition: the {only} blocks and the {worked} role that differ in the practice edition.
+  extra_extensions: [sphinx_proof, sphinx_exercise, offline_book, offline_book.edition]
   config:
     numfig: true
     math_numfig: true
     math_eqref_format: "({number})"
     # sphinx-exercise: `make book-practice` sets this to true and builds the book without solutions.
     hide_solutions: false
+    # "full", or "practice" for `make book-practice` (no worked notebooks, no corrections; see
+    # scripts/book_config.py and src/offline_book/edition.py)
+    book_edition: full
     # A self-contained book: every script, style and font comes from the book's own files.
     # `make vendor` installs MathJax, require.js and the widget manager from the npm registry at the
     # versions pinned in assets/package-lock.json and copies them into assets/dist/vendor/, which
@@ -50,6 +58,14 @@ sphinx:
     html_static_path: [assets/static]
     html_css_files: [r2-offline.css]
     html_js_files: [r2-offline.js]
+    # One search field per page: pydata-sphinx-theme (0.17 and later) fills its top navbar with a second
+    # "Search Ctrl+K" button unless navbar_persistent is set explicitly; sphinx-book-theme keeps its
+    # own search field in the sidebar. An empty list leaves the navbar empty, so the theme leaves it out.
+    html_theme_options:
+      navbar_persistent: []
+    # Two theme components in the book's own copy, with accessible names that match their text
+    # (assets/templates/: the search button and the colour-mode switch).
+    templates_path: [assets/templates]
     # pydata-sphinx-theme logs a console error on every page without a default mode: follow the reader's
     html_context:
       default_mode: auto

@@ -1,6 +1,6 @@
 """``make bench``: every benchmark in one run; a table on stdout and every figure in ``_build/bench.json``.
 
-    python benchmarks/run.py [--only notebooks,sliders,symbolic,mechanics,numeric] [--updates N]
+    python benchmarks/run.py [--only notebooks,sliders,symbolic,mechanics,numeric,generate] [--updates N]
 
 Sections (one module each, ``run()`` -> {figure: (value, unit)}):
 
@@ -9,8 +9,10 @@ Sections (one module each, ``run()`` -> {figure: (value, unit)}):
     symbolic   bench_symbolic    the helpers' M(q) + minimal parametrization and full model, exam 3R and 6R
     mechanics  bench_mechanics   2R..6R, helpers beside sympy.physics.mechanics (Kane)
     numeric    bench_numeric     us per M(q) call: lambdified, generated C, Pinocchio CRBA, Robotics Toolbox
+    generate   bench_generate    one whole generated exam (generate, solve, verify; pages; PDFs), one variant per family
 
-The targets of issues 8 and 14 are checked at the end (met / missed, by how much).
+The targets of issues 8, 12 and 14 are checked at the end (met / missed, by how much). A module whose
+``available()`` gives a reason is skipped with it.
 """
 from __future__ import annotations
 
@@ -37,12 +39,13 @@ SECTIONS = {
     "symbolic": "bench_symbolic",
     "mechanics": "bench_mechanics",
     "numeric": "bench_numeric",
+    "generate": "bench_generate",
 }
 
 
 #: Sections run in a process of their own: sympy's global cache would otherwise remember the
 #: derivations that the notebooks' panels made earlier in this process (the 3R would take 0.01 s).
-FRESH_PROCESS = ("symbolic",)
+FRESH_PROCESS = ("symbolic", "generate")
 
 
 def _in_fresh_process(section: str) -> dict:
@@ -69,9 +72,16 @@ def targets(results: dict) -> list[dict]:
         add("all notebooks execute, total", _value(results["notebooks"], "total"), 60.0, "s")
     if "sliders" in results:
         s = results["sliders"]
+        from helpers.ui.panel import LIVE_UPDATE_MS
+
         for label in [k[: -len(": total p95")] for k in s if k.endswith(": total p95")]:
-            add(f"slider {label}: total p95", s[f"{label}: total p95"][0], 30.0, "ms")
+            p95 = s[f"{label}: total p95"][0]
+            add(f"slider {label}: total p95", p95, LIVE_UPDATE_MS, "ms")
             add(f"slider {label}: compute p95", s[f"{label}: compute p95"][0], 1.0, "ms")
+            # the panel's declaration against its measurement: continuous_update iff p95 < LIVE_UPDATE_MS
+            follows = bool(_value(s, f"{label}: continuous update"))
+            add(f"slider {label}: continuous_update {follows} as its p95 says", float(follows != (p95 < LIVE_UPDATE_MS)), 0.5,
+                "wrong")
     if "symbolic" in results:
         s = results["symbolic"]
         add("exam 3R: M(q) + minimal parametrization, simplified to the printed form",
@@ -98,6 +108,10 @@ def targets(results: dict) -> list[dict]:
                 _value(n, f"{robot}: generated C via ctypes (M_function)"), 2 * pin, "us")
             add(f"{robot}: numeric M(q), lambdified M_num, within 2x of pin.crba",
                 _value(n, f"{robot}: lambdified M_num (numpy, checked)"), 2 * pin, "us")
+    if "generate" in results:
+        g = results["generate"]
+        for name in [k for k in g if k.endswith("generate, solve and verify (4 exercises)")]:
+            add(f"one whole {name}", _value(g, name), 10.0, "s")
     return rows
 
 
@@ -132,6 +146,9 @@ def main(argv=None):
             module = importlib.import_module(SECTIONS[section])
         except ImportError as exc:
             print(f"   skipped: {exc}")
+            continue
+        if hasattr(module, "available") and (reason := module.available()):
+            print(f"   skipped: {reason}")
             continue
         if section in FRESH_PROCESS:
             figures = _in_fresh_process(section)
