@@ -136,7 +136,7 @@ def test_6r_generic_with_numeric_lengths_matches_pinocchio():
     model = RobotModel.from_dh(robot.table, robot.links, sp.Matrix([0, 0, -g]), robot.params)
     rng = np.random.default_rng(3)
     values = rng.uniform(0.2, 1.0, len(robot.params))
-    pin_model = PinocchioBuilder(robot.table, robot.links, robot.params).model(values)
+    pin_model = PinocchioBuilder(robot.table, robot.links, robot.params).model(values, physical=False)
     pin_model.gravity.linear = np.array([0.0, 0.0, -g])
     data = pin_model.createData()
     for _ in range(3):
