@@ -79,7 +79,9 @@ def run() -> dict:
         figures.update(_robot(f"6R {kind} links", robot.table, robot.links, robot.params))
     robot = puma_like_6r("generic", PUMA560_LENGTHS)
     figures.update(_robot("6R generic links, numeric lengths", robot.table, robot.links, robot.params))
-    numbers = {p: sp.Rational(k % 7 + 2, 10) for k, p in enumerate(robot.params)}  # every parameter a number
+    # every parameter a number: masses, CoM and diagonal inertias 0.2-0.8, products of inertia 0.01 (a physical tensor)
+    off_diagonal = lambda p: p.name[-2:] in ("xy", "xz", "yz")  # noqa: E731
+    numbers = {p: sp.Rational(1, 100) if off_diagonal(p) else sp.Rational(k % 7 + 2, 10) for k, p in enumerate(robot.params)}
     links = [type(L)(L.m.subs(numbers), L.r_c.subs(numbers), L.I_c.subs(numbers)) for L in robot.links]
     _, t_full, c_full = _timed(lambda: RobotModel.from_dh(robot.table, links, sp.Matrix([0, 0, -sp.Rational(981, 100)])))
     figures["6R all parameters numeric: full model M, S, c, g (from_dh)"] = (t_full, "s")
