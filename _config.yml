@@ -46,10 +46,11 @@ sphinx:
       ../vendor/html-manager/embed-amd.js:
         # a widget module that is not bundled is looked for here (a local 404), never on a CDN
         data-jupyter-widgets-cdn: no-widget-cdn/
-    # The static book's own small files: the kernel note next to stored sliders (r2-kernel-note).
+    # The static book's own small files: the kernel note next to stored sliders (r2-kernel-note), and
+    # the answer fields of the Practice part (r2-practice: it loads vendor/mathjs/ on those pages only).
     html_static_path: [assets/static]
-    html_css_files: [r2-offline.css]
-    html_js_files: [r2-offline.js]
+    html_css_files: [r2-offline.css, r2-practice.css]
+    html_js_files: [r2-offline.js, r2-practice.js]
     # pydata-sphinx-theme logs a console error on every page without a default mode: follow the reader's
     html_context:
       default_mode: auto

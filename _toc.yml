@@ -11,6 +11,13 @@ parts:
       - file: notebooks/ex2_pointing
       - file: notebooks/ex3_elastic_pd
       - file: notebooks/ex4_fault_residual
+  # Generated from fixed seeds by scripts/make_practice_pages.py (helpers.practice.pages.SEEDS): the
+  # glob takes whatever variant pages that wrote, so regenerating never needs an edit here.
+  - caption: Practice
+    chapters:
+      - file: book/practice/index
+        sections:
+          - glob: book/practice/*-*
   - caption: Corrections
     chapters:
       - file: book/errata

@@ -9,6 +9,8 @@ root of the built book (``html_extra_path`` in _config.yml), so each page loads 
                            extensions, the accessibility menu)
     vendor/requirejs/      require.js (the widget manager is an AMD module)
     vendor/html-manager/   embed-amd.js (renders stored widget state) and its Font Awesome fonts
+    vendor/mathjs/         math.js (the browser bundle) and its licence: the practice pages' answer
+                           checker (assets/static/r2-practice.js) loads it on those pages only
 
 Usage: python scripts/vendor_assets.py [--check]   (--check: only say whether dist/ is complete)
 """
@@ -25,6 +27,7 @@ VENDOR = DIST / "vendor"
 MATHJAX_FILES = ["tex-mml-chtml.js"]
 MATHJAX_DIRS = ["a11y", "adaptors", "input", "output/chtml", "sre", "ui"]
 FONT_SUFFIXES = {".woff2", ".woff", ".ttf", ".eot", ".svg"}
+PACKAGES = ("mathjax", "requirejs", "@jupyter-widgets/html-manager", "mathjs")
 
 
 def installed_version(package: str) -> str:
@@ -47,7 +50,7 @@ def copy_file(source: Path, target: Path):
 
 
 def vendor():
-    for package in ("mathjax", "requirejs", "@jupyter-widgets/html-manager"):
+    for package in PACKAGES:
         if not (MODULES / package).is_dir():
             raise SystemExit(f"{MODULES / package} is missing: run `npm ci --prefix assets` (make vendor)")
         if installed_version(package) != pinned_version(package):
@@ -66,7 +69,10 @@ def vendor():
     for font in manager.iterdir():
         if font.suffix in FONT_SUFFIXES:
             copy_file(font, VENDOR / "html-manager" / font.name)
-    versions = {p: installed_version(p) for p in ("mathjax", "requirejs", "@jupyter-widgets/html-manager")}
+    mathjs = MODULES / "mathjs"
+    copy_file(mathjs / "lib" / "browser" / "math.js", VENDOR / "mathjs" / "math.js")
+    copy_file(mathjs / "LICENSE", VENDOR / "mathjs" / "LICENSE")
+    versions = {p: installed_version(p) for p in PACKAGES}
     (VENDOR / "VERSIONS.json").write_text(json.dumps(versions, indent=2) + "\n")
     size = sum(f.stat().st_size for f in VENDOR.rglob("*") if f.is_file())
     print(f"vendored {', '.join(f'{p}@{v}' for p, v in versions.items())} into "
@@ -75,7 +81,7 @@ def vendor():
 
 def check() -> int:
     needed = [VENDOR / "mathjax" / "tex-mml-chtml.js", VENDOR / "requirejs" / "require.js",
-              VENDOR / "html-manager" / "embed-amd.js"]
+              VENDOR / "html-manager" / "embed-amd.js", VENDOR / "mathjs" / "math.js"]
     missing = [str(p.relative_to(ROOT)) for p in needed if not p.is_file()]
     if missing:
         print("missing: " + ", ".join(missing) + " (run `make vendor`)")

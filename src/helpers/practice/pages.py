@@ -1,0 +1,232 @@
+"""The book's Practice part: one MyST page per generated variant, written from fixed seeds.
+
+``SEEDS`` is the one list of what the part holds: family key -> seeds. ``write_pages`` writes, into
+``book/practice/`` (``PRACTICE_DIR``):
+
+- ``index.md``: how to type an answer, and the list of the variants;
+- per variant ``<key>-<seed>.md``: the statement and its figure in a sphinx-exercise ``exercise``,
+  one answer field per asked quantity, and the solution in a folded sphinx-exercise ``solution``
+  (which the practice edition, ``hide_solutions``, leaves out);
+- per variant ``<key>-<seed>.png``: the figure (matplotlib Agg, no creation metadata, so the same
+  seed gives the same bytes);
+- ``manifest.json``: which family module and seeds made the pages (for the regeneration test).
+
+Each answer field carries its ``Answer`` as JSON (``data-answer``); assets/static/r2-practice.js
+checks what the reader types against it in the page, with no kernel. Regenerating from the seeds
+gives identical files (tests/test_practice_pages.py checks the committed pages against this code).
+"""
+from __future__ import annotations
+
+import html
+import json
+import shutil
+from pathlib import Path
+from typing import Callable, Mapping, Sequence
+
+from helpers.practice.check import check as check_answer
+from helpers.practice.check import shorthand_examples
+from helpers.practice.families import MODULES
+from helpers.practice.variant import Answer, Variant, generate
+
+ROOT = Path(__file__).resolve().parents[3]
+PRACTICE_DIR = ROOT / "book" / "practice"
+
+#: The Practice part: ten variants of each of the four families, from these seeds.
+SEEDS: dict[str, tuple[int, ...]] = {
+    "ex1": tuple(range(101, 111)),
+    "ex2": tuple(range(201, 211)),
+    "ex3": tuple(range(301, 311)),
+    "ex4": tuple(range(401, 411)),
+}
+
+FAMILY_NAMES = {"ex1": "Dynamics by moving frames", "ex2": "Redundancy resolution of a planar arm",
+                "ex3": "Regulation of an elastic-joint robot", "ex4": "Fault detection with the momentum residual"}
+
+FIGURE_SIZE = (5.0, 4.0)
+FIGURE_DPI = 100
+MANIFEST = "manifest.json"
+
+
+def page_name(v: Variant) -> str:
+    return f"{v.family}-{v.seed}"
+
+
+# ---------------------------------------------------------------------------------------------------
+# Figures
+# ---------------------------------------------------------------------------------------------------
+def write_figure(v: Variant, path: Path) -> bool:
+    """The variant's figure as a PNG with no time or software stamp; False when it has none."""
+    if v.draw_figure is None:
+        return False
+    import matplotlib
+    from matplotlib.figure import Figure
+
+    with matplotlib.rc_context({"svg.hashsalt": "r2-practice", "path.simplify": True}):
+        fig = Figure(figsize=FIGURE_SIZE, dpi=FIGURE_DPI)
+        v.draw_figure(fig)
+        fig.savefig(path, format="png", dpi=FIGURE_DPI, metadata={"Software": None})
+    return True
+
+
+def figure_alt(v: Variant) -> str:
+    alt = v.data.get("figure_alt") if isinstance(v.data, dict) else None
+    return str(alt or f"The figure of the exercise: {v.title}")
+
+
+# ---------------------------------------------------------------------------------------------------
+# Answer fields
+# ---------------------------------------------------------------------------------------------------
+def answer_hint(a: Answer) -> str:
+    """What to type, under the field (plain text)."""
+    if a.kind == "number":
+        hint = "a number (pi, sqrt(2), 1e-3 are read)"
+    elif a.kind == "vector":
+        hint = f"{len(a.value)} numbers separated by commas"
+    else:
+        hint = "a formula in " + ", ".join(a.variables)
+        short = shorthand_examples(a.variables)
+        if short:
+            hint += "; shorthands such as " + ", ".join(short[:4]) + " are read"
+        hint += "; ^ or ** for powers"
+    if a.note:
+        hint += f". {a.note}"
+    return hint
+
+
+def answer_field(v: Variant, a: Answer) -> str:
+    """The HTML of one answer field: label (with math), input, button, live feedback. One line per
+    element and no blank line, so that MyST keeps it as one raw HTML block."""
+    fid = f"r2-{v.family}-{v.seed}-{a.name}".replace("_", "-")
+    unit = f" [{html.escape(a.unit)}]" if a.unit else ""
+    data = html.escape(json.dumps(a.to_json(), sort_keys=True, ensure_ascii=False, separators=(",", ":")), quote=True)
+    label = html.escape(a.label, quote=False)
+    return "\n".join([
+        f'<div class="r2-answer" data-kind="{a.kind}" data-answer="{data}">',
+        f'<label for="{fid}"><span class="math notranslate nohighlight">\\({label}\\)</span>{unit}</label>',
+        f'<input id="{fid}" class="r2-answer-input" type="text" autocomplete="off" autocapitalize="off" '
+        f'spellcheck="false" aria-describedby="{fid}-hint {fid}-feedback">',
+        f'<button type="button" class="r2-answer-check">Check</button>',
+        f'<div id="{fid}-hint" class="r2-answer-hint">{html.escape(answer_hint(a))}</div>',
+        f'<div id="{fid}-feedback" class="r2-answer-feedback" role="status" aria-live="polite"></div>',
+        "</div>",
+    ])
+
+
+# ---------------------------------------------------------------------------------------------------
+# Pages
+# ---------------------------------------------------------------------------------------------------
+def variant_page(v: Variant, figure: str | None) -> str:
+    name = page_name(v)
+    fields = "\n".join(answer_field(v, a) for a in v.answers)
+    figure_md = ""
+    if figure:
+        figure_md = (f"```{{figure}} {figure}\n:alt: {figure_alt(v)}\n:width: 420px\n:name: fig-{name}\n\n"
+                     f"{html.escape(figure_alt(v), quote=False)}.\n```\n\n")
+    return (
+        f"(practice-{name})=\n"
+        f"# {v.title}\n\n"
+        f"<!-- Generated by scripts/make_practice_pages.py from family {v.family}, seed {v.seed}: "
+        f"do not edit, regenerate. -->\n\n"
+        f"````{{exercise}}\n:label: exercise-{name}\n:nonumber:\n\n"
+        f"{v.statement.strip()}\n\n"
+        f"{figure_md}"
+        f"**Your answers.** Type each one and press Enter (or *Check*). The page checks it; "
+        f"nothing is sent anywhere.\n\n"
+        f'<div class="r2-answers">\n{fields}\n</div>\n'
+        f"````\n\n"
+        f"````{{solution}} exercise-{name}\n:label: solution-{name}\n:class: dropdown\n\n"
+        f"{v.solution.strip()}\n"
+        f"````\n"
+    )
+
+
+def index_page(variants: Sequence[Variant]) -> str:
+    lines = [
+        "(practice)=",
+        "# Practice",
+        "",
+        "New exercises of the exam's four kinds, generated from fixed seeds, solved and verified by the "
+        "same code as the worked exercises. Each page checks your answers itself, in the browser, "
+        "with no kernel and no network: type an answer and press Enter.",
+        "",
+        "**How to type an answer.**",
+        "",
+        "- A number: `0.25`, `-1.5e-3`, `pi/4`, `sqrt(2)/2`. A vector: its entries separated by commas, "
+        "`0.1, -0.2, 0.3` (brackets are optional).",
+        "- A formula: plain syntax, `I_c3z + m3*d_c3^2`, `cos(q2)`, `^` or `**` for powers, `*` between "
+        "factors. The book's shorthands are read: `c2` = cos(q2), `s23` = sin(q2 + q3), `c12` = "
+        "cos(q1 + q2). Functions: sin, cos, tan, asin, acos, atan, sqrt, exp, log, abs.",
+        "- A formula is checked by its values at a few random points of its variables; any correct form "
+        "is accepted. When an answer is wrong, the feedback names a point where it differs and the two "
+        "values there.",
+        "",
+        "The solutions fold out under each exercise (the practice edition, `make book-practice`, has none).",
+        "",
+    ]
+    by_family: dict[str, list[Variant]] = {}
+    for v in variants:
+        by_family.setdefault(v.family, []).append(v)
+    for key, vs in by_family.items():
+        lines += [f"## {FAMILY_NAMES.get(key, vs[0].title)}", ""]
+        lines += [f"- {{ref}}`practice-{page_name(v)}` ({len(v.answers)} answers)" for v in vs]
+        lines.append("")
+    if not variants:
+        lines += ["No variants are generated yet: `python scripts/make_practice_pages.py` writes them.", ""]
+    return "\n".join(lines)
+
+
+def self_check(v: Variant) -> None:
+    """Every stored answer, typed as it is stored, is read and accepted by the checker."""
+    for a in v.answers:
+        if a.kind == "expression":
+            typed = a.expression
+        elif a.kind == "vector":
+            typed = ", ".join(repr(float(x)) for x in a.value)
+        else:
+            typed = repr(float(a.value))
+        feedback = check_answer(a, typed)
+        if not feedback.correct:
+            raise ValueError(f"{v.family} seed {v.seed}, answer {a.name!r}: its own stored answer "
+                             f"{typed!r} gives {feedback.message!r}")
+
+
+def write_pages(out_dir: Path = PRACTICE_DIR, seeds: Mapping[str, Sequence[int]] = SEEDS,
+                make: Callable[[str, int], Variant] = generate,
+                modules: Mapping[str, str] | None = None) -> list[Path]:
+    """Generate every variant of ``seeds`` and write the part into ``out_dir`` (its old pages removed).
+
+    Returns the written files. ``modules`` records which module made each family (the manifest).
+    """
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    for old in out_dir.iterdir():
+        if old.is_file() and old.suffix in (".md", ".png", ".json"):
+            old.unlink()
+        elif old.is_dir() and old.name.startswith("_"):
+            shutil.rmtree(old)
+    written, variants = [], []
+    for key, family_seeds in seeds.items():
+        for seed in family_seeds:
+            v = make(key, seed)
+            if v.family != key or v.seed != seed:
+                raise ValueError(f"asked for {key} seed {seed}, got {v.family} seed {v.seed}")
+            self_check(v)
+            name = page_name(v)
+            png = out_dir / f"{name}.png"
+            figure = png.name if write_figure(v, png) else None
+            if figure:
+                written.append(png)
+            page = out_dir / f"{name}.md"
+            page.write_text(variant_page(v, figure), encoding="utf-8")
+            written.append(page)
+            variants.append(v)
+    index = out_dir / "index.md"
+    index.write_text(index_page(variants), encoding="utf-8")
+    modules = dict(modules or MODULES)
+    manifest = {"families": {key: {"module": modules.get(key, ""), "seeds": list(s)} for key, s in seeds.items()}}
+    (out_dir / MANIFEST).write_text(json.dumps(manifest, indent=1, sort_keys=True) + "\n", encoding="utf-8")
+    return [index, out_dir / MANIFEST] + written
+
+
+def read_manifest(out_dir: Path = PRACTICE_DIR) -> dict:
+    return json.loads((Path(out_dir) / MANIFEST).read_text(encoding="utf-8"))
