@@ -22,6 +22,7 @@ texts run in the page (assets/static/r2-practice.js), so a notebook and a page a
 from __future__ import annotations
 
 import ast
+import keyword
 import math
 import re
 from dataclasses import dataclass
@@ -271,8 +272,23 @@ def parse(text: str, variables: Sequence[str] = (), offset: int = 0) -> Formula:
     if not text.strip():
         raise cannot_read("the answer is empty")
     precheck(text, offset)
-    lead = len(text) - len(text.lstrip())
-    source, where = _to_python(text[lead:])
+    # Python's keywords (import, lambda, True ...) are only unknown names here, as in the page: each is
+    # replaced by a name of the same length (positions unchanged) that maps back for the message.
+    renamed: dict[str, str] = {}
+
+    def rename(m):
+        word = m.group()
+        if not (keyword.iskeyword(word) or keyword.issoftkeyword(word)):
+            return word
+        alias = "_" + word[1:] if len(word) > 1 else word
+        while alias in variables or (keyword.iskeyword(alias) and alias != word):
+            alias = "_" + alias[1:]
+        renamed[alias] = word
+        return alias
+
+    text_py = re.sub(r"[A-Za-z_][A-Za-z0-9_]*", rename, text)
+    lead = len(text_py) - len(text_py.lstrip())
+    source, where = _to_python(text_py[lead:])
     where = [w + lead for w in where]
     try:
         tree = ast.parse(source, mode="eval")
@@ -303,7 +319,7 @@ def parse(text: str, variables: Sequence[str] = (), offset: int = 0) -> Formula:
                 return
             if name in FUNCTIONS:
                 raise cannot_read(f"{name} needs its argument in brackets", pos(node))
-            raise unknown_symbol(name, variables)
+            raise unknown_symbol(renamed.get(name, name), variables)
         elif isinstance(node, ast.BinOp) and isinstance(node.op, _BINARY_NODES):
             validate(node.left, depth + 1)
             validate(node.right, depth + 1)
@@ -316,7 +332,7 @@ def parse(text: str, variables: Sequence[str] = (), offset: int = 0) -> Formula:
             if name not in FUNCTIONS:
                 if name in variables or name in CONSTANTS or shorthand_value(name, variables) is not None:
                     raise cannot_read(f"{name} is not a function: write * after it", pos(node))
-                raise unknown_symbol(name, variables)
+                raise unknown_symbol(renamed.get(name, name), variables)
             if node.keywords or len(node.args) != 1:
                 raise cannot_read(f"{name} takes one argument", pos(node))
             validate(node.args[0], depth + 1)
