@@ -3,8 +3,9 @@
 Usage:
     python scripts/make_practice_pages.py                 # every family, the seeds of SEEDS
     python scripts/make_practice_pages.py --out DIR       # somewhere else (the regeneration test)
-    python scripts/make_practice_pages.py --seeds demo=1,2,3 --family demo=fake_family --path tests
-        # other seeds, or a family module not in the registry (here the stand-in of the tests)
+    python scripts/make_practice_pages.py --seeds demo=1,2,3 --family demo=helpers.practice.families.demo
+        # other seeds, or a family module not in the registry (here the stand-in demo family);
+        # --path DIR adds a folder to import such a module from
 
 Regenerating gives identical files; commit book/practice/ after running it.
 """

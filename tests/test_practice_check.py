@@ -77,6 +77,8 @@ def test_unknown_symbol_lists_the_allowed_ones(inertia):
     ("m3 +", "the formula ends too early", 5),
     ("2 m3", "a '*' is missing", 3),
     ("m3*(d_c3", "a bracket is not closed", 4),
+    ("(m3 + (d_c3)", "a bracket is not closed", 1),
+    ("m3)", "')' closes no bracket", 3),
     ("m3 # 2", "'#' is not part of a formula", 4),
     ("sin q3", "sin needs its argument in brackets", 5),
     ("1,", None, None),

@@ -71,7 +71,7 @@ def test_every_page_has_its_fields_figure_and_folded_solution():
 
 
 def test_a_stored_answer_that_its_checker_rejects_stops_the_generation(tmp_path):
-    import fake_family
+    from helpers.practice.families import demo as fake_family
     from dataclasses import replace
 
     def broken(key, seed):

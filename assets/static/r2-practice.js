@@ -93,21 +93,21 @@
   // ---------------------------------------------------------------------------------------------
   function precheck(text, offset) {
     if (text.length > MAX_LENGTH) throw cannotRead("the answer is longer than " + MAX_LENGTH + " characters");
-    var depth = 0, i;
+    var opened = [], i;  // positions of the brackets still open
     for (i = 0; i < text.length; i++) {
       var ch = text[i], pos = offset + i + 1;
       if (!ALLOWED_CHAR.test(ch)) throw cannotRead("'" + ch + "' is not part of a formula", pos);
       if (ch === "." && !((i > 0 && isDigit(text[i - 1])) || (i + 1 < text.length && isDigit(text[i + 1]))))
         throw cannotRead("'.' is only a decimal point", pos);
       if (ch === "(") {
-        depth += 1;
-        if (depth > MAX_DEPTH) throw cannotRead("more than " + MAX_DEPTH + " nested brackets", pos);
+        opened.push(pos);
+        if (opened.length > MAX_DEPTH) throw cannotRead("more than " + MAX_DEPTH + " nested brackets", pos);
       } else if (ch === ")") {
-        depth -= 1;
-        if (depth < 0) throw cannotRead("')' closes no bracket", pos);
+        if (!opened.length) throw cannotRead("')' closes no bracket", pos);
+        opened.pop();
       }
     }
-    if (depth > 0) throw cannotRead("a bracket is not closed", offset + text.lastIndexOf("(") + 1);
+    if (opened.length) throw cannotRead("a bracket is not closed", opened[0]);
     var previous = null, m;
     TOKEN.lastIndex = 0;
     while ((m = TOKEN.exec(text)) !== null) {

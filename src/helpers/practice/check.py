@@ -137,7 +137,7 @@ def precheck(text: str, offset: int = 0) -> None:
     """The checks of the raw text, before any parser sees it (same rules and positions as the page)."""
     if len(text) > MAX_LENGTH:
         raise cannot_read(f"the answer is longer than {MAX_LENGTH} characters")
-    depth = 0
+    opened: list[int] = []   # positions of the brackets still open
     for i, ch in enumerate(text):
         pos = offset + i + 1
         if not ALLOWED_CHARS.fullmatch(ch):
@@ -145,15 +145,15 @@ def precheck(text: str, offset: int = 0) -> None:
         if ch == "." and not ((i > 0 and text[i - 1].isdigit()) or (i + 1 < len(text) and text[i + 1].isdigit())):
             raise cannot_read("'.' is only a decimal point", pos)
         if ch == "(":
-            depth += 1
-            if depth > MAX_DEPTH:
+            opened.append(pos)
+            if len(opened) > MAX_DEPTH:
                 raise cannot_read(f"more than {MAX_DEPTH} nested brackets", pos)
         elif ch == ")":
-            depth -= 1
-            if depth < 0:
+            if not opened:
                 raise cannot_read("')' closes no bracket", pos)
-    if depth > 0:
-        raise cannot_read("a bracket is not closed", offset + text.rfind("(") + 1)
+            opened.pop()
+    if opened:
+        raise cannot_read("a bracket is not closed", opened[0])
     previous = None
     for m in TOKEN.finditer(text):
         kind = m.lastgroup

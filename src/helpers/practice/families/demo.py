@@ -1,4 +1,6 @@
-"""A small stand-in family ("demo") with answers of every kind, for the practice pages and checkers.
+"""A small stand-in family ("demo") with answers of every kind: it proves the practice machinery
+(pages, page checker, notebook) on every run, whatever families are merged. Not in the registry
+``MODULES`` (the four exam families are); ``helpers.practice.families.demo.FAMILY`` is used directly.
 
 A planar 3R arm with random link lengths and configuration. Asked: the x coordinate of the end
 effector (number), its position (vector), the inertia entry M11(q) of a 2R with point masses at the
