@@ -90,6 +90,8 @@ class AnswerField:
         self.text.observe(lambda change: self.check(), names="value")
         self.box = w.VBox([self.label, w.HBox([self.text, self.button]), self.feedback],
                           layout=w.Layout(margin="0.4em 0"))
+        self.box.add_class("r2-practice-field")
+        self.feedback.add_class("r2-practice-feedback")
 
     def check(self, typed: str | None = None) -> Feedback:
         if typed is not None and typed != self.text.value:
@@ -127,13 +129,17 @@ class PracticePanel:
         self.family.observe(lambda change: self.show(), names="value")
         self.widget = w.VBox([w.HBox([self.family, self.seed, self.new_button]), self.title,
                               self.statement, self.figure, self.caption, self.fields_box])
+        # classes by which the live test (tests/live/test_live_practice.py) finds the parts
+        self.widget.add_class("r2-practice-panel")
+        self.seed.add_class("r2-practice-seed")
+        self.new_button.add_class("r2-practice-new")
+        self.title.add_class("r2-practice-title")
         self.show()
 
     def show(self) -> Variant:
         """Generate and show the variant of the current family and seed."""
         v = self.make(self.family.value, int(self.seed.value))
         self.variant = v
-        self.title.value = f"<h3>{html.escape(v.title)}</h3>"
         self.statement.value = markdown_html(v.statement)
         png = figure_png(v)
         self.figure.value = png
@@ -141,6 +147,7 @@ class PracticePanel:
         self.caption.value = f"<i>{html.escape(figure_alt(v))}</i>" if png else ""
         self.fields = [AnswerField(a) for a in v.answers]
         self.fields_box.children = [f.box for f in self.fields]
+        self.title.value = f"<h3>{html.escape(v.title)}</h3>"   # last: a new title means all is shown
         return v
 
     def new_variant(self) -> Variant:
