@@ -51,7 +51,13 @@ def main(argv=None) -> int:
     if unknown:
         parser.error(f"unknown family {', '.join(unknown)}: known are {', '.join(MODULES)} (or give --family KEY=MODULE)")
     start = time.perf_counter()
-    written = pages.write_pages(args.out, seeds, modules=MODULES)
+    try:
+        written = pages.write_pages(args.out, seeds, modules=MODULES)
+    except ModuleNotFoundError as e:
+        print(f"a family module is missing ({e.name}): merge the families first, or pass --seeds for "
+              f"the ones present (e.g. --seeds demo=1,2,3 --family demo=helpers.practice.families.demo)",
+              file=sys.stderr)
+        return 2
     n_pages = sum(1 for p in written if p.suffix == ".md") - 1
     print(f"wrote {n_pages} practice pages ({len(written)} files) into {args.out} in "
           f"{time.perf_counter() - start:.1f} s")

@@ -177,6 +177,8 @@
     ["import", "createUnit", "reviver", "evaluate", "parse", "simplify", "derivative", "resolve", "compile"]
       .forEach(function (name) { off[name] = disabled(name); });
     math.import(off, { override: true });
+    // one parse, compile and evaluation now, so that the reader's first check is as fast as the next
+    parse("sin(x)^2 + cos(x) * sqrt(2) / exp(1) - abs(-x)").compile().evaluate(new Map([["x", 0.5]]));
     return { parse: parse };
   }
 

@@ -13,6 +13,7 @@ checks within 50 ms of the key press. The timings go into _build/practice-timing
 from __future__ import annotations
 
 import json
+import math
 import statistics
 from pathlib import Path
 
@@ -29,6 +30,7 @@ PRACTICE = BOOK_HTML / "book" / "practice"
 PAGES = sorted(p.name for p in PRACTICE.glob("*.html") if p.name != "index.html") if PRACTICE.is_dir() else []
 TARGET_MS = 50.0
 TIMINGS: dict[str, list[float]] = {"check_ms": [], "key_to_verdict_ms": []}
+SLOWEST: list[tuple[float, str, str]] = []
 
 HOSTILE = ['constructor.constructor("alert(1)")()', 'import("x")', "__proto__", "toString",
            "x" * 5000, "(" * 500 + "1" + ")" * 500, "-" * 300 + "1", "9^9^9^9^9", "Infinity",
@@ -68,11 +70,14 @@ def correct_text(a: Answer) -> str:
 
 def perturbed_texts(a: Answer) -> list[str]:
     """Wrong answers: a coefficient changed and a term dropped (numbers: a value outside the tolerance)."""
+    def away(v: float) -> float:   # 20 tolerances away from v, whatever its sign
+        return v + math.copysign(20 * (a.rtol * abs(v) + a.atol), v if v else 1.0)
+
     if a.kind == "number":
-        return [repr(a.value * (1 + 20 * a.rtol) + 20 * a.atol)]
+        return [repr(away(a.value))]
     if a.kind == "vector":
         off = list(a.value)
-        off[-1] = off[-1] * (1 + 20 * a.rtol) + 20 * a.atol
+        off[-1] = away(off[-1])
         return [", ".join(repr(x) for x in off)]
     expr = parse(a.expression, a.variables).sympy().doit()
     terms = sp.Add.make_args(sp.expand(expr))
@@ -102,6 +107,13 @@ def test_practice_page(browser, book_server, failures_dir, name, pages_checked):
         page.wait_for_selector("html[data-r2-practice=ready]", timeout=LOAD_TIMEOUT_MS)
         fields = page.query_selector_all(".r2-answer[data-answer]")
         assert fields, f"{name}: no answer field"
+        # the solution: folded in the book, absent from the practice edition (hide_solutions)
+        solutions = page.evaluate("() => [...document.querySelectorAll('.solution')].map(e => e.className)")
+        if "practice edition" in page.title():
+            assert not solutions, f"{name}: the practice edition shows a solution"
+        else:
+            assert len(solutions) == 1 and "dropdown" in solutions[0] and "toggle-hidden" in solutions[0], \
+                f"{name}: the solution is not one folded dropdown: {solutions}"
         mismatches = []
         for i, field in enumerate(fields):
             a = answer_of(json.loads(field.get_attribute("data-answer")))
@@ -114,6 +126,7 @@ def test_practice_page(browser, book_server, failures_dir, name, pages_checked):
                 got = page.evaluate(TYPE_AND_CHECK, [field, text])
                 TIMINGS["key_to_verdict_ms"].append(got["ms"])
                 TIMINGS["check_ms"].append(got["checkMs"])
+                SLOWEST.append((got["ms"], name, text[:40]))
                 expected = py_check(a, text)
                 if verdict is not None:
                     assert expected.verdict == verdict, f"{a.name}: Python says {expected.message!r} to {text[:60]!r}"
@@ -169,7 +182,9 @@ def test_zz_timing_report(pages_checked):
     """Writes the timings of the page tests above (run after them) and holds them to the target."""
     if not TIMINGS["key_to_verdict_ms"]:
         pytest.skip("no practice page was checked")
-    out = {k: {"n": len(v), "median": statistics.median(v), "max": max(v)} for k, v in TIMINGS.items()}
+    out = {k: {"n": len(v), "median": statistics.median(v), "p95": statistics.quantiles(v, n=20)[-1],
+               "max": max(v)} for k, v in TIMINGS.items()}
+    out["slowest"] = [f"{ms:.1f} ms {page} {text!r}" for ms, page, text in sorted(SLOWEST, reverse=True)[:5]]
     out["pages"] = len(pages_checked)
     out["fields"] = sum(n for _, n in pages_checked)
     path = ROOT / "_build" / "practice-timing.json"

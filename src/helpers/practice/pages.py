@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import html
 import json
-import shutil
 from pathlib import Path
 from typing import Callable, Mapping, Sequence
 
@@ -198,28 +197,29 @@ def write_pages(out_dir: Path = PRACTICE_DIR, seeds: Mapping[str, Sequence[int]]
     Returns the written files. ``modules`` records which module made each family (the manifest).
     """
     out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    for old in out_dir.iterdir():
-        if old.is_file() and old.suffix in (".md", ".png", ".json"):
-            old.unlink()
-        elif old.is_dir() and old.name.startswith("_"):
-            shutil.rmtree(old)
-    written, variants = [], []
+    # every variant first: a family that fails (or is missing) leaves the committed pages as they are
+    variants = []
     for key, family_seeds in seeds.items():
         for seed in family_seeds:
             v = make(key, seed)
             if v.family != key or v.seed != seed:
                 raise ValueError(f"asked for {key} seed {seed}, got {v.family} seed {v.seed}")
             self_check(v)
-            name = page_name(v)
-            png = out_dir / f"{name}.png"
-            figure = png.name if write_figure(v, png) else None
-            if figure:
-                written.append(png)
-            page = out_dir / f"{name}.md"
-            page.write_text(variant_page(v, figure), encoding="utf-8")
-            written.append(page)
             variants.append(v)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    for old in out_dir.iterdir():
+        if old.is_file() and old.suffix in (".md", ".png", ".json"):
+            old.unlink()
+    written = []
+    for v in variants:
+        name = page_name(v)
+        png = out_dir / f"{name}.png"
+        figure = png.name if write_figure(v, png) else None
+        if figure:
+            written.append(png)
+        page = out_dir / f"{name}.md"
+        page.write_text(variant_page(v, figure), encoding="utf-8")
+        written.append(page)
     index = out_dir / "index.md"
     index.write_text(index_page(variants), encoding="utf-8")
     modules = dict(modules or MODULES)
