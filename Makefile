@@ -7,7 +7,7 @@ STAMP := $(VENV)/.installed
 REPO_URL ?=
 BOOK_FLAGS := -W -n --keep-going
 
-.PHONY: lock book book-practice test test-layers test-helpers test-notebooks test-book test-browser test-live vendor lab execute bench figures clean
+.PHONY: lock practice-pages book book-practice test test-layers test-helpers test-notebooks test-book test-browser test-live vendor lab execute bench figures clean
 
 # The virtual environment, made from the lock requirements.txt (every transitive version pinned; remade
 # when it changes), then the project's own package on top, without dependencies of its own.
@@ -25,6 +25,10 @@ lock: $(STAMP)
 
 figures: $(STAMP)
 	$(BIN)/python scripts/make_figures.py
+
+# The Practice part (book/practice/) from the seeds of helpers.practice.pages.SEEDS; commit the result.
+practice-pages: $(STAMP)
+	$(BIN)/python scripts/make_practice_pages.py
 
 # The book's own copies of MathJax, require.js and the widget manager, at the versions pinned in
 # assets/package-lock.json, copied into assets/dist/ (the book's html_extra_path): no page needs a CDN.
