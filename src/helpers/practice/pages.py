@@ -139,7 +139,18 @@ def variant_page(v: Variant, figure: str | None) -> str:
     )
 
 
-def index_page(variants: Sequence[Variant]) -> str:
+def family_title(key: str, modules: Mapping[str, str]) -> str:
+    """The heading of a family on the index: the exam's name for it, else its module's ``FAMILY.title``."""
+    if key in FAMILY_NAMES:
+        return FAMILY_NAMES[key]
+    from importlib import import_module
+    try:
+        return str(import_module(modules[key]).FAMILY.title)
+    except (KeyError, ImportError, AttributeError):
+        return key
+
+
+def index_page(variants: Sequence[Variant], modules: Mapping[str, str] | None = None) -> str:
     lines = [
         "(practice)=",
         "# Practice",
@@ -166,7 +177,7 @@ def index_page(variants: Sequence[Variant]) -> str:
     for v in variants:
         by_family.setdefault(v.family, []).append(v)
     for key, vs in by_family.items():
-        lines += [f"## {FAMILY_NAMES.get(key, vs[0].title)}", ""]
+        lines += [f"## {family_title(key, modules or MODULES)}", ""]
         lines += [f"- {{ref}}`practice-{page_name(v)}` ({len(v.answers)} answers)" for v in vs]
         lines.append("")
     if not variants:
@@ -220,9 +231,9 @@ def write_pages(out_dir: Path = PRACTICE_DIR, seeds: Mapping[str, Sequence[int]]
         page = out_dir / f"{name}.md"
         page.write_text(variant_page(v, figure), encoding="utf-8")
         written.append(page)
-    index = out_dir / "index.md"
-    index.write_text(index_page(variants), encoding="utf-8")
     modules = dict(modules or MODULES)
+    index = out_dir / "index.md"
+    index.write_text(index_page(variants, modules), encoding="utf-8")
     manifest = {"families": {key: {"module": modules.get(key, ""), "seeds": list(s)} for key, s in seeds.items()}}
     (out_dir / MANIFEST).write_text(json.dumps(manifest, indent=1, sort_keys=True) + "\n", encoding="utf-8")
     return [index, out_dir / MANIFEST] + written
