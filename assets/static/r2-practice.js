@@ -15,7 +15,7 @@
 // only then is it compiled and evaluated, with a scope (a Map) that holds only the answer's variables.
 (function () {
   "use strict";
-  var MAX_LENGTH = 400, MAX_DEPTH = 30;
+  var MAX_LENGTH = 2000, MAX_DEPTH = 30;
   var FUNCTIONS = ["sin", "cos", "tan", "asin", "acos", "atan", "sqrt", "exp", "log", "abs"];
   var OPERATORS = { add: 1, subtract: 1, multiply: 1, divide: 1, pow: 1, unaryMinus: 1, unaryPlus: 1 };
   var SHORTHAND = /^([cs])([1-9]+)$/;

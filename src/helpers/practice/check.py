@@ -33,7 +33,7 @@ import sympy as sp
 from helpers.practice.variant import Answer
 
 #: Longest answer read, in characters, and deepest nesting of brackets and operators.
-MAX_LENGTH = 400
+MAX_LENGTH = 2000
 MAX_DEPTH = 30
 
 FUNCTIONS = {"sin": sp.sin, "cos": sp.cos, "tan": sp.tan, "asin": sp.asin, "acos": sp.acos,
