@@ -7,9 +7,12 @@ Usage:
         # other seeds, or a family module not in the registry (here the stand-in demo family);
         # --path DIR adds a folder to import such a module from
 
-Regenerating gives identical files; commit book/practice/ after running it.
+Regenerating gives identical files; commit book/practice/ after running it. The script runs with
+PYTHONHASHSEED=0 (it re-executes itself once when that is not set), as `python -m helpers.practice`
+does: sympy's simplification paths can depend on string hashing.
 """
 import argparse
+import os
 import sys
 import time
 from pathlib import Path
@@ -65,4 +68,6 @@ def main(argv=None) -> int:
 
 
 if __name__ == "__main__":
+    if os.environ.get("PYTHONHASHSEED") != "0":
+        os.execve(sys.executable, [sys.executable, *sys.argv], {**os.environ, "PYTHONHASHSEED": "0"})
     sys.exit(main())

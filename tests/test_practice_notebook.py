@@ -44,7 +44,7 @@ def test_number_field_with_the_enter_key_path(panel):
 
 def test_statement_math_stays_tex():
     out = markdown_html("at $\\boldsymbol q = (1, 2)$ and\n\n$$M_{11} = a < b$$\n")
-    assert "\\(\\boldsymbol q = (1, 2)\\)" in out and "\\[M_{11} = a &lt; b\\]" in out
+    assert "\\(\\boldsymbol q = (1, 2)\\)" in out and "\\[M_{11} = a &lt; b\\]" in out  # MathJax's delimiters
 
 
 def test_unknown_answer_name_is_named(panel):

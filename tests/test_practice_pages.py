@@ -10,6 +10,9 @@ import html
 import importlib
 import json
 import re
+import subprocess
+import sys
+from pathlib import Path
 
 import pytest
 
@@ -17,22 +20,26 @@ from helpers.practice import pages
 from helpers.practice.families import MODULES
 
 
+SCRIPT = Path(__file__).resolve().parents[1] / "scripts" / "make_practice_pages.py"
+
+
 def committed_files():
     return {p.name: p.read_bytes() for p in pages.PRACTICE_DIR.iterdir() if p.is_file()}
 
 
-def test_regenerating_from_the_manifest_gives_identical_files(tmp_path, monkeypatch):
-    manifest = pages.read_manifest()
-    families = manifest["families"]
+def test_regenerating_from_the_manifest_gives_identical_files(tmp_path):
+    """The script, in a fresh process, regenerates the manifest's families and seeds byte for byte."""
+    families = pages.read_manifest()["families"]
+    command = [sys.executable, str(SCRIPT), "--out", str(tmp_path)]
     for key, entry in families.items():
-        monkeypatch.setitem(MODULES, key, entry["module"])
-    seeds = {key: tuple(entry["seeds"]) for key, entry in families.items()}
-    pages.write_pages(tmp_path, seeds, modules={k: e["module"] for k, e in families.items()})
+        command += ["--seeds", f"{key}=" + ",".join(map(str, entry["seeds"])), "--family", f"{key}={entry['module']}"]
+    done = subprocess.run(command, capture_output=True, text=True, timeout=900)
+    assert done.returncode == 0, done.stderr
     fresh = {p.name: p.read_bytes() for p in tmp_path.iterdir() if p.is_file()}
     committed = committed_files()
-    assert sorted(fresh) == sorted(committed), "run scripts/make_practice_pages.py and commit book/practice/"
+    assert sorted(fresh) == sorted(committed), "run `make practice-pages` and commit book/practice/"
     changed = [name for name in fresh if fresh[name] != committed[name]]
-    assert not changed, f"book/practice/ differs from a regeneration in {changed}: run scripts/make_practice_pages.py"
+    assert not changed, f"book/practice/ differs from a regeneration in {changed}: run `make practice-pages`"
 
 
 def test_the_part_holds_the_seeds_of_every_family():
@@ -43,7 +50,7 @@ def test_the_part_holds_the_seeds_of_every_family():
         except ModuleNotFoundError:
             missing.append(key)
     if missing:
-        pytest.skip(f"families not in this tree yet: {', '.join(missing)} (the pages are the demo family's)")
+        pytest.skip(f"families not in this tree yet: {', '.join(missing)}; the committed pages are those of the families present")
     manifest = pages.read_manifest()["families"]
     assert {k: e["seeds"] for k, e in manifest.items()} == {k: list(s) for k, s in pages.SEEDS.items()}
     assert {k: e["module"] for k, e in manifest.items()} == {k: MODULES[k] for k in pages.SEEDS}

@@ -14,12 +14,10 @@ from importlib import import_module
 from typing import Callable
 
 import ipywidgets as w
-from markdown_it import MarkdownIt
-from mdit_py_plugins.dollarmath import dollarmath_plugin
-
 from helpers.practice.check import Feedback, check
 from helpers.practice.families import MODULES
 from helpers.practice.pages import FIGURE_DPI, answer_hint, figure_alt
+from helpers.practice.render import markdown_html
 from helpers.practice.variant import Answer, Variant, generate, run
 
 DEMO = "demo"
@@ -45,21 +43,6 @@ def make_variant(key: str, seed: int) -> Variant:
         from helpers.practice.families.demo import FAMILY
         return run(FAMILY, seed, np.random.default_rng(seed))
     return generate(key, seed)
-
-
-def _math(content: str, options: dict) -> str:
-    tex = html.escape(content.strip(), quote=False)
-    return f"\\[{tex}\\]" if options.get("display_mode") else f"\\({tex}\\)"
-
-
-_MD = MarkdownIt("commonmark", {"html": False}).enable("table")
-_MD.use(dollarmath_plugin, double_inline=True, renderer=_math)
-_MD.add_render_rule("math_block", lambda self, tokens, idx, options, env: f"<p>\\[{html.escape(tokens[idx].content.strip(), quote=False)}\\]</p>\n")
-
-
-def markdown_html(text: str) -> str:
-    """A statement's Markdown as HTML for ``HTMLMath`` (its math left as TeX for MathJax)."""
-    return _MD.render(text)
 
 
 def figure_png(v: Variant) -> bytes:
