@@ -82,12 +82,12 @@ def perturbed_texts(a: Answer) -> list[str]:
         return [", ".join(repr(x) for x in off)]
     expr = parse(a.expression, a.variables).sympy().doit()
     terms = sp.Add.make_args(sp.expand(expr))
-    wrong = [plain(sp.Rational(3, 2) * terms[0] + sp.Add(*terms[1:]))]      # a coefficient changed
-    if len(terms) > 1:
-        wrong.append(plain(sp.Add(*terms[1:])))                            # a term dropped
-    else:
-        wrong.append(plain(expr + 1))
-    return wrong
+    candidates = [sp.Rational(3, 2) * terms[0] + sp.Add(*terms[1:]),   # a coefficient changed
+                  sp.Add(*terms[1:]),                                 # a term dropped
+                  expr + 1, 2 * expr + 1]                             # (for 0 or a constant)
+    # wrong by sympy, independently of the checkers under test
+    wrong = [plain(c) for c in candidates if sp.simplify(c - expr) != 0]
+    return wrong[:2]
 
 
 def malformed_texts(a: Answer) -> list[str]:
