@@ -18,7 +18,7 @@ from test_live_panels import ALL_RUN, CELL_ERRORS, KERNEL_IDLE, OPEN, OPEN_TIMEO
 from webtest import FAILURES, OwnHostOnly  # noqa: E402
 
 from helpers.practice.check import check  # noqa: E402
-from helpers.practice.notebook import make_variant  # noqa: E402
+from helpers.practice.notebook import make_variant, panel_title  # noqa: E402
 from helpers.practice.pages import answer_hint  # noqa: E402
 
 NOTEBOOK = "practice.ipynb"
@@ -87,7 +87,7 @@ def test_new_variant_and_one_right_one_wrong_answer(request):
         after = wait_for(page, lambda s: int(s["seed"]) == int(before["seed"]) + 1 and s["title"] != before["title"],
                          '"new variant" did not show the next seed')
         variant = make_variant(after["family"], int(after["seed"]))
-        assert after["title"] == variant.title
+        assert after["title"] == panel_title(variant)
         # the fields of the new variant are rendered (their placeholders are its answers' hints)
         hints = [answer_hint(a) for a in variant.answers]
         page.wait_for_function("""(hints) => {
@@ -107,6 +107,9 @@ def test_new_variant_and_one_right_one_wrong_answer(request):
             wait_for(page, lambda s: s["feedback"][index] == expected, f"{typed!r} did not get {expected!r}")
         assert expected.startswith("not correct: at ")
         assert not errors, errors
+        # the classroom has no network: neither the page nor the server (its kernel included) asks another host
+        assert not guard.blocked, f"the page asked another host: {guard.blocked}"
+        assert not lab.new_external_requests()
     except Exception:
         FAILURES.mkdir(parents=True, exist_ok=True)
         page.screenshot(path=str(FAILURES / "live-practice.png"), full_page=True)

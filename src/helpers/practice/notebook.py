@@ -45,6 +45,11 @@ def make_variant(key: str, seed: int) -> Variant:
     return generate(key, seed)
 
 
+def panel_title(v: Variant) -> str:
+    """The panel's heading: the variant's title with its family and seed (titles repeat across seeds)."""
+    return f"{v.title} ({v.family}, seed {v.seed})"
+
+
 def figure_png(v: Variant) -> bytes:
     if v.draw_figure is None:
         return b""
@@ -130,7 +135,7 @@ class PracticePanel:
         self.caption.value = f"<i>{html.escape(figure_alt(v))}</i>" if png else ""
         self.fields = [AnswerField(a) for a in v.answers]
         self.fields_box.children = [f.box for f in self.fields]
-        self.title.value = f"<h3>{html.escape(v.title)}</h3>"   # last: a new title means all is shown
+        self.title.value = f"<h3>{html.escape(panel_title(v))}</h3>"   # last: a new title means all is shown
         return v
 
     def new_variant(self) -> Variant:
