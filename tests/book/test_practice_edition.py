@@ -66,7 +66,8 @@ def solution_blocks(markdown: str) -> list[str]:
 
 
 def kept_sources() -> list[Path]:
-    return [next(ROOT.glob(f"{doc}.*")) for doc in KEPT]
+    # the page source of each kept doc (a practice page has its figure, doc.png, beside it)
+    return [next(p for p in sorted(ROOT.glob(f"{doc}.*")) if p.suffix in (".md", ".ipynb")) for doc in KEPT]
 
 
 def page_text(page: Path) -> str:
