@@ -21,13 +21,27 @@ Fast redraws (a slider answers in a few ms; see ``benchmarks/README.md``):
   rest of the figure (axes, ticks, labels, legend: everything that depends only on the axes limits)
   is rendered once per set of limits, kept, and the animated artists are drawn over it.
 
+Every panel that draws a picture takes ``alt``: what the picture shows, as text, for a reader who
+cannot see it. A callable ``alt(result) -> str`` is asked again on every update, so the text follows the
+sliders with the numbers of the picture. It becomes the picture's ``tooltip`` (the ``title`` of its
+``<img>``, which is its accessible name) in the book and in JupyterLab (``PanelImage``).
+
+Sliders follow the drag. ``Panel`` sets ``continuous_update`` on every control that has it, from its
+own ``continuous_update`` argument (True by default): the picture is recomputed while the handle
+moves, not only on release. That is right while one update (compute + draw + PNG) stays under
+``LIVE_UPDATE_MS`` at the 95th percentile, which ``benchmarks/bench_sliders.py`` measures for every
+control of every panel and ``make bench`` checks against each panel's declaration. A panel slower
+than that passes ``continuous_update=False``, in this one place.
+
 CSS classes for the book and the browser tests: ``r2-panel`` (the whole panel), ``r2-readout``
 (the text readout), ``r2-error`` (added to the readout while it shows an error), ``r2-kernel-note``
 (a note that the static book reveals: the sliders need a live kernel).
 """
 from __future__ import annotations
 
+import html
 import io
+import re
 import weakref
 from collections import OrderedDict
 from typing import Any, Callable
@@ -37,6 +51,7 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from PIL import Image
+from traitlets import Unicode
 
 KERNEL_NOTE = (
     "<b>These sliders need a live Python kernel.</b> In the static book they move but the output "
@@ -44,6 +59,22 @@ KERNEL_NOTE = (
     "notebook live: <code>make lab</code> (or a launch button, when the book has a public repository)."
 )
 
+
+class PanelImage(widgets.Image):
+    """An ``ipywidgets.Image`` whose ``tooltip`` becomes the ``title`` of its ``<img>``: its accessible name.
+
+    The widget views (ipywidgets 8: JupyterLab and the static book's html-manager) set an element's
+    title from ``tooltip`` only when the model's ``description`` is empty, and read
+    ``description.length``; ``Image`` has no ``description``, so its view fails to render ("Cannot read
+    properties of undefined (reading 'length')") once a tooltip is set. An empty synced description
+    makes the tooltip work. The model and the view stay the standard ImageModel and ImageView.
+    """
+
+    description = Unicode("", help="Always empty: lets the view show the tooltip").tag(sync=True)
+
+
+#: A panel follows the drag (continuous_update) while its update stays under this, p95 [ms].
+LIVE_UPDATE_MS = 30.0
 
 BACKGROUNDS_KEPT = 12  # rendered backgrounds a panel keeps (about 0.7 MB each at 6.5 x 4.5 in, 80 dpi)
 
@@ -111,8 +142,15 @@ class Panel:
         readout: Callable[[Any], str] = str,
         figsize=(6.0, 4.0),
         dpi: int = 80,
+        alt: str | Callable[[Any], str] | None = None,
+        continuous_update: bool = True,
     ):
+        if draw is not None and not (callable(alt) or (isinstance(alt, str) and alt.strip())):
+            raise ValueError("Panel: alt must say what the picture shows (a text, or alt(result) -> text) "
+                             f"when the panel draws one, got {alt!r}")
+        self.alt = alt
         self.controls = controls
+        self.continuous_update = bool(continuous_update)
         self.compute = compute
         self.draw = draw
         self.readout = readout
@@ -120,7 +158,7 @@ class Panel:
         self.figure = Figure(figsize=figsize, dpi=dpi) if draw else None
         if self.figure is not None:
             FigureCanvasAgg(self.figure)
-        self.image = widgets.Image(format="png")
+        self.image = PanelImage(format="png")
         self.text = widgets.HTML().add_class("r2-readout")
         self.note = widgets.HTML(KERNEL_NOTE, layout=widgets.Layout(display="none")).add_class("r2-kernel-note")
         self.result = None
@@ -128,6 +166,8 @@ class Panel:
         # view_key -> (the rendered figure without its animated artists, those artists in drawing order)
         self._backgrounds: OrderedDict = OrderedDict()
         for control in controls.values():
+            if control.has_trait("continuous_update"):  # sliders and text boxes; dropdowns and checkboxes have none
+                control.continuous_update = self.continuous_update
             control.observe(self._on_change, names="value")
 
     def values(self) -> dict[str, Any]:
@@ -140,7 +180,7 @@ class Panel:
             result = self.compute(**values)
         except ValueError as exc:
             self.error = str(exc)
-            self.text.value = f"&#9888; {self.error}"
+            self.text.value = f"&#9888; {html.escape(self.error)}"
             self.text.add_class("r2-error")
             return None
         self.error = None
@@ -150,7 +190,15 @@ class Panel:
         if self.figure is not None:
             self.draw(self.figure, result)
             self.image.value = self.render_png()
+            self.image.tooltip = self.alt_text(result)
         return result
+
+    def alt_text(self, result) -> str:
+        """The picture's text alternative for ``result``: ``alt`` (or ``alt(result)``) as one line of plain text."""
+        text = self.alt(result) if callable(self.alt) else self.alt
+        if not isinstance(text, str) or not text.strip():
+            raise ValueError(f"Panel: alt(result) must return a non-empty text, got {text!r}")
+        return " ".join(html.unescape(re.sub(r"<[^>]+>", " ", text)).split())
 
     def render_png(self) -> bytes:
         """The figure as PNG: one Agg render (or a kept background plus the animated artists), PIL encoding."""
