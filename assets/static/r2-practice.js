@@ -361,6 +361,19 @@
   // For the tests and the curious: the same check, on any Answer JSON and text.
   window.r2Practice = { check: function (answer, text) { return engine ? check(answer, text) : null; }, fmt: fmt };
 
-  if (document.readyState === "loading") document.addEventListener("DOMContentLoaded", start);
-  else start();
+  // The sidebar's toggle of a part with nested pages (the Practice part) is a <summary> holding only an
+  // icon: it gets the accessible name "pages of <its entry>", on every page (the sidebar is everywhere).
+  function nameToggles() {
+    document.querySelectorAll(".bd-sidenav summary").forEach(function (summary) {
+      if (summary.textContent.trim() || summary.getAttribute("aria-label")) return;
+      var entry = summary.parentElement && summary.parentElement.parentElement
+        ? summary.parentElement.parentElement.querySelector(":scope > a") : null;
+      summary.setAttribute("aria-label", "pages of " + (entry ? entry.textContent.trim() : "this section"));
+    });
+  }
+
+  function ready() { nameToggles(); start(); }
+
+  if (document.readyState === "loading") document.addEventListener("DOMContentLoaded", ready);
+  else ready();
 })();
