@@ -495,7 +495,7 @@ def _verify(params: Params, sol: Solution) -> list[Check]:
     cert = rank_certificate(sol.par)
     checks.append(Check("rank certificate of Y", cert["rank"] == r,
                         f"rank of Y stacked over {cert['samples']} random (q, qdd) = {cert['rank']}, "
-                        f"coefficients {r}, smallest/largest singular value {cert['smallest_over_largest_sv']:.1e}",
+                        f"coefficients {r}, smallest/largest singular value with unit columns {cert['smallest_over_largest_sv']:.1e}",
                         float(abs(cert["rank"] - r)), 0.0))
     count = coefficient_count(sol.robot.table, list(sol.robot.links), ref.params)
     checks.append(Check("coefficient count from Pinocchio alone", count == r,
