@@ -12,7 +12,6 @@ import functools
 import http.server
 import json
 import os
-import shutil
 import threading
 from contextlib import contextmanager
 from pathlib import Path
@@ -26,21 +25,8 @@ FAILURES = Path(os.environ.get("R2_BROWSER_FAILURES", ROOT / "_build" / "browser
 # the npm devDependency pinned in assets/package-lock.json, installed by `make vendor` (npm ci).
 AXE_DIR = ROOT / "assets" / "node_modules" / "axe-core"
 
-CHROMIUM = os.environ.get("R2_CHROMIUM", "/usr/bin/chromium")
-CHROMIUM_FLAGS = [
-    "--headless=new", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-    "--disable-component-update", "--disable-sync", "--no-first-run", "--disable-quic",
-    "--disable-dev-shm-usage",
-]
-
-
-def chromium_path() -> str:
-    """The Chromium executable, or a clear error that says how to install it."""
-    path = shutil.which(CHROMIUM) or (CHROMIUM if os.access(CHROMIUM, os.X_OK) else None)
-    if not path:
-        raise RuntimeError(f"Chromium not found at {CHROMIUM}: install Debian's package "
-                           "(`apt-get install chromium`, which `make test` does) or set R2_CHROMIUM")
-    return path
+# Debian's Chromium and its headless flags: one definition, shared with the exam printer.
+from helpers.practice.pdf import CHROMIUM_FLAGS, chromium_path  # noqa: E402
 
 
 def axe_source() -> str:

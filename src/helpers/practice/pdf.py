@@ -40,7 +40,7 @@ def chromium_path() -> str:
     path = shutil.which(CHROMIUM) or (CHROMIUM if os.access(CHROMIUM, os.X_OK) else None)
     if not path:
         raise RuntimeError(f"Chromium not found at {CHROMIUM}: `apt-get install chromium` "
-                           "(`make exam` does it) or set R2_CHROMIUM")
+                           "(`make exam` and `make test` do it) or set R2_CHROMIUM")
     return path
 
 
