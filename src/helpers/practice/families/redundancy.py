@@ -333,9 +333,11 @@ FAMILY = RedundancyFamily()
 # Text and figure
 # ---------------------------------------------------------------------------------------------------
 def _ranges_tex(params: Params) -> str:
-    return r",\quad ".join(
-        f"q_{i} \\in \\left[{pi_multiple(lo)},\\ {pi_multiple(hi)}\\right]"
-        for i, (lo, hi) in enumerate(zip(params.q_min, params.q_max), start=1))
+    """The joint ranges, two to a line (aligned), so that a 5R's fit a page's column and a phone's."""
+    ranges = [f"q_{i} &\\in \\left[{pi_multiple(lo)},\\ {pi_multiple(hi)}\\right]"
+              for i, (lo, hi) in enumerate(zip(params.q_min, params.q_max), start=1)]
+    rows = [",\\quad & ".join(ranges[i:i + 2]) for i in range(0, len(ranges), 2)]
+    return "\\begin{aligned} " + ", \\\\ ".join(rows) + " \\end{aligned}"
 
 
 def statement(params: Params) -> str:
