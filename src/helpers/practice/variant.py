@@ -209,3 +209,23 @@ def expression_answer(name: str, label: str, expr: sp.Expr, rng: np.random.Gener
     return Answer(name, label, "expression", unit, expression=plain(expr),
                   variables=tuple(s.name for s in symbols), points=points, values=values,
                   rtol=rtol, atol=atol, note=note)
+
+
+def worst_at_points(answers: Sequence[Answer], reference: Callable[[str, dict], float]) -> tuple[float, str, int]:
+    """An independent check of expression answers at their own sample points:
+
+        max over answers a, points x_k of |a.values[k] - reference(a.name, x_k)| / max(1, |reference(a.name, x_k)|),
+
+    with the answer where it is reached and the number of expression answers checked.
+    """
+    worst, where, count = 0.0, "", 0
+    for answer in answers:
+        if answer.kind != "expression":
+            continue
+        count += 1
+        for point, value in zip(answer.points, answer.values):
+            expected = reference(answer.name, point)
+            err = abs(value - expected) / max(1.0, abs(expected))
+            if err > worst or not where:
+                worst, where = err, answer.name
+    return worst, where, count

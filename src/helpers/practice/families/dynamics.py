@@ -37,7 +37,7 @@ import numpy as np
 import pinocchio as pin
 import sympy as sp
 
-from helpers.practice.variant import Answer, Check, Variant, expression_answer, number_answer
+from helpers.practice.variant import Answer, Check, Variant, expression_answer, number_answer, worst_at_points
 from helpers.robots.dh import DHTable, dh_table
 from helpers.robots.lagrange import coriolis_vector, gravity_vector, potential_energy_dh
 from helpers.robots.moving_frames import LinkInertia, LinkStep, inertia_from_steps, moving_frames, velocity_symbols
@@ -503,17 +503,9 @@ def _verify(params: Params, sol: Solution) -> list[Check]:
                         float(abs(count - r)), 0.0))
 
     # 3. every expression answer at its own sample points
-    worst, where = 0.0, ""
-    for answer in sol.answers:
-        if answer.kind != "expression":
-            continue
-        for point, value in zip(answer.points, answer.values):
-            expected = ref.quantity(answer.name, point)
-            err = abs(value - expected) / max(1.0, abs(expected))
-            if err > worst or not where:
-                worst, where = err, answer.name
+    worst, where, count = worst_at_points(sol.answers, ref.quantity)
     checks.append(Check("answers vs Pinocchio at their sample points", worst <= TOLERANCE,
-                        f"max relative error {worst:.1e} (at {where}) over {sum(a.kind == 'expression' for a in sol.answers)} "
+                        f"max relative error {worst:.1e} (at {where}) over {count} "
                         f"expressions x 5 points: M (CRBA), T_i and ^nw_n, ^nv_cn (body velocities), c (RNEA), "
                         f"g (generalized gravity); bound {TOLERANCE:g}", worst, TOLERANCE))
     return checks

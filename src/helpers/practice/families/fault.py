@@ -33,7 +33,7 @@ import sympy as sp
 
 from helpers.control.fault_sim import Fault, PDGravity, simulate_lsoda
 from helpers.control.residual import MomentumTerms, alpha, generalized_momentum, residual_from_momentum, residual_response
-from helpers.practice.variant import Answer, Check, Variant, expression_answer, number_answer, plain, vector_answer
+from helpers.practice.variant import Answer, Check, Variant, expression_answer, number_answer, plain, vector_answer, worst_at_points
 from helpers.robots.dh import DHTable, dh_table
 from helpers.robots.lagrange import RobotModel, coriolis_matrix, gravity_vector, potential_energy_dh
 from helpers.robots.moving_frames import LinkInertia, inertia_from_steps, moving_frames, velocity_symbols
@@ -349,16 +349,8 @@ def _verify(params: Params, sol: Solution) -> list[Check]:
     checks = []
     # 1. the model, p and alpha, at the answers' own sample points, against Pinocchio
     ref = _Reference(params)
-    worst, where, count = 0.0, "", 0
-    for answer in sol.answers:
-        if answer.kind != "expression" or answer.name.startswith("r"):
-            continue
-        count += 1
-        for point, value in zip(answer.points, answer.values):
-            expected = ref.quantity(answer.name, point)
-            err = abs(value - expected) / max(1.0, abs(expected))
-            if err > worst or not where:
-                worst, where = err, answer.name
+    model_answers = [a for a in sol.answers if not a.name.startswith("r")]   # r_j(t) is checked below, by simulation
+    worst, where, count = worst_at_points(model_answers, ref.quantity)
     checks.append(Check("M, c, g, p, alpha vs Pinocchio", worst <= TOLERANCE,
                         f"max relative error {worst:.1e} (at {where}) over {count} expressions x 5 points: CRBA, RNEA, "
                         f"generalized gravity, Coriolis matrix (alpha = g - C^T qd); bound {TOLERANCE:g}", worst, TOLERANCE))
