@@ -1,5 +1,6 @@
 """The shared slider panel: compute -> draw -> readout, and errors shown as messages."""
 import ipywidgets as widgets
+import numpy as np
 import pytest
 
 from helpers.ui.panel import Panel
@@ -78,3 +79,25 @@ def test_the_picture_state_lets_the_widget_view_show_the_tooltip():
     state = panel.image.get_state()
     assert state["_model_name"] == "ImageModel" and state["_view_name"] == "ImageView"
     assert state["description"] == "" and state["tooltip"] == "A bar"
+
+
+@pytest.mark.parametrize("slider", [
+    lambda: widgets.FloatSlider(value=0.6, min=-np.pi, max=np.pi, step=0.05),       # the browser snaps it to 0.6084
+    lambda: widgets.IntSlider(value=4, min=1, max=9, step=2),
+    lambda: widgets.FloatLogSlider(value=2.0, base=10, min=-2, max=2, step=0.5),
+])
+def test_a_value_off_its_slider_grid_is_refused(slider):
+    with pytest.raises(ValueError, match="'x'.*not on its slider's grid"):
+        Panel({"x": slider()}, lambda x: x)
+
+
+@pytest.mark.parametrize("slider", [
+    lambda: widgets.FloatSlider(value=0.6, min=-3.15, max=3.15, step=0.05),
+    lambda: widgets.FloatSlider(value=np.pi / 4, min=-np.pi, max=np.pi, step=np.pi / 60),
+    lambda: widgets.FloatLogSlider(value=1.0, base=10, min=-2, max=2, step=0.5),
+])
+def test_a_value_on_its_slider_grid_is_kept(slider):
+    control = slider()
+    value = control.value
+    Panel({"x": control}, lambda x: x)
+    assert control.value == value

@@ -41,6 +41,7 @@ from __future__ import annotations
 
 import html
 import io
+import math
 import re
 import weakref
 from collections import OrderedDict
@@ -71,6 +72,24 @@ class PanelImage(widgets.Image):
     """
 
     description = Unicode("", help="Always empty: lets the view show the tooltip").tag(sync=True)
+
+
+def on_step_grid(name: str, control) -> None:
+    """A slider's value must lie on its grid min + k step (k an integer).
+
+    The browser's slider (noUiSlider) snaps an off-grid value to the nearest grid point when it
+    renders, and a slider that follows the drag sends that snapped value back at once: the panel would
+    then show numbers for a value nobody chose (e.g. q2 = 0.6084 for 0.6 on a grid from -pi by 0.05).
+    """
+    if not all(control.has_trait(t) for t in ("min", "step", "value")) or not control.step:
+        return
+    value = control.value
+    if isinstance(control, widgets.FloatLogSlider):  # min, max and step are exponents of base
+        value = math.log(value, control.base) if value > 0 else float("nan")
+    k = (value - control.min) / control.step
+    if not abs(k - round(k)) <= 1e-6:
+        raise ValueError(f"control {name!r}: value {control.value} is not on its slider's grid min + k step "
+                         f"(min {control.min}, step {control.step}): the browser would snap it")
 
 
 #: A panel follows the drag (continuous_update) while its update stays under this, p95 [ms].
@@ -165,7 +184,8 @@ class Panel:
         self.error: str | None = None
         # view_key -> (the rendered figure without its animated artists, those artists in drawing order)
         self._backgrounds: OrderedDict = OrderedDict()
-        for control in controls.values():
+        for name, control in controls.items():
+            on_step_grid(name, control)
             if control.has_trait("continuous_update"):  # sliders and text boxes; dropdowns and checkboxes have none
                 control.continuous_update = self.continuous_update
             control.observe(self._on_change, names="value")

@@ -161,7 +161,8 @@ def build_panel() -> Panel:
         "K_P": slider(20.0, 1.0, 100.0, 1.0, "K_P"),
         "K_D": slider(4.0, 0.2, 20.0, 0.2, "K_D"),
         "K": slider(50.0, 5.0, 500.0, 5.0, "K"),
-        "theta_d1": slider(math.pi / 4, -math.pi, math.pi, 0.05, "θ_d1"),
-        "theta_d2": slider(-math.pi / 6, -math.pi, math.pi, 0.05, "θ_d2"),
+        # steps of pi/60 (3 degrees), so that pi/4 and -pi/6 lie on the sliders' grids
+        "theta_d1": slider(math.pi / 4, -math.pi, math.pi, math.pi / 60, "θ_d1"),
+        "theta_d2": slider(-math.pi / 6, -math.pi, math.pi, math.pi / 60, "θ_d2"),
     }
     return Panel(controls, compute, draw, readout, figsize=(6.5, 4.5), alt=picture_alt)
