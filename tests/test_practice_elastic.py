@@ -10,7 +10,6 @@ import json
 import math
 import subprocess
 import sys
-import time
 
 import numpy as np
 import pytest
@@ -20,6 +19,7 @@ from matplotlib.figure import Figure
 from helpers.control.elastic_pd import PDGains, damping_power, equilibria, lyapunov
 from helpers.exams.june2024.ex3_panel import ELASTIC, GAINS, LINKS
 from helpers.practice.families.elastic import FAMILY, Params, june2024_params
+from practice_variants import generate_timed
 from helpers.practice.variant import generate, run
 from helpers.robots.elastic import planar_2r_elastic
 
@@ -28,14 +28,7 @@ SEEDS = range(50)
 
 @pytest.fixture(scope="module")
 def variants():
-    out, times = {}, {}
-    for seed in SEEDS:
-        start = time.perf_counter()
-        out[seed] = generate("ex3", seed)
-        times[seed] = time.perf_counter() - start
-    print(f"\nex3: 50 variants in {sum(times.values()):.1f} s, slowest {max(times.values()):.2f} s, "
-          f"median {np.median(list(times.values())):.2f} s")
-    return out
+    return generate_timed("ex3", SEEDS)
 
 
 def answers(v):

@@ -8,7 +8,6 @@ import io
 import json
 import subprocess
 import sys
-import time
 
 import numpy as np
 import pytest
@@ -16,6 +15,7 @@ from matplotlib.figure import Figure
 
 from helpers.exams.june2024 import ex2
 from helpers.practice.families.redundancy import FAMILY, Params, june2024_params
+from practice_variants import generate_timed
 from helpers.practice.variant import generate, run
 
 SEEDS = range(50)
@@ -23,14 +23,7 @@ SEEDS = range(50)
 
 @pytest.fixture(scope="module")
 def variants():
-    out, times = {}, {}
-    for seed in SEEDS:
-        start = time.perf_counter()
-        out[seed] = generate("ex2", seed)
-        times[seed] = time.perf_counter() - start
-    print(f"\nex2: 50 variants in {sum(times.values()):.1f} s, slowest {max(times.values()):.2f} s, "
-          f"median {np.median(list(times.values())):.2f} s")
-    return out
+    return generate_timed("ex2", SEEDS)
 
 
 def test_fifty_seeds_give_fifty_verified_variants(variants):
