@@ -11,6 +11,11 @@ parts:
       - file: notebooks/ex2_pointing
       - file: notebooks/ex3_elastic_pd
       - file: notebooks/ex4_fault_residual
+  # The course's other classic kinds of exercise, each worked in a notebook (the practice edition drops
+  # this part too: scripts/book_config.py SOLUTION_PARTS).
+  - caption: Further worked exercises
+    chapters:
+      - file: book/further
   # Generated from fixed seeds by scripts/make_practice_pages.py (helpers.practice.pages.SEEDS): the
   # glob takes whatever variant pages that wrote, so regenerating never needs an edit here.
   - caption: Practice

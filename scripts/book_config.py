@@ -17,7 +17,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 # The parts of _toc.yml whose pages are worked solutions: the practice edition leaves them out. Every
 # other part (the exam, the notation, the practice pages, any part added later) stays in it.
-SOLUTION_PARTS = ("Worked exercises", "Corrections")
+SOLUTION_PARTS = ("Worked exercises", "Further worked exercises", "Corrections")
 
 
 def toc_files(entry: dict) -> list[str]:

@@ -165,12 +165,13 @@ def test_the_practice_toc_drops_the_solution_parts_only():
     toc = {"format": "jb-book", "root": "book/intro", "parts": [
         {"caption": "The exam", "chapters": [{"file": "book/exam"}]},
         {"caption": "Worked exercises", "chapters": [{"file": "notebooks/a", "sections": [{"file": "notebooks/b"}]}]},
+        {"caption": "Further worked exercises", "chapters": [{"file": "book/further"}, {"file": "notebooks/c"}]},
         {"caption": "Something new", "chapters": [{"file": "book/practice/x"}]},
         {"caption": "Corrections", "chapters": [{"file": "book/errata"}]},
     ]}
     kept, dropped = book_config.practice_toc(toc)
     assert [p["caption"] for p in kept["parts"]] == ["The exam", "Something new"]
     assert kept["root"] == "book/intro"
-    assert sorted(dropped) == ["book/errata", "notebooks/a", "notebooks/b"]
+    assert sorted(dropped) == ["book/errata", "book/further", "notebooks/a", "notebooks/b", "notebooks/c"]
     with pytest.raises(SystemExit, match="Corrections"):
-        book_config.practice_toc({**toc, "parts": toc["parts"][:3]})
+        book_config.practice_toc({**toc, "parts": toc["parts"][:4]})

@@ -10,12 +10,21 @@ An ``Answer`` is one quantity a student types:
   the symbols it may use; ``points`` are sample points of those variables and ``values`` the correct
   expression's values there, so that a page can check a typed expression with no CAS: evaluate it at
   each point and compare with the same tolerance.
+
+A ``vector`` with a ``shape`` (rows, columns) is a matrix, its ``value`` read row by row.
+
+Each answer may carry ``mistakes``: typical wrong answers that the library computes (q̇_H typed for q̇,
+the sign of e flipped, Jᵀ for J, the PD equilibrium without gravity ...), each with the message that
+names it. A checker that finds a typed answer wrong compares it with each mistake under the answer's
+own tolerance, and shows the first one that matches. ``with_mistakes`` builds them and drops a
+mistake that coincides with the right answer (or with an earlier mistake) for that variant, so a
+message is never shown for an answer that is right.
 """
 from __future__ import annotations
 
 import json
 import math
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from typing import Any, Callable, Literal, Protocol, Sequence
 
 import numpy as np
@@ -26,6 +35,21 @@ KINDS = ("number", "vector", "expression")
 N_POINTS = 5
 #: How many draws a family may reject before ``generate`` gives up on a seed.
 MAX_DRAWS = 200
+
+
+@dataclass(frozen=True)
+class Mistake:
+    """A typical wrong answer and what it is: ``value`` for a number or vector answer, ``values`` (at
+    the answer's own sample points) for an expression answer."""
+    name: str                      # key, unique within the answer: "qd_H", "sign_e", "J_transposed"
+    message: str                   # shown to the student, e.g. "this is q̇_H, the command without feedback"
+    value: float | tuple[float, ...] | None = None
+    values: tuple[float, ...] = ()
+
+    def to_json(self) -> dict:
+        return {"name": self.name, "message": self.message,
+                "value": list(self.value) if isinstance(self.value, tuple) else self.value,
+                "values": list(self.values)}
 
 
 @dataclass(frozen=True)
@@ -42,6 +66,8 @@ class Answer:
     rtol: float = 1e-3
     atol: float = 1e-6
     note: str = ""                 # what the statement fixes, e.g. "the basis of rho named in the statement"
+    shape: tuple[int, ...] = ()    # a vector that is a matrix: (rows, columns), value row by row
+    mistakes: tuple[Mistake, ...] = ()
 
     def __post_init__(self):
         if self.kind not in KINDS:
@@ -51,6 +77,9 @@ class Answer:
                 raise ValueError(f"answer {self.name!r}: an expression needs its text, points and values")
         elif self.value is None:
             raise ValueError(f"answer {self.name!r}: a {self.kind} needs its value")
+        if self.shape and (self.kind != "vector" or math.prod(self.shape) != len(self.value)):
+            raise ValueError(f"answer {self.name!r}: shape {self.shape} does not fit a {self.kind} "
+                             f"of {len(self.value) if isinstance(self.value, tuple) else 1} entries")
 
     def to_json(self) -> dict:
         d = asdict(self)
@@ -59,6 +88,8 @@ class Answer:
         d["variables"] = list(self.variables)
         if isinstance(self.value, tuple):
             d["value"] = list(self.value)
+        d["shape"] = list(self.shape)
+        d["mistakes"] = [m.to_json() for m in self.mistakes]
         return d
 
 
@@ -173,11 +204,16 @@ def number_answer(name: str, label: str, value: float, unit: str = "", rtol: flo
 
 
 def vector_answer(name: str, label: str, value, unit: str = "", rtol: float = 1e-3,
-                  atol: float = 1e-4, note: str = "") -> Answer:
-    v = tuple(round(float(x), 12) for x in np.asarray(value, dtype=float).reshape(-1))
+                  atol: float = 1e-4, note: str = "", matrix: bool = False) -> Answer:
+    """A vector answer; with ``matrix=True`` a 2-D ``value`` keeps its shape (entries row by row)."""
+    array = np.asarray(value, dtype=float)
+    if matrix and array.ndim != 2:
+        raise ValueError(f"answer {name!r}: a matrix needs a 2-D value, got shape {array.shape}")
+    v = tuple(round(float(x), 12) for x in array.reshape(-1))
     if not all(math.isfinite(x) for x in v):
         raise ValueError(f"answer {name!r}: value must be finite, got {v}")
-    return Answer(name, label, "vector", unit, value=v, rtol=rtol, atol=atol, note=note)
+    return Answer(name, label, "vector", unit, value=v, rtol=rtol, atol=atol, note=note,
+                  shape=tuple(array.shape) if matrix else ())
 
 
 def sample_point(symbols: Sequence[sp.Symbol], rng: np.random.Generator) -> dict[str, float]:
@@ -209,6 +245,55 @@ def expression_answer(name: str, label: str, expr: sp.Expr, rng: np.random.Gener
     return Answer(name, label, "expression", unit, expression=plain(expr),
                   variables=tuple(s.name for s in symbols), points=points, values=values,
                   rtol=rtol, atol=atol, note=note)
+
+
+def _close(a: Sequence[float], b: Sequence[float], answer: Answer) -> bool:
+    """Every entry of ``a`` within the answer's tolerance of ``b``: |a - b| <= atol + rtol |b|."""
+    return len(a) == len(b) and all(abs(x - y) <= answer.atol + answer.rtol * abs(y) for x, y in zip(a, b))
+
+
+def with_mistakes(answer: Answer, *mistakes: tuple[str, str, Any]) -> Answer:
+    """``answer`` with its typical mistakes, each given as ``(name, message, wrong)``.
+
+    ``wrong`` is what the mistake gives: a number or an array for a number or vector answer (a matrix
+    in its own shape), a sympy expression in the answer's variables for an expression answer (it is
+    evaluated at the answer's sample points). A mistake whose values coincide with the right answer's,
+    or with those of a mistake kept before it, under the answer's tolerance, is dropped for this
+    variant: it could never be told apart, so its message would be shown for a right answer.
+    """
+    right = (answer.values if answer.kind == "expression"
+             else answer.value if isinstance(answer.value, tuple) else (answer.value,))
+    kept: list[Mistake] = list(answer.mistakes)
+    seen = [tuple(m.values) if answer.kind == "expression"
+            else m.value if isinstance(m.value, tuple) else (m.value,) for m in kept]
+    for name, message, wrong in mistakes:
+        if any(m.name == name for m in kept):
+            raise ValueError(f"answer {answer.name!r}: mistake {name!r} declared twice")
+        if answer.kind == "expression":
+            symbols = [sp.Symbol(v) for v in answer.variables]
+            expr = sp.sympify(wrong).subs({sp.Symbol(v, **a): sp.Symbol(v) for v in answer.variables
+                                           for a in ({"positive": True}, {"real": True})})
+            extra = expr.free_symbols - set(symbols)
+            if extra:
+                raise ValueError(f"answer {answer.name!r}: mistake {name!r} uses {sorted(map(str, extra))} "
+                                 "beyond the answer's variables")
+            f = sp.lambdify(symbols, expr, modules="math")
+            values = tuple(round(float(f(*(p[v] for v in answer.variables))), 12) for p in answer.points)
+            entries, mistake = values, Mistake(name, message, values=values)
+        else:
+            array = np.asarray(wrong, dtype=float).reshape(-1)
+            entries = tuple(round(float(x), 12) for x in array)
+            if len(entries) != len(right):
+                raise ValueError(f"answer {answer.name!r}: mistake {name!r} has {len(entries)} entries, "
+                                 f"the answer {len(right)}")
+            mistake = Mistake(name, message, value=entries if answer.kind == "vector" else entries[0])
+        if not all(math.isfinite(x) for x in entries):
+            raise ValueError(f"answer {answer.name!r}: mistake {name!r} is not finite")
+        if _close(entries, right, answer) or any(_close(entries, s, answer) for s in seen):
+            continue
+        kept.append(mistake)
+        seen.append(entries)
+    return replace(answer, mistakes=tuple(kept))
 
 
 def worst_at_points(answers: Sequence[Answer], reference: Callable[[str, dict], float]) -> tuple[float, str, int]:
