@@ -121,7 +121,7 @@ def vectors(n):
 
 CASES = [
     # helpers.robots: the link data of the moving-frames recursion
-    ("LinkInertia m", lambda v: LinkInertia(v, sp.zeros(3, 1), sp.eye(3)), POSITIVE + (sp.Symbol("m", negative=True),), "m"),
+    ("LinkInertia m", lambda v: LinkInertia(v, sp.zeros(3, 1), sp.eye(3)), NONNEGATIVE + (sp.Symbol("m", negative=True),), "m"),
     ("LinkInertia r_c", lambda v: LinkInertia(m, v, sp.eye(3)),
      (sp.Matrix([0, 0]), sp.Matrix([NAN, 0, 0]), sp.Matrix([0, sp.oo, 0])), "r_c"),
     ("LinkInertia I_c", lambda v: LinkInertia(m, sp.zeros(3, 1), v),
@@ -150,7 +150,7 @@ CASES = [
     ("PlanarArm.p q", lambda v: arm().p(v), vectors(4), "q"),
     ("PlanarArm.J_p q", lambda v: arm().J_p(v), vectors(4), "q"),
     ("PinocchioBuilder values", lambda v: pinocchio_2r()[1].model(two_r_values(m2=v)), SCALAR, "m2"),
-    ("PinocchioBuilder mass", lambda v: pinocchio_2r()[1].model(two_r_values(m2=v)), (0.0, -1.0), "mass of link 2"),
+    ("PinocchioBuilder mass", lambda v: pinocchio_2r()[1].model(two_r_values(m2=v)), (-1.0, -1e-9), "mass of link 2"),
     ("PinocchioBuilder inertia", lambda v: pinocchio_2r()[1].model(two_r_values(I_1z=v)), (-0.5,), "I_c of link 1"),
     ("crba_M q", lambda v: pinocchio_model.crba_M(pinocchio_2r()[1].model(two_r_values()), v), vectors(2), "q"),
     # helpers.control: the pointing task

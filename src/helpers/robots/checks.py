@@ -12,7 +12,15 @@ minimum), ``finite_vector`` (n finite entries), ``positive_vector``, ``finite_ar
 Symbolic checks (sympy data, e.g. the DH table or a link's inertia): a symbolic entry cannot be
 checked numerically, so only what is decided is checked: a number entry must be finite and in
 range, and a symbol whose assumptions contradict the requirement (``negative=True`` for a mass) is
-refused. ``finite_expr``, ``positive_expr``, ``inertia_tensor``.
+refused. ``finite_expr``, ``positive_expr``, ``nonnegative_expr``, ``inertia_tensor``.
+
+Physical limits of a link's mass m: m >= 0, and m = 0 is a real link. Published robot data gives
+massless links: the Robotics Toolbox's Puma 560 (Corke's parameters) has link 1 with m = 0 and
+I = diag(0, 0.35, 0), its mass carried by the base and only its inertia about the joint axis
+mattering. A massless link contributes 1/2 w^T I w to the kinetic energy and nothing to gravity;
+its centre-of-mass offset multiplies m everywhere (m |v_c|^2, m g^T r_c), so it has no effect.
+Pinocchio and the toolbox accept such links. A negative mass is refused: it has no physical meaning
+and would make M(q) indefinite.
 
 Physical limits of an inertia tensor I (about the centre of mass): it is symmetric and positive
 semidefinite. Semidefinite, not definite, because a point mass (I = 0) and a thin rod
@@ -156,6 +164,14 @@ def positive_expr(x, name: str) -> sp.Expr:
     expr = finite_expr(x, name)
     if expr.is_positive is False:
         raise ValueError(f"{name} must be > 0, got {expr}")
+    return expr
+
+
+def nonnegative_expr(x, name: str) -> sp.Expr:
+    """x >= 0 where it can be decided: a number must be >= 0; a symbol known to be < 0 is refused."""
+    expr = finite_expr(x, name)
+    if expr.is_nonnegative is False:
+        raise ValueError(f"{name} must be >= 0, got {expr}")
     return expr
 
 

@@ -45,7 +45,12 @@ class DHRow:
 
 @dataclass(frozen=True)
 class DHTable:
-    """A serial chain: its DH rows and the joint variables q = (q_1, ..., q_n)."""
+    """A serial chain: its DH rows and the joint variables q = (q_1, ..., q_n).
+
+    Row i holds q_i in theta_i (revolute) or d_i (prismatic), plus a constant offset when the data
+    has one (theta_i = q_i + offset_i, as the Robotics Toolbox writes its tables); no other row
+    entry may depend on a joint variable.
+    """
 
     rows: tuple[DHRow, ...]
     q: tuple[sp.Symbol, ...]
@@ -54,12 +59,16 @@ class DHTable:
         if len(self.rows) != len(self.q):
             raise ValueError(f"{len(self.rows)} DH rows but {len(self.q)} joint variables")
         for i, (row, qi) in enumerate(zip(self.rows, self.q), start=1):
+            name = "theta" if row.joint == "R" else "d"
             variable = row.theta if row.joint == "R" else row.d
-            if variable != qi:
-                raise ValueError(
-                    f"row {i} is a {row.joint} joint, so its "
-                    f"{'theta' if row.joint == 'R' else 'd'} must be q_{i} = {qi}, got {variable}"
-                )
+            offset = sp.expand(variable - qi)
+            if offset.free_symbols & set(self.q):
+                raise ValueError(f"row {i} is a {row.joint} joint, so its {name} must be q_{i} = {qi} "
+                                 f"plus a constant offset, got {variable}")
+            constants = (row.alpha, row.a, row.d) if row.joint == "R" else (row.alpha, row.a, row.theta)
+            for entry_name, entry in zip(("alpha", "a", "d" if row.joint == "R" else "theta"), constants):
+                if sp.sympify(entry).free_symbols & set(self.q):
+                    raise ValueError(f"row {i}: {entry_name} = {entry} depends on a joint variable")
 
     @property
     def n(self) -> int:
@@ -79,8 +88,9 @@ def joint_symbols(n: int, name: str = "q") -> tuple[sp.Symbol, ...]:
 def dh_table(rows: list[tuple], joint_types: str, q: tuple[sp.Symbol, ...] | None = None) -> DHTable:
     """Build a DH table from rows ``(alpha, a, d, theta)``.
 
-    For a revolute joint write ``None`` for theta (it becomes q_i, plus nothing); for a prismatic
-    joint write ``None`` for d. Constant offsets can be given as ``('+', offset)``: ``theta = q_i + offset``.
+    For a revolute joint write ``None`` for theta (it becomes q_i); for a prismatic joint write
+    ``None`` for d. A constant offset is ``('+', offset)`` in the joint variable's place:
+    ``theta_i = q_i + offset`` (revolute) or ``d_i = q_i + offset`` (prismatic).
     """
     if len(rows) != len(joint_types):
         raise ValueError(f"{len(rows)} rows but joint types {joint_types!r}")

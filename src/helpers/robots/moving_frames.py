@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 
 import sympy as sp
 
-from helpers.robots.checks import expr_vector, inertia_tensor, positive_expr
+from helpers.robots.checks import expr_vector, inertia_tensor, nonnegative_expr
 from helpers.robots.dh import DHTable, r_prev_in_moving, rotation
 from helpers.robots.dh_ring import NotPolynomial, build_ring, inertia_polys, link_jacobians
 
@@ -37,8 +37,15 @@ class LinkInertia:
     """Inertial data of link i, in its own DH frame i.
 
     ``m``: mass; ``r_c``: ^ir_ci, the CoM position from the origin O_i; ``I_c``: ^iI_ci, the 3x3
-    inertia tensor about the CoM. Checked where numbers or assumptions decide (``helpers.robots.checks``):
-    m > 0, r_c finite, I_c symmetric with a diagonal >= 0, positive semidefinite when numeric.
+    inertia tensor about the CoM. Checked where numbers or assumptions decide (``helpers.robots.checks``),
+    each rule for its reason:
+
+    - m >= 0: a negative mass has no meaning, but m = 0 is a real link in published data (the
+      Robotics Toolbox's Puma 560, link 1: m = 0, I = diag(0, 0.35, 0)); its r_c then has no effect,
+      since it enters only through m (m |v_c|^2, m g^T r_c);
+    - r_c finite;
+    - I_c symmetric (an inertia tensor is), diagonal >= 0 (a moment of inertia is a sum of m r^2),
+      positive semidefinite when numeric (a point mass and a thin rod are semidefinite, not definite).
     """
 
     m: sp.Expr
@@ -46,7 +53,7 @@ class LinkInertia:
     I_c: sp.Matrix
 
     def __post_init__(self):
-        positive_expr(self.m, "m")
+        nonnegative_expr(self.m, "m")
         expr_vector(self.r_c, 3, "r_c")
         inertia_tensor(self.I_c, "I_c")
 

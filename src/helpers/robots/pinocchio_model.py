@@ -80,13 +80,14 @@ class PinocchioBuilder:
     def model(self, values, physical: bool = True) -> pin.Model:
         """The model for ``values``: a dict {symbol: number} or a sequence in the order of params.
 
-        With ``physical`` every link must get a mass > 0 and a positive semidefinite inertia tensor
+        With ``physical`` every link must get a mass >= 0 (a massless link is real data:
+        ``helpers.robots.checks``) and a positive semidefinite inertia tensor
         (``checks.inertia_tensor``); ``physical=False`` allows any numbers (a rank computation).
         """
         x = self.numbers(values)
         if physical:
             for i in range(self.table.n):
-                checks.positive(x[17 * i + 4], f"values: the mass of link {i + 1}")
+                checks.nonnegative(x[17 * i + 4], f"values: the mass of link {i + 1}")
                 checks.inertia_tensor(x[17 * i + 8: 17 * i + 17].reshape(3, 3).tolist(), f"values: I_c of link {i + 1}")
         model = pin.Model()
         parent, placement = 0, pin.SE3.Identity()
