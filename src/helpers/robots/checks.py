@@ -127,6 +127,12 @@ def parameter_values(params: Sequence, values, name: str = "values") -> list[flo
     values = list(values) if not isinstance(values, np.ndarray) else list(values.reshape(-1))
     if len(values) != len(params):
         raise ValueError(f"{name}: expected {len(params)} parameter values, got {len(values)}")
+    try:  # the common case in one step (this runs on every numeric call of a model)
+        out = [float(v) for v in values if not isinstance(v, (bool, np.bool_))]
+    except (TypeError, ValueError):
+        out = []
+    if len(out) == len(values) and all(map(math.isfinite, out)):
+        return out
     return [finite_number(v, f"{name}[{p}]") for p, v in zip(params, values)]
 
 

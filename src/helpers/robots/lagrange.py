@@ -166,6 +166,7 @@ class RobotModel:
                     params = set().union(*(x.free_symbols for x in (*M, *g)))
                 params = sorted(set(params) - set(q) - set(qd), key=lambda x: x.name)
         model = cls(tuple(q), tuple(qd), M, c, g, S, tuple(params))
+        model._numeric["dh"] = (table, links, g0)  # M_num, c_num, g_num compile from these (dynamics_code)
         if christoffel is not None:  # S_num and c_num evaluate the c_ijk on their polynomials
             numeric = _ChristoffelNumeric(christoffel, tuple(q), tuple(params), n)
             model._numeric["S"], model._numeric["c"] = numeric.S, numeric.c
@@ -190,9 +191,32 @@ class RobotModel:
         """``x`` as a float vector of n finite entries, or a ValueError that names it."""
         return checks.finite_vector(x, self.n, name)
 
+    def compiled(self):
+        """The compiled M, c and g of a model made by ``from_dh`` (``dynamics_code``: straight-line C
+        from the Jacobian form of Newton-Euler, a few hundred operations), built on first use; None
+        for other models, or when the DH data hold a symbol that is not among ``params``."""
+        if "compiled" not in self._numeric:
+            from helpers.robots.dynamics_code import CompiledDynamics
+
+            dh, fast = self._numeric.get("dh"), None
+            if dh is not None:
+                table, links, g0 = dh
+                kept = set(self.params) | set(self.q)
+                unused = _data_symbols(table, links, g0) - kept
+                used = set().union(*(x.free_symbols for x in (*self.M, *self.g)))
+                if not unused & used:  # e.g. I_1x of a link turning about z only: absent from M, c, g
+                    table, links, g0 = _substituted(table, links, g0, {s: 0 for s in unused})
+                    fast = CompiledDynamics(table, links, g0, self.qd, self.params)
+            self._numeric["compiled"] = fast
+        return self._numeric["compiled"]
+
     def M_num(self, q, values=None) -> np.ndarray:
+        """M(q) for these parameter values: compiled code for a ``from_dh`` model, else lambdified."""
+        p = self.param_values(values)
+        if (fast := self.compiled()) is not None:
+            return fast.M(q, p)
         f = self._function("M", self.M, (self.q, self.params))
-        return np.array(f(self.checked_vector(q, "q"), self.param_values(values)), dtype=float)
+        return np.array(f(self.checked_vector(q, "q"), p), dtype=float)
 
     def M_function(self, values=None, prefer: str = "C") -> Callable[[np.ndarray], np.ndarray]:
         """q -> M(q) with the parameter values bound: the matrix of ``M_num``, by code generated once.
@@ -203,6 +227,9 @@ class RobotModel:
         """
         from helpers.robots.codegen import CompiledMatrix, fast_matrix_function
 
+        fast = self.compiled() if prefer == "C" else None
+        if fast is not None and fast.kind == "C":  # the from_dh program, already compiled
+            return fast._f["M"].bind_rest(self.param_values(values))
         key = f"M_fast_{prefer}"
         if key not in self._numeric:
             self._numeric[key] = fast_matrix_function(self.M, (self.q, self.params), prefer)
@@ -212,12 +239,18 @@ class RobotModel:
         return lambda q: f(q, p)
 
     def c_num(self, q, qd, values=None) -> np.ndarray:
+        p = self.param_values(values)
+        if (fast := self.compiled()) is not None:
+            return fast.c(q, qd, p)
         f = self._function("c", self.c, (self.q, self.qd, self.params))
-        return np.array(f(self.checked_vector(q, "q"), self.checked_vector(qd, "qd"), self.param_values(values)), dtype=float).reshape(-1)
+        return np.array(f(self.checked_vector(q, "q"), self.checked_vector(qd, "qd"), p), dtype=float).reshape(-1)
 
     def g_num(self, q, values=None) -> np.ndarray:
+        p = self.param_values(values)
+        if (fast := self.compiled()) is not None:
+            return fast.g(q, p)
         f = self._function("g", self.g, (self.q, self.params))
-        return np.array(f(self.checked_vector(q, "q"), self.param_values(values)), dtype=float).reshape(-1)
+        return np.array(f(self.checked_vector(q, "q"), p), dtype=float).reshape(-1)
 
     def S_num(self, q, qd, values=None) -> np.ndarray:
         f = self._function("S", self.S, (self.q, self.qd, self.params))
@@ -284,6 +317,25 @@ def _exact_data(table: DHTable, links: list[LinkInertia], g0):
     rows = tuple(DHRow(exact(r.alpha), exact(r.a), exact(r.d), exact(r.theta), r.joint) for r in table.rows)
     links = [LinkInertia(exact(L.m), sp.Matrix(L.r_c).applyfunc(exact), sp.Matrix(L.I_c).applyfunc(exact)) for L in links]
     return DHTable(rows, table.q), links, (g0.applyfunc(exact) if g0 is not None else None)
+
+
+def _data_symbols(table: DHTable, links: list[LinkInertia], g0) -> set:
+    data = [x for row in table.rows for x in (row.alpha, row.a, row.d, row.theta)]
+    data += [x for link in links for x in (link.m, *sp.Matrix(link.r_c), *sp.Matrix(link.I_c))]
+    data += list(g0) if g0 is not None else []
+    return set().union(*(sp.sympify(x).free_symbols for x in data))
+
+
+def _substituted(table: DHTable, links: list[LinkInertia], g0, values: dict):
+    """The DH rows, links and g0 with some symbols replaced (by the numbers in ``values``)."""
+    if not values:
+        return table, links, g0
+    from helpers.robots.dh import DHRow
+
+    sub = lambda e: sp.sympify(e).xreplace(values)  # noqa: E731
+    rows = tuple(DHRow(sub(r.alpha), sub(r.a), sub(r.d), sub(r.theta), r.joint) for r in table.rows)
+    links = [LinkInertia(sub(L.m), sp.Matrix(L.r_c).applyfunc(sub), sp.Matrix(L.I_c).applyfunc(sub)) for L in links]
+    return DHTable(rows, table.q), links, (g0.applyfunc(sub) if g0 is not None else None)
 
 
 def _terms_from_energy_exprs(T, U, q, qd):

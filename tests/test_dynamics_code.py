@@ -1,0 +1,131 @@
+"""The compiled dynamics of a DH robot (robots.dynamics_code), against Pinocchio's CRBA, RNEA and
+gravity, which share no code with it, and against the symbolic model of the same robot."""
+import numpy as np
+import pinocchio as pin
+import pytest
+import sympy as sp
+
+from helpers.robots.catalog import puma_like_6r
+from helpers.robots.dh import dh_table
+from helpers.robots.dynamics_code import CompiledDynamics, Tape, inertia_program
+from helpers.robots.lagrange import RobotModel
+from helpers.robots.moving_frames import LinkInertia, velocity_symbols
+from helpers.robots.pinocchio_model import PinocchioBuilder
+
+G0 = (0.0, 0.0, -9.81)
+
+
+def rpr_robot():
+    """An RPR arm with off-axis centres of mass and full inertia tensors (no symmetry to hide a sign)."""
+    table = dh_table([(sp.pi / 2, 0.1, 0.4, None), (-sp.pi / 2, 0, None, sp.pi / 2), (0, 0.3, 0.05, None)], "RPR")
+    links = [LinkInertia(m, sp.Matrix(r), sp.Matrix(I)) for m, r, I in [
+        (3.0, [0.02, -0.1, 0.05], [[0.2, 0.01, 0.0], [0.01, 0.15, 0.02], [0.0, 0.02, 0.1]]),
+        (2.0, [0.0, 0.03, -0.2], [[0.05, 0.0, 0.01], [0.0, 0.05, 0.0], [0.01, 0.0, 0.01]]),
+        (1.0, [-0.15, 0.01, 0.0], [[0.01, 0.0, 0.0], [0.0, 0.02, 0.003], [0.0, 0.003, 0.02]])]]
+    return table, links, {}
+
+
+def puma_generic():
+    robot = puma_like_6r("generic")
+    rng = np.random.default_rng(6)
+    # physical values: a positive mass, and a tensor diag + a small symmetric part (positive definite)
+    values = {s: float(rng.uniform(0.05, 0.5)) for s in robot.params}
+    for s in robot.params:
+        if s.name.startswith("I") and s.name[-2] != s.name[-1] and len(s.name) > 3:
+            values[s] = float(rng.uniform(-0.01, 0.01))
+    return robot.table, robot.links, values
+
+
+@pytest.fixture(scope="module", params=["RPR", "PUMA-like 6R, generic links"])
+def robot(request):
+    table, links, values = rpr_robot() if request.param == "RPR" else puma_generic()
+    params = sorted(values, key=lambda s: s.name)
+    fast = CompiledDynamics(table, links, G0, velocity_symbols(table.q), params)
+    builder = PinocchioBuilder(table, links, params)
+    model = builder.model([values[s] for s in params])
+    model.gravity = pin.Motion(np.array(G0), np.zeros(3))
+    return table, fast, [values[s] for s in params], model
+
+
+def test_M_c_g_equal_pinocchio(robot):
+    table, fast, p, model = robot
+    data, rng, n = model.createData(), np.random.default_rng(7), table.n
+    worst = 0.0
+    for _ in range(25):
+        q, qd, qdd = rng.uniform(-2, 2, n), rng.uniform(-2, 2, n), rng.uniform(-2, 2, n)
+        M = fast.M(q, p)
+        tau = M @ qdd + fast.c(q, qd, p) + fast.g(q, p)
+        worst = max(worst, np.abs(M - pin.crba(model, data, q)).max(),
+                    np.abs(tau - pin.rnea(model, data, q, qd, qdd)).max(),
+                    np.abs(fast.g(q, p) - pin.computeGeneralizedGravity(model, data, q)).max())
+    assert worst < 1e-11, worst
+
+
+def test_the_program_is_the_symbolic_M():
+    """The exam-style 2R with symbolic parameters: the program's M, expanded, is the textbook M."""
+    l1, m1, m2, d1, d2, I1, I2 = sp.symbols("l1 m1 m2 d1 d2 I1 I2", positive=True)
+    table = dh_table([(0, l1, 0, None), (0, sp.Symbol("l2", positive=True), 0, None)], "RR")
+    links = [LinkInertia(m1, sp.Matrix([d1 - l1, 0, 0]), sp.diag(0, 0, I1)),
+             LinkInertia(m2, sp.Matrix([d2 - table.rows[1].a, 0, 0]), sp.diag(0, 0, I2))]
+    tape, entries = inertia_program(table, links)
+    expand = {w: e for w, e in tape.assignments}
+    M = sp.Matrix(2, 2, [sp.expand(e.xreplace(expand).xreplace(expand).subs(expand)) for e in entries])
+    for _ in range(len(tape.assignments)):  # substitute the named values until none is left
+        M = M.xreplace(expand)
+    M = M.applyfunc(lambda e: sp.simplify(sp.expand(e)))
+    q2 = table.q[1]
+    textbook = sp.Matrix([[I1 + m1 * d1**2 + I2 + m2 * (l1**2 + d2**2 + 2 * l1 * d2 * sp.cos(q2)),
+                           I2 + m2 * (d2**2 + l1 * d2 * sp.cos(q2))],
+                          [I2 + m2 * (d2**2 + l1 * d2 * sp.cos(q2)), I2 + m2 * d2**2]])
+    assert (M - textbook).applyfunc(sp.simplify) == sp.zeros(2, 2)
+
+
+
+def test_from_dh_models_use_the_compiled_code_and_agree_with_lambdify():
+    robot = puma_like_6r("simple")
+    model = RobotModel.from_dh(robot.table, robot.links, G0)
+    rng = np.random.default_rng(3)
+    p = rng.uniform(0.1, 1.0, len(model.params))
+    q, qd = rng.uniform(-2, 2, 6), rng.uniform(-2, 2, 6)
+    assert model.compiled() is not None
+    lam_M = sp.lambdify((model.q, model.params), model.M, "numpy")
+    lam_g = sp.lambdify((model.q, model.params), model.g, "numpy")
+    np.testing.assert_allclose(model.M_num(q, p), lam_M(q, p), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(model.g_num(q, p), np.ravel(lam_g(q, p)), rtol=0, atol=1e-12)
+    # c against Christoffel symbols from the symbolic M, by finite differences of M along qd
+    h = 1e-6
+    dM = [(model.M_num(q + h * e, p) - model.M_num(q - h * e, p)) / (2 * h) for e in np.eye(6)]
+    Mdot = sum(qd[k] * dM[k] for k in range(6))
+    c_fd = Mdot @ qd - 0.5 * np.array([qd @ dM[k] @ qd for k in range(6)])
+    np.testing.assert_allclose(model.c_num(q, qd, p), c_fd, rtol=0, atol=1e-6)
+
+
+@pytest.mark.parametrize("call, match", [
+    (lambda m, p: m.M_num([0.1, np.nan, 0, 0, 0, 0], p), "q"),
+    (lambda m, p: m.M_num([0.1, 0.2], p), "q"),
+    (lambda m, p: m.c_num(np.zeros(6), [0, 0, np.inf, 0, 0, 0], p), "qd"),
+    (lambda m, p: m.g_num(np.zeros(6), [np.nan] * len(p)), "values"),
+])
+def test_bad_input_is_named(call, match):
+    robot = puma_like_6r("simple")
+    model = RobotModel.from_dh(robot.table, robot.links, G0)
+    with pytest.raises(ValueError, match=match):
+        call(model, np.full(len(model.params), 0.5))
+
+
+def test_a_tape_names_a_value_once():
+    x, y = sp.symbols("x y")
+    tape = Tape()
+    a, b = tape(x * y + 1), tape(x * y + 1)
+    assert a == b and len(tape.assignments) == 1 and tape(x) == x and tape(sp.Integer(3)) == 3
+
+
+def test_the_python_fallback_gives_the_same_numbers():
+    table, links, _ = rpr_robot()
+    qd = velocity_symbols(table.q)
+    C, py = (CompiledDynamics(table, links, G0, qd, (), prefer=k) for k in ("C", "math"))
+    assert (C.kind, py.kind) == ("C", "math")
+    q, v = np.array([0.3, 0.2, -1.0]), np.array([1.0, -0.5, 2.0])
+    np.testing.assert_allclose(C.M(q, []), py.M(q, []), rtol=0, atol=1e-14)
+    np.testing.assert_allclose(C.c(q, v, []), py.c(q, v, []), rtol=0, atol=1e-14)
+    np.testing.assert_allclose(C.g(q, []), py.g(q, []), rtol=0, atol=1e-14)
