@@ -7,7 +7,7 @@ import sympy as sp
 
 from helpers.robots.catalog import puma_like_6r
 from helpers.robots.dh import dh_table
-from helpers.robots.dynamics_code import CompiledDynamics, Tape, inertia_program
+from helpers.robots.dynamics_code import CompiledDynamics, RobotData, gravity_vector, inertia_matrix, velocity_terms
 from helpers.robots.lagrange import RobotModel
 from helpers.robots.moving_frames import LinkInertia, velocity_symbols
 from helpers.robots.pinocchio_model import PinocchioBuilder
@@ -61,24 +61,36 @@ def test_M_c_g_equal_pinocchio(robot):
     assert worst < 1e-11, worst
 
 
-def test_the_program_is_the_symbolic_M():
-    """The exam-style 2R with symbolic parameters: the program's M, expanded, is the textbook M."""
-    l1, m1, m2, d1, d2, I1, I2 = sp.symbols("l1 m1 m2 d1 d2 I1 I2", positive=True)
-    table = dh_table([(0, l1, 0, None), (0, sp.Symbol("l2", positive=True), 0, None)], "RR")
+def test_the_algorithm_on_symbols_is_the_textbook_2r():
+    """The same algorithm run on sympy expressions gives the textbook M and g of a planar 2R."""
+    l1, l2, m1, m2, d1, d2, I1, I2, g = sp.symbols("l1 l2 m1 m2 d1 d2 I1 I2 g0", positive=True)
+    table = dh_table([(0, l1, 0, None), (0, l2, 0, None)], "RR")
     links = [LinkInertia(m1, sp.Matrix([d1 - l1, 0, 0]), sp.diag(0, 0, I1)),
-             LinkInertia(m2, sp.Matrix([d2 - table.rows[1].a, 0, 0]), sp.diag(0, 0, I2))]
-    tape, entries = inertia_program(table, links)
-    expand = {w: e for w, e in tape.assignments}
-    M = sp.Matrix(2, 2, [sp.expand(e.xreplace(expand).xreplace(expand).subs(expand)) for e in entries])
-    for _ in range(len(tape.assignments)):  # substitute the named values until none is left
-        M = M.xreplace(expand)
-    M = M.applyfunc(lambda e: sp.simplify(sp.expand(e)))
-    q2 = table.q[1]
+             LinkInertia(m2, sp.Matrix([d2 - l2, 0, 0]), sp.diag(0, 0, I2))]
+    data = RobotData.symbolic(table, links)
+    M = sp.Matrix(inertia_matrix(data)).applyfunc(lambda e: sp.simplify(sp.expand(e)))
+    q1, q2 = table.q
     textbook = sp.Matrix([[I1 + m1 * d1**2 + I2 + m2 * (l1**2 + d2**2 + 2 * l1 * d2 * sp.cos(q2)),
                            I2 + m2 * (d2**2 + l1 * d2 * sp.cos(q2))],
                           [I2 + m2 * (d2**2 + l1 * d2 * sp.cos(q2)), I2 + m2 * d2**2]])
     assert (M - textbook).applyfunc(sp.simplify) == sp.zeros(2, 2)
+    G = sp.Matrix(gravity_vector(data, [0, -g, 0])).applyfunc(sp.simplify)
+    assert (G - sp.Matrix([(m1 * d1 + m2 * l1) * g * sp.cos(q1) + m2 * d2 * g * sp.cos(q1 + q2),
+                           m2 * d2 * g * sp.cos(q1 + q2)])).applyfunc(sp.simplify) == sp.zeros(2, 1)
 
+
+def test_the_compiled_code_is_the_algorithm_run_on_sympy():
+    """The emitted C (numbers folded, one line per operation) against the same functions on sympy."""
+    table, links, _ = rpr_robot()
+    qd = velocity_symbols(table.q)
+    fast = CompiledDynamics(table, links, G0, qd, ())
+    data = RobotData.symbolic(table, links)
+    M, c, g = sp.Matrix(inertia_matrix(data)), sp.Matrix(velocity_terms(data, qd)), sp.Matrix(gravity_vector(data, G0))
+    q, v = [0.3, 0.2, -1.0], [1.0, -0.5, 2.0]
+    at = dict(zip(table.q, q)) | dict(zip(qd, v))
+    np.testing.assert_allclose(fast.M(q, []), np.array(M.subs(at), dtype=float), rtol=0, atol=1e-13)
+    np.testing.assert_allclose(fast.c(q, v, []), np.array(c.subs(at), dtype=float).ravel(), rtol=0, atol=1e-13)
+    np.testing.assert_allclose(fast.g(q, []), np.array(g.subs(at), dtype=float).ravel(), rtol=0, atol=1e-13)
 
 
 def test_from_dh_models_use_the_compiled_code_and_agree_with_lambdify():
@@ -111,21 +123,3 @@ def test_bad_input_is_named(call, match):
     model = RobotModel.from_dh(robot.table, robot.links, G0)
     with pytest.raises(ValueError, match=match):
         call(model, np.full(len(model.params), 0.5))
-
-
-def test_a_tape_names_a_value_once():
-    x, y = sp.symbols("x y")
-    tape = Tape()
-    a, b = tape(x * y + 1), tape(x * y + 1)
-    assert a == b and len(tape.assignments) == 1 and tape(x) == x and tape(sp.Integer(3)) == 3
-
-
-def test_the_python_fallback_gives_the_same_numbers():
-    table, links, _ = rpr_robot()
-    qd = velocity_symbols(table.q)
-    C, py = (CompiledDynamics(table, links, G0, qd, (), prefer=k) for k in ("C", "math"))
-    assert (C.kind, py.kind) == ("C", "math")
-    q, v = np.array([0.3, 0.2, -1.0]), np.array([1.0, -0.5, 2.0])
-    np.testing.assert_allclose(C.M(q, []), py.M(q, []), rtol=0, atol=1e-14)
-    np.testing.assert_allclose(C.c(q, v, []), py.c(q, v, []), rtol=0, atol=1e-14)
-    np.testing.assert_allclose(C.g(q, []), py.g(q, []), rtol=0, atol=1e-14)

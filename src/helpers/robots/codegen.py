@@ -23,7 +23,6 @@ import shutil
 import subprocess
 import tempfile
 from pathlib import Path
-from dataclasses import dataclass
 from typing import Sequence
 
 import numpy as np
@@ -41,42 +40,23 @@ def _groups(args: Sequence[Sequence[sp.Symbol]]) -> list[tuple[sp.Symbol, ...]]:
     return groups
 
 
-@dataclass(frozen=True)
-class Program:
-    """Straight-line code for a matrix: named intermediate values in order, then its entries row by row."""
-    assignments: tuple[tuple[sp.Symbol, sp.Expr], ...]
-    outputs: tuple[sp.Expr, ...]
-    shape: tuple[int, int]
-
-
-def as_program(expr) -> Program:
-    """A ``Program`` as it is, or a matrix's entries after common-subexpression elimination (``sympy.cse``)."""
-    if isinstance(expr, Program):
-        return expr
+def c_source(expr: sp.Matrix, args: Sequence[Sequence[sp.Symbol]], name: str = "f") -> str:
+    """C source of ``int name(const double *x_0, ..., double *out)``: cse, then one ``ccode`` line per term."""
     expr = sp.Matrix(expr)
-    replacements, reduced = sp.cse(list(expr), symbols=sp.numbered_symbols("w"))
-    return Program(tuple(replacements), tuple(reduced), expr.shape)
-
-
-def c_source(expr, args: Sequence[Sequence[sp.Symbol]], name: str = "f") -> str:
-    """C source of ``int name(const double *x_0, ..., double *out)``: one line per intermediate value
-    (a ``Program``'s, or those of cse), then one per entry."""
-    program = as_program(expr)
     groups = _groups(args)
     # each argument becomes a symbol printed as the C array element x_k[i]
     to_array = {s: sp.Symbol(f"x_{k}[{i}]", real=True) for k, g in enumerate(groups) for i, s in enumerate(g)}
-    named = {w for w, _ in program.assignments}
-    used = set().union(*(e.free_symbols for e in program.outputs), *(v.free_symbols for _, v in program.assignments))
-    free = used - set(to_array) - named
+    free = set().union(*(e.free_symbols for e in expr)) - set(to_array)
     if free:
         raise ValueError(f"symbols {sorted(map(str, free))} are not among the arguments")
+    replacements, reduced = sp.cse([e.xreplace(to_array) for e in expr], symbols=sp.numbered_symbols("w"))
     inputs = ", ".join(f"const double *x_{k}" for k in range(len(groups)))
     lines = ["#include <math.h>", f"int {name}({inputs}, double *out) {{"]
     for k, g in enumerate(groups):
         if g:
             lines.append(f"  for (int i = 0; i < {len(g)}; ++i) if (!isfinite(x_{k}[i])) return 1;")
-    lines += [f"  const double {w} = {sp.ccode(value.xreplace(to_array))};" for w, value in program.assignments]
-    lines += [f"  out[{i}] = {sp.ccode(sp.sympify(value).xreplace(to_array))};" for i, value in enumerate(program.outputs)]
+    lines += [f"  const double {w} = {sp.ccode(value)};" for w, value in replacements]
+    lines += [f"  out[{i}] = {sp.ccode(value)};" for i, value in enumerate(reduced)]
     lines += ["  return 0;", "}", ""]
     return "\n".join(lines)
 
@@ -122,17 +102,27 @@ class CompiledMatrix:
 
     kind = "C"
 
-    def __init__(self, expr, args: Sequence[Sequence[sp.Symbol]], library: Path | None = None, name: str = "f"):
-        """Compile ``expr`` (a matrix or a ``Program``), or take function ``name`` of a ``library``
-        that ``compile_programs`` built from it."""
-        program = as_program(expr)
-        self.shape = program.shape
+    def __init__(self, expr: sp.Matrix, args: Sequence[Sequence[sp.Symbol]]):
+        expr = sp.Matrix(expr)
+        self.shape = expr.shape
         self.sizes = [len(g) for g in _groups(args)]
-        self.library_path = library or compile_shared_library(c_source(program, args, name))
+        self.library_path = compile_shared_library(c_source(expr, args))
         self._library = ctypes.CDLL(str(self.library_path))
-        self._f = getattr(self._library, name)
+        self._f = self._library.f
         self._f.restype = ctypes.c_int  # arguments: prebuilt c_void_p objects (faster than argtypes)
         self._buffers()
+
+    @classmethod
+    def from_library(cls, library: Path, name: str, shape: tuple[int, int], sizes: Sequence[int]) -> "CompiledMatrix":
+        """Function ``name`` of a compiled ``library`` with the same C signature (``int name(const
+        double *x_0, ..., double *out)``), its output of ``shape``, its argument groups of ``sizes``."""
+        f = object.__new__(cls)
+        f.shape, f.sizes, f.library_path = tuple(shape), list(sizes), library
+        f._library = ctypes.CDLL(str(library))
+        f._f = getattr(f._library, name)
+        f._f.restype = ctypes.c_int
+        f._buffers()
+        return f
 
     def _buffers(self):
         self._inputs = [np.zeros(max(n, 1)) for n in self.sizes]
@@ -207,13 +197,12 @@ class FlatMathMatrix:
 
     kind = "math"
 
-    def __init__(self, expr, args: Sequence[Sequence[sp.Symbol]]):
-        program = as_program(expr)
-        self.shape = program.shape
+    def __init__(self, expr: sp.Matrix, args: Sequence[Sequence[sp.Symbol]]):
+        expr = sp.Matrix(expr)
+        self.shape = expr.shape
         groups = _groups(args)
         self.sizes = [len(g) for g in groups]
-        self._f = sp.lambdify(groups, list(program.outputs), modules="math",
-                              cse=lambda exprs: (list(program.assignments), list(exprs)))
+        self._f = sp.lambdify(groups, list(expr), modules="math", cse=True)
 
     def __call__(self, *groups) -> np.ndarray:
         if len(groups) != len(self.sizes):
@@ -232,24 +221,8 @@ class FlatMathMatrix:
         return np.array(self._f(*values), dtype=float).reshape(self.shape)
 
 
-def compile_programs(programs: dict[str, tuple[Program, Sequence[Sequence[sp.Symbol]]]], prefer: str = "C") -> dict:
-    """Several programs, each ``name -> (program, args)``, as one shared library compiled once (one
-    call of the compiler instead of one per matrix); the flat ``math`` functions when there is no
-    compiler or ``prefer="math"``."""
-    if prefer not in ("C", "math"):
-        raise ValueError(f"prefer must be 'C' or 'math', got {prefer!r}")
-    if prefer == "C":
-        try:
-            library = compile_shared_library("".join(c_source(program, args, name) for name, (program, args) in programs.items()))
-            return {name: CompiledMatrix(program, args, library, name) for name, (program, args) in programs.items()}
-        except (RuntimeError, OSError):
-            pass
-    return {name: FlatMathMatrix(program, args) for name, (program, args) in programs.items()}
-
-
-def fast_matrix_function(expr, args: Sequence[Sequence[sp.Symbol]], prefer: str = "C"):
-    """The compiled C function when a compiler works (``prefer="C"``), else the flat ``math`` one;
-    ``expr`` is a matrix or a ``Program``."""
+def fast_matrix_function(expr: sp.Matrix, args: Sequence[Sequence[sp.Symbol]], prefer: str = "C"):
+    """The compiled C function when a compiler works (``prefer="C"``), else the flat ``math`` one."""
     if prefer not in ("C", "math"):
         raise ValueError(f"prefer must be 'C' or 'math', got {prefer!r}")
     if prefer == "C":

@@ -27,10 +27,10 @@ equations (Kane's form): projecting m_i a_ci and the Euler torque on the link's 
 joint torques of the velocity terms. ``tests/test_dynamics_code.py`` checks all three against the
 symbolic model and Pinocchio.
 
-Each algorithm runs once on sympy symbols through a ``Tape``: every intermediate scalar that is
-not a number or a symbol is given a name the first time it is computed, so the run records
-straight-line code (no expression ever grows) that ``codegen`` compiles as C, or runs as flat
-Python with ``math`` when there is no compiler.
+The algorithms use only + - * and the sines and cosines of the joint angles, so they run on any
+numbers: on sympy expressions (the symbolic form, for the tests), or on ``CValue``s, which write one
+line of C per operation into an ``Emitter`` as they go, folding numbers (the zeros and ones of
+alpha = +-pi/2) on the spot. One run records straight-line C, compiled once by ``codegen``.
 """
 from __future__ import annotations
 
@@ -44,178 +44,288 @@ from helpers.robots.dh import DHTable
 from helpers.robots.moving_frames import LinkInertia
 
 
-class Tape:
-    """Names every intermediate value of a computation on symbols: ``tape(expr)`` is a symbol
-    ``t_k`` standing for ``expr`` (a number or a symbol is returned as it is); ``assignments`` is
-    the straight-line program, in order."""
-
-    def __init__(self, prefix: str = "r2t"):
-        self.assignments: list[tuple[sp.Symbol, sp.Expr]] = []
-        self._names = sp.numbered_symbols(prefix, real=True)
-        self._known: dict[sp.Expr, sp.Symbol] = {}
-
-    def __call__(self, expr) -> sp.Expr:
-        expr = sp.sympify(expr)
-        if expr.is_Atom:
-            return expr
-        if expr not in self._known:  # the same value computed twice is named once
-            name = next(self._names)
-            self.assignments.append((name, expr))
-            self._known[expr] = name
-        return self._known[expr]
-
-    def vector(self, entries) -> list[sp.Expr]:
-        return [self(e) for e in entries]
+# ---------------------------------------------------------------------------------------------------
+# The algorithms, on any numbers with + - *
+# ---------------------------------------------------------------------------------------------------
+def _cross(a, b):
+    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
 
 
-def _cross(tape: Tape, a, b):
-    return tape.vector([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+def _plus(*vectors):
+    return [_sum(v[k] for v in vectors) for k in range(3)]
 
 
-def _plus(tape: Tape, *vectors):
-    return tape.vector([sp.Add(*(v[k] for v in vectors)) for k in range(3)])
+def _minus(a, b):
+    return [a[k] - b[k] for k in range(3)]
 
 
-def _scaled(tape: Tape, s, v):
-    return tape.vector([s * x for x in v])
+def _scaled(s, v):
+    return [s * x for x in v]
 
 
-def _matvec(tape: Tape, A, v):
-    return tape.vector([sp.Add(*(A[r][k] * v[k] for k in range(3))) for r in range(3)])
+def _matvec(A, v):
+    return [_sum(A[r][k] * v[k] for k in range(3)) for r in range(3)]
 
 
 def _dot(a, b):
-    return sp.Add(*(x * y for x, y in zip(a, b)))
+    return _sum(x * y for x, y in zip(a, b))
+
+
+def _sum(terms):
+    total = 0
+    for t in terms:
+        total = total + t
+    return total
+
+
+class RobotData:
+    """The DH robot as numbers of one kind: per row cos/sin of theta (with q), cos/sin of alpha, a, d
+    (with q); per link m, r_c, I_c; and the joint types."""
+
+    def __init__(self, cos_theta, sin_theta, cos_alpha, sin_alpha, a, d, m, r_c, I_c, revolute):
+        self.cos_theta, self.sin_theta, self.cos_alpha, self.sin_alpha = cos_theta, sin_theta, cos_alpha, sin_alpha
+        self.a, self.d, self.m, self.r_c, self.I_c, self.revolute = a, d, m, r_c, I_c, revolute
+
+    @property
+    def n(self) -> int:
+        return len(self.revolute)
+
+    @classmethod
+    def symbolic(cls, table: DHTable, links: Sequence[LinkInertia]) -> "RobotData":
+        """The sympy data of the table and links (their own expressions)."""
+        rows = table.rows
+        return cls([sp.cos(r.theta) for r in rows], [sp.sin(r.theta) for r in rows],
+                   [sp.cos(r.alpha) for r in rows], [sp.sin(r.alpha) for r in rows],
+                   [r.a for r in rows], [r.d for r in rows], [L.m for L in links],
+                   [list(sp.Matrix(L.r_c)) for L in links], [sp.Matrix(L.I_c).tolist() for L in links],
+                   [r.joint == "R" for r in rows])
 
 
 class _Kinematics:
-    """The frames of the robot in the base frame, recorded on a tape: z_{i-1}, p_i, R_i, p_ci, J_vi, J_wi."""
+    """The frames in the base frame: z_{i-1}, p_i, R_i, p_ci, ^0I_i, and the Jacobians J_vi, J_wi."""
 
-    def __init__(self, tape: Tape, table: DHTable, links: Sequence[LinkInertia]):
-        t, n = tape, table.n
-        R = [[sp.Integer(int(r == k)) for k in range(3)] for r in range(3)]
-        p = [sp.Integer(0)] * 3
-        self.z, self.p, self.R, self.p_c, self.I0 = [], [p], [], [], []
-        for row, link in zip(table.rows, links):
-            z_prev = [R[r][2] for r in range(3)]
-            ct, st = t(sp.cos(row.theta)), t(sp.sin(row.theta))
-            ca, sa = sp.cos(row.alpha), sp.sin(row.alpha)
-            # ^{i-1}R_i and ^{i-1}r_{i-1,i} of the DH row (dh.rotation, dh.r_prev_in_prev)
-            A = [[ct, -st * ca, st * sa], [st, ct * ca, -ct * sa], [0, sa, ca]]
-            offset = _matvec(t, R, [row.a * ct, row.a * st, row.d])
-            p = _plus(t, p, offset)
-            R = [[t(sp.Add(*(R[r][k] * A[k][c] for k in range(3)))) for c in range(3)] for r in range(3)]
-            self.z.append(z_prev)
-            self.p.append(p)
-            self.R.append(R)
-            self.p_c.append(_plus(t, p, _matvec(t, R, list(sp.Matrix(link.r_c)))))
-            I = sp.Matrix(link.I_c)
-            RI = [[t(sp.Add(*(R[r][k] * I[k, c] for k in range(3)))) for c in range(3)] for r in range(3)]
-            self.I0.append([[t(sp.Add(*(RI[r][k] * R[c][k] for k in range(3)))) for c in range(3)] for r in range(3)])
-        self.revolute = [row.joint == "R" for row in table.rows]
-        self.J_v, self.J_w = [], []
-        zero = [sp.Integer(0)] * 3
+    def __init__(self, data: RobotData):
+        n = data.n
+        R = [[1 if r == k else 0 for k in range(3)] for r in range(3)]
+        p = [0, 0, 0]
+        self.z, self.p, self.p_c, self.I0 = [], [p], [], []
         for i in range(n):
-            J_v, J_w = [], []
-            for j in range(n):
-                if j > i:
-                    J_v.append(zero), J_w.append(zero)
-                elif self.revolute[j]:
-                    arm = tape.vector([self.p_c[i][k] - self.p[j][k] for k in range(3)])
-                    J_v.append(_cross(t, self.z[j], arm)), J_w.append(self.z[j])
-                else:
-                    J_v.append(self.z[j]), J_w.append(zero)
-            self.J_v.append(J_v)
-            self.J_w.append(J_w)
+            ct, st, ca, sa = data.cos_theta[i], data.sin_theta[i], data.cos_alpha[i], data.sin_alpha[i]
+            # ^{i-1}R_i and ^{i-1}r_{i-1,i} of the DH row (as dh.rotation and dh.r_prev_in_prev)
+            A = [[ct, -(st * ca), st * sa], [st, ct * ca, -(ct * sa)], [0, sa, ca]]
+            self.z.append([R[r][2] for r in range(3)])
+            p = _plus(p, _matvec(R, [data.a[i] * ct, data.a[i] * st, data.d[i]]))
+            R = [[_sum(R[r][k] * A[k][c] for k in range(3)) for c in range(3)] for r in range(3)]
+            self.p.append(p)
+            self.p_c.append(_plus(p, _matvec(R, data.r_c[i])))
+            RI = [[_sum(R[r][k] * data.I_c[i][k][c] for k in range(3)) for c in range(3)] for r in range(3)]
+            self.I0.append([[_sum(RI[r][k] * R[c][k] for k in range(3)) for c in range(3)] for r in range(3)])
+        zero = [0, 0, 0]
+        self.J_v = [[(_cross(self.z[j], _minus(self.p_c[i], self.p[j])) if data.revolute[j] else self.z[j])
+                     if j <= i else zero for j in range(n)] for i in range(n)]
+        self.J_w = [[self.z[j] if j <= i and data.revolute[j] else zero for j in range(n)] for i in range(n)]
 
 
-def inertia_program(table: DHTable, links: Sequence[LinkInertia]) -> tuple[Tape, list[sp.Expr]]:
-    """The tape and the n x n entries (row by row) of M(q) = sum_i m_i J_vi^T J_vi + J_wi^T ^0I_i J_wi."""
-    tape, n = Tape(), table.n
-    K = _Kinematics(tape, table, links)
-    M = [[sp.Integer(0)] * n for _ in range(n)]
-    for i, link in enumerate(links):
+def inertia_matrix(data: RobotData) -> list[list]:
+    """M(q) = sum_i m_i J_vi^T J_vi + J_wi^T ^0I_i J_wi (n x n, symmetric)."""
+    K, n = _Kinematics(data), data.n
+    M = [[0] * n for _ in range(n)]
+    for i in range(n):
         for k in range(i + 1):
-            Iw = _matvec(tape, K.I0[i], K.J_w[i][k])
+            Iw = _matvec(K.I0[i], K.J_w[i][k])
             for j in range(k + 1):
-                term = link.m * _dot(K.J_v[i][j], K.J_v[i][k]) + _dot(K.J_w[i][j], Iw)
-                M[j][k] = tape(M[j][k] + term)
-    return tape, [M[min(r, c)][max(r, c)] for r in range(n) for c in range(n)]
+                M[j][k] = M[j][k] + data.m[i] * _dot(K.J_v[i][j], K.J_v[i][k]) + _dot(K.J_w[i][j], Iw)
+    return [[M[min(r, c)][max(r, c)] for c in range(n)] for r in range(n)]
 
 
-def gravity_program(table: DHTable, links: Sequence[LinkInertia], g0) -> tuple[Tape, list[sp.Expr]]:
-    """The tape and the entries of g(q) = - sum_i m_i J_vi^T g0."""
-    tape, n = Tape(), table.n
-    K = _Kinematics(tape, table, links)
-    g0 = list(sp.Matrix(g0))
-    g = [tape(-sp.Add(*(link.m * _dot(K.J_v[i][j], g0) for i, link in enumerate(links)))) for j in range(n)]
-    return tape, g
+def gravity_vector(data: RobotData, g0) -> list:
+    """g(q) = - sum_i m_i J_vi^T g0."""
+    K, n = _Kinematics(data), data.n
+    return [-_sum(data.m[i] * _dot(K.J_v[i][j], g0) for i in range(n)) for j in range(n)]
 
 
-def velocity_terms_program(table: DHTable, links: Sequence[LinkInertia], qd: Sequence[sp.Symbol]) -> tuple[Tape, list[sp.Expr]]:
-    """The tape and the entries of c(q, qd) = sum_i m_i J_vi^T a_ci + J_wi^T (^0I_i wd_i + w_i x ^0I_i w_i)."""
-    tape, n = Tape(), table.n
-    K = _Kinematics(tape, table, links)
-    zero = [sp.Integer(0)] * 3
-    w, wd, a = zero, zero, zero
-    c = [sp.Integer(0)] * n
-    for i, link in enumerate(links):
-        z, r = K.z[i], [K.p[i + 1][k] - K.p[i][k] for k in range(3)]
-        if K.revolute[i]:
-            wd = _plus(tape, wd, _scaled(tape, qd[i], _cross(tape, w, z)))
-            w = _plus(tape, w, _scaled(tape, qd[i], z))
-            a = _plus(tape, a, _cross(tape, wd, r), _cross(tape, w, _cross(tape, w, r)))
+def velocity_terms(data: RobotData, qd) -> list:
+    """c(q, qd) = sum_i m_i J_vi^T a_ci + J_wi^T (^0I_i wd_i + w_i x ^0I_i w_i), by the forward recursion."""
+    K, n = _Kinematics(data), data.n
+    w = wd = a = [0, 0, 0]
+    c = [0] * n
+    for i in range(n):
+        z, r = K.z[i], _minus(K.p[i + 1], K.p[i])
+        if data.revolute[i]:
+            wd = _plus(wd, _scaled(qd[i], _cross(w, z)))
+            w = _plus(w, _scaled(qd[i], z))
+            a = _plus(a, _cross(wd, r), _cross(w, _cross(w, r)))
         else:
-            a = _plus(tape, a, _scaled(tape, 2 * qd[i], _cross(tape, w, z)), _cross(tape, wd, r),
-                      _cross(tape, w, _cross(tape, w, r)))
-        arm = [K.p_c[i][k] - K.p[i + 1][k] for k in range(3)]
-        a_c = _plus(tape, a, _cross(tape, wd, arm), _cross(tape, w, _cross(tape, w, arm)))
-        f = _scaled(tape, link.m, a_c)
-        Iw = _matvec(tape, K.I0[i], w)
-        moment = _plus(tape, _matvec(tape, K.I0[i], wd), _cross(tape, w, Iw))
+            a = _plus(a, _scaled(2 * qd[i], _cross(w, z)), _cross(wd, r), _cross(w, _cross(w, r)))
+        arm = _minus(K.p_c[i], K.p[i + 1])
+        f = _scaled(data.m[i], _plus(a, _cross(wd, arm), _cross(w, _cross(w, arm))))
+        moment = _plus(_matvec(K.I0[i], wd), _cross(w, _matvec(K.I0[i], w)))
         for j in range(i + 1):
-            c[j] = tape(c[j] + _dot(K.J_v[i][j], f) + _dot(K.J_w[i][j], moment))
-    return tape, c
+            c[j] = c[j] + _dot(K.J_v[i][j], f) + _dot(K.J_w[i][j], moment)
+    return c
+
+
+# ---------------------------------------------------------------------------------------------------
+# C code, one line per operation
+# ---------------------------------------------------------------------------------------------------
+class Emitter:
+    """The lines of a C function body: ``value(text)`` names a C expression once, as ``const double tK``."""
+
+    def __init__(self):
+        self.lines: list[str] = []
+        self._names: dict[str, str] = {}
+
+    def value(self, text: str) -> "CValue":
+        if text not in self._names:  # the same operation on the same operands is written once
+            name = f"t{len(self._names)}"
+            self._names[text] = name
+            self.lines.append(f"  const double {name} = {text};")
+        return CValue(self, self._names[text])
+
+
+def _c(x) -> str:
+    """A number or a value as a C operand."""
+    if isinstance(x, CValue):
+        return x.name
+    x = float(x)
+    return repr(x) if x >= 0 else f"({x!r})"
+
+
+def _number(x):
+    return isinstance(x, (int, float)) and not isinstance(x, bool)
+
+
+class CValue:
+    """A double of the generated C function; + - * with numbers fold 0 and 1 and write one line."""
+
+    __slots__ = ("emitter", "name")
+
+    def __init__(self, emitter: Emitter, name: str):
+        self.emitter, self.name = emitter, name
+
+    def __add__(self, other):
+        if _number(other) and other == 0:
+            return self
+        return self.emitter.value(f"{self.name} + {_c(other)}")
+
+    __radd__ = __add__
+
+    def __sub__(self, other):
+        if _number(other) and other == 0:
+            return self
+        return self.emitter.value(f"{self.name} - {_c(other)}")
+
+    def __rsub__(self, other):
+        return -self if _number(other) and other == 0 else self.emitter.value(f"{_c(other)} - {self.name}")
+
+    def __mul__(self, other):
+        if _number(other):
+            if other == 0:
+                return 0
+            if other == 1:
+                return self
+            if other == -1:
+                return -self
+        return self.emitter.value(f"{self.name}*{_c(other)}")
+
+    __rmul__ = __mul__
+
+    def __neg__(self):
+        return self.emitter.value(f"-{self.name}")
+
+
+def _c_data(table: DHTable, links: Sequence[LinkInertia], emitter: Emitter, inputs: dict) -> RobotData:
+    """The robot's data as numbers (folded) and ``CValue``s of the inputs (q, and parameters by symbol)."""
+    def value(expr):
+        expr = sp.sympify(expr)
+        if expr.is_number:
+            return float(expr)
+        if expr in inputs:
+            return inputs[expr]
+        to_c = {s: sp.Symbol(v.name) for s, v in inputs.items()}
+        return emitter.value(sp.ccode(expr.xreplace(to_c)))
+
+    cos_t, sin_t, d = [], [], []
+    for row, qi in zip(table.rows, table.q):
+        if row.joint == "R":
+            angle = value(row.theta)
+            cos_t.append(emitter.value(f"cos({angle.name})"))
+            sin_t.append(emitter.value(f"sin({angle.name})"))
+            d.append(value(row.d))
+        else:
+            cos_t.append(value(sp.cos(row.theta)))
+            sin_t.append(value(sp.sin(row.theta)))
+            d.append(value(row.d))
+    return RobotData(cos_t, sin_t, [value(sp.cos(r.alpha)) for r in table.rows],
+                     [value(sp.sin(r.alpha)) for r in table.rows], [value(r.a) for r in table.rows], d,
+                     [value(L.m) for L in links], [[value(x) for x in sp.Matrix(L.r_c)] for L in links],
+                     [[[value(x) for x in row] for row in sp.Matrix(L.I_c).tolist()] for L in links],
+                     [r.joint == "R" for r in table.rows])
+
+
+def c_function(name: str, groups: Sequence[Sequence[sp.Symbol]], compute: Callable) -> str:
+    """C source of ``int name(const double *x_0, ..., double *out)``: the inputs checked finite
+    (return 1 otherwise), then the lines that ``compute(emitter, inputs)`` writes, then ``out``.
+    Each of M, c and g is compiled on its first use, so a call pays only for what it needs."""
+    emitter = Emitter()
+    inputs = {s: CValue(emitter, f"x_{k}[{i}]") for k, g in enumerate(groups) for i, s in enumerate(g)}
+    outputs = compute(emitter, inputs)
+    head = ["#include <math.h>", f"int {name}({', '.join(f'const double *x_{k}' for k in range(len(groups)))}, double *out) {{"]
+    head += [f"  for (int i = 0; i < {len(g)}; ++i) if (!isfinite(x_{k}[i])) return 1;" for k, g in enumerate(groups) if g]
+    tail = [f"  out[{i}] = {_c(v)};" for i, v in enumerate(outputs)] + ["  return 0;", "}", ""]
+    return "\n".join(head + emitter.lines + tail)
 
 
 class CompiledDynamics:
-    """M(q), c(q, qd) and g(q) of one DH robot by the programs above, compiled into one library.
+    """M(q), c(q, qd) and g(q) of one DH robot by the algorithms above, as C compiled into one library.
 
     ``M(q, p)``, ``c(q, qd, p)``, ``g(q, p)`` take the parameter values ``p`` in the order of
-    ``params``; the inputs are checked in the compiled code (a length or a non-finite entry raises
-    ``ValueError`` naming q, qd or the parameter values).
+    ``params``; the inputs are checked in the compiled code (a wrong length or a non-finite entry
+    raises ``ValueError`` naming q, qd or the parameter values). It needs a C compiler
+    (``codegen.compiler``): without one, building it raises ``RuntimeError``.
     """
 
     def __init__(self, table: DHTable, links: Sequence[LinkInertia], g0, qd: Sequence[sp.Symbol],
-                 params: Sequence[sp.Symbol], prefer: str = "C"):
-        from helpers.robots.codegen import Program, compile_programs
+                 params: Sequence[sp.Symbol]):
+        from helpers.robots.codegen import compiler
 
-        n, q, qd, params = table.n, tuple(table.q), tuple(qd), tuple(params)
-        tape_M, M = inertia_program(table, links)
-        tape_c, c = velocity_terms_program(table, links, qd)
-        programs = {"M": (Program(tuple(tape_M.assignments), tuple(M), (n, n)), (q, params)),
-                    "c": (Program(tuple(tape_c.assignments), tuple(c), (n, 1)), (q, qd, params))}
+        if compiler() is None:
+            raise RuntimeError("no C compiler found (set $CC)")
+        self.n, self.table, self.links, self.g0 = table.n, table, list(links), g0
+        self.qd, self.params, self._bound = tuple(qd), tuple(params), {}
+        q, qd, params, n = tuple(table.q), tuple(qd), tuple(params), table.n
+        data = lambda e, x: _c_data(table, links, e, x)  # noqa: E731
+        sources = {
+            "M": ((q, params), (n, n), lambda e, x: [v for row in inertia_matrix(data(e, x)) for v in row]),
+            "c": ((q, qd, params), (n, 1), lambda e, x: velocity_terms(data(e, x), [x[s] for s in qd])),
+        }
         if g0 is not None:
-            tape_g, g = gravity_program(table, links, g0)
-            programs["g"] = (Program(tuple(tape_g.assignments), tuple(g), (n, 1)), (q, params))
-        self.n, self._f, self._bound = n, compile_programs(programs, prefer), {}
-        self.kind = next(iter(self._f.values())).kind
+            g0 = [float(v) for v in sp.Matrix(g0)]
+            sources["g"] = ((q, params), (n, 1), lambda e, x: gravity_vector(data(e, x), g0))
+        self._sources, self._f = sources, {}
+        self._has_g = g0 is not None
 
-    def _call(self, name: str, groups: tuple, labels: tuple[str, ...]) -> np.ndarray:
-        try:
-            return self._f[name](*groups)
-        except ValueError:
-            for values, label in zip(groups, labels):
-                checks.finite_vector(values, None if label == "values" else self.n, label)
-            raise
+    def _function(self, name: str):
+        """The compiled function ``name`` (M, c or g), written and compiled on its first use."""
+        if name not in self._f:
+            from helpers.robots.codegen import CompiledMatrix, compile_shared_library
+
+            groups, shape, compute = self._sources[name]
+            library = compile_shared_library(c_function(name, groups, compute))
+            self._f[name] = CompiledMatrix.from_library(library, name, shape, [len(g) for g in groups])
+        return self._f[name]
+
+    def _checked(self, q, p, qd=None):
+        q = checks.finite_vector(q, self.n, "q")
+        p = checks.finite_vector(p, len(self.params), "values") if self.params else []
+        return (q, p) if qd is None else (q, checks.finite_vector(qd, self.n, "qd"), p)
 
     def _with(self, name: str, p) -> Callable:
-        """The function of q alone for these parameter values (kept while they stay the same)."""
-        key = (name, tuple(p))
+        """The compiled function of q alone for these parameter values (kept while they stay the same)."""
+        key = tuple(p)
         cached = self._bound.get(name)
         if cached is None or cached[0] != key:
-            f = self._f[name]
-            cached = (key, f.bind_rest(p) if hasattr(f, "bind_rest") else (lambda q, f=f, p=p: f(q, p)))
+            cached = (key, self._function(name).bind_rest(p))
             self._bound[name] = cached
         return cached[1]
 
@@ -223,16 +333,22 @@ class CompiledDynamics:
         try:
             return self._with("M", p)(q)
         except ValueError:
-            return self._call("M", (q, p), ("q", "values"))
+            self._checked(q, p)
+            raise
 
     def c(self, q, qd, p) -> np.ndarray:
-        return self._call("c", (q, qd, p), ("q", "qd", "values")).reshape(-1)
+        try:
+            return self._function("c")(q, qd, p).reshape(-1)
+        except ValueError:
+            self._checked(q, p, qd)
+            raise
 
     def g(self, q, p) -> np.ndarray:
-        if "g" not in self._f:
-            checks.finite_vector(q, self.n, "q")
+        if not self._has_g:
+            self._checked(q, p)
             return np.zeros(self.n)
         try:
             return self._with("g", p)(q).reshape(-1)
         except ValueError:
-            return self._call("g", (q, p), ("q", "values")).reshape(-1)
+            self._checked(q, p)
+            raise

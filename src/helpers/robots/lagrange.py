@@ -194,7 +194,8 @@ class RobotModel:
     def compiled(self):
         """The compiled M, c and g of a model made by ``from_dh`` (``dynamics_code``: straight-line C
         from the Jacobian form of Newton-Euler, a few hundred operations), built on first use; None
-        for other models, or when the DH data hold a symbol that is not among ``params``."""
+        for other models, without a C compiler, or when the DH data hold a symbol that matters and
+        is not among ``params``."""
         if "compiled" not in self._numeric:
             from helpers.robots.dynamics_code import CompiledDynamics
 
@@ -206,7 +207,10 @@ class RobotModel:
                 used = set().union(*(x.free_symbols for x in (*self.M, *self.g)))
                 if not unused & used:  # e.g. I_1x of a link turning about z only: absent from M, c, g
                     table, links, g0 = _substituted(table, links, g0, {s: 0 for s in unused})
-                    fast = CompiledDynamics(table, links, g0, self.qd, self.params)
+                    try:
+                        fast = CompiledDynamics(table, links, g0, self.qd, self.params)
+                    except (RuntimeError, OSError):  # no C compiler: the lambdified terms
+                        fast = None
             self._numeric["compiled"] = fast
         return self._numeric["compiled"]
 
@@ -228,8 +232,8 @@ class RobotModel:
         from helpers.robots.codegen import CompiledMatrix, fast_matrix_function
 
         fast = self.compiled() if prefer == "C" else None
-        if fast is not None and fast.kind == "C":  # the from_dh program, already compiled
-            return fast._f["M"].bind_rest(self.param_values(values))
+        if fast is not None:  # the from_dh program
+            return fast._function("M").bind_rest(self.param_values(values))
         key = f"M_fast_{prefer}"
         if key not in self._numeric:
             self._numeric[key] = fast_matrix_function(self.M, (self.q, self.params), prefer)
