@@ -102,12 +102,16 @@ def targets(results: dict) -> list[dict]:
             _value(s, "6R all parameters numeric: full model M, S, c, g (from_dh)"), 2.0, "s")
     if "numeric" in results:
         n = results["numeric"]
-        for robot in ("3R", "6R"):
-            pin = _value(n, f"{robot}: Pinocchio pin.crba")
-            add(f"{robot}: numeric M(q), generated C, within 2x of pin.crba",
-                _value(n, f"{robot}: generated C via ctypes (M_function)"), 2 * pin, "us")
-            add(f"{robot}: numeric M(q), lambdified M_num, within 2x of pin.crba",
-                _value(n, f"{robot}: lambdified M_num (numpy, checked)"), 2 * pin, "us")
+        for robot, limit in (("3R", 1.5), ("6R", 2.0), ("Puma 560", 2.0)):  # issue 20: the 3R within 1.5x
+            for what, label, theirs in (("M(q) by M_num", "M_num (compiled, checked)", "Pinocchio pin.crba"),
+                                        ("M(q) by M_function", "M_function (compiled, values bound)", "Pinocchio pin.crba"),
+                                        ("c(q, qd) by c_num", "c_num (compiled, checked)", "Pinocchio pin.rnea(q, qd, 0), no gravity"),
+                                        ("g(q) by g_num", "g_num (compiled, checked)", "Pinocchio pin.computeGeneralizedGravity")):
+                add(f"issue 20: {robot}: {what}, within {limit}x of {theirs}", _value(n, f"{robot}: {label}"),
+                    limit * _value(n, f"{robot}: {theirs}"), "us")
+        for name in ("M_num", "c_num", "g_num"):
+            add(f"issue 20: Puma 560: first call of {name}, fresh process, cold cache",
+                _value(n, f"Puma 560: first call of {name} (code written and compiled)"), 0.5, "s")
     if "generate" in results:
         g = results["generate"]
         for name in [k for k in g if k.endswith("generate, solve and verify (4 exercises)")]:

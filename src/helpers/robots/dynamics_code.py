@@ -321,11 +321,12 @@ class CompiledDynamics:
         return (q, p) if qd is None else (q, checks.finite_vector(qd, self.n, "qd"), p)
 
     def _with(self, name: str, p) -> Callable:
-        """The compiled function of q alone for these parameter values (kept while they stay the same)."""
+        """The compiled function of q (of q and qd for c) for these parameter values, kept while they stay the same."""
         key = tuple(p)
         cached = self._bound.get(name)
         if cached is None or cached[0] != key:
-            cached = (key, self._function(name).bind_rest(p))
+            f = self._function(name)
+            cached = (key, f.bind_last(p) if name == "c" else f.bind_rest(p))
             self._bound[name] = cached
         return cached[1]
 
@@ -338,7 +339,7 @@ class CompiledDynamics:
 
     def c(self, q, qd, p) -> np.ndarray:
         try:
-            return self._function("c")(q, qd, p).reshape(-1)
+            return self._with("c", p)(q, qd)
         except ValueError:
             self._checked(q, p, qd)
             raise
