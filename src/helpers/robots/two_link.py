@@ -1,0 +1,112 @@
+"""The planar 2R arm of ``catalog.planar_2r`` with numbers: kinematics, inverse kinematics and its model.
+
+DH rows (alpha_i, a_i, d_i, theta_i) = (0, l_i, 0, q_i), so that (``planar.planar_dh_position``)
+
+    p(q)        = (l1 c1 + l2 c12,  l1 s1 + l2 s12),          c12 = cos(q1 + q2), ...
+    J(q)        = dp/dq = [[-l1 s1 - l2 s12, -l2 s12],
+                           [ l1 c1 + l2 c12,  l2 c12]],        det J = l1 l2 sin q2
+    Jdot(q, qd) qd = d/dq (J qd) qd                             (the velocity-product term of pdd = J qdd + Jdot qd)
+
+Inverse kinematics of a point p at distance r = |p| from the base (|l1 - l2| <= r <= l1 + l2):
+
+    cos q2 = (r^2 - l1^2 - l2^2) / (2 l1 l2),   q2 = +-arccos(...)   (elbow: +1 gives q2 >= 0)
+    q1     = atan2(p_y, p_x) - atan2(l2 sin q2, l1 + l2 cos q2).
+
+The model M(q) qdd + c(q, qd) + g(q) = tau is ``RobotModel.from_dh`` of the catalog's table and links
+(CoM on x_i at distance d_i from joint i, inertia I_iz about the normal to the plane), with gravity
+g0 along -y0 (a vertical plane; g0 = 0 for a horizontal one). Its parameters, in the order of
+``MODEL_PARAMS``: I_1z, I_2z, d1, d2, g0, l1, m1, m2 (sorted by name).
+
+Every function is derived once with sympy and lambdified; numeric calls never run sympy.
+"""
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+import numpy as np
+import sympy as sp
+
+from helpers.robots import checks
+from helpers.robots.catalog import planar_2r
+from helpers.robots.lagrange import RobotModel
+from helpers.robots.moving_frames import velocity_symbols
+from helpers.robots.planar import planar_dh_position
+
+G0 = sp.Symbol("g0", nonnegative=True)
+
+
+@lru_cache(maxsize=None)
+def _kinematics():
+    robot = planar_2r()
+    q = robot.table.q
+    qd = velocity_symbols(q)
+    l1, l2 = robot.params[2], robot.params[3]
+    p, _ = planar_dh_position(robot.table)
+    J = p.jacobian(q)
+    Jdot_qd = (J * sp.Matrix(qd)).jacobian(q) * sp.Matrix(qd)
+    args = (q, (l1, l2))
+    return (sp.lambdify(args, list(p), "math"), sp.lambdify(args, J.tolist(), "math"),
+            sp.lambdify((q, qd, (l1, l2)), list(Jdot_qd), "math"), p, J, Jdot_qd)
+
+
+def _lengths(lengths) -> tuple[float, float]:
+    return tuple(checks.positive_vector(lengths, 2, "lengths"))
+
+
+def position(q, lengths) -> np.ndarray:
+    """p(q) in frame 0 [m]."""
+    return np.array(_kinematics()[0](checks.finite_vector(q, 2, "q"), _lengths(lengths)))
+
+
+def jacobian(q, lengths) -> np.ndarray:
+    """J(q) = dp/dq (2 x 2)."""
+    return np.array(_kinematics()[1](checks.finite_vector(q, 2, "q"), _lengths(lengths)))
+
+
+def jacobian_dot_qd(q, qd, lengths) -> np.ndarray:
+    """Jdot(q, qd) qd, the term of pdd = J qdd + Jdot qd."""
+    return np.array(_kinematics()[2](checks.finite_vector(q, 2, "q"), checks.finite_vector(qd, 2, "qd"),
+                                     _lengths(lengths)))
+
+
+def inverse_kinematics(p, lengths, elbow: int = 1) -> np.ndarray:
+    """q with p(q) = p, elbow +1 (q2 >= 0) or -1 (module docstring); ValueError naming p when out of reach."""
+    px, py = checks.finite_vector(p, 2, "p")
+    l1, l2 = _lengths(lengths)
+    if elbow not in (1, -1):
+        raise ValueError(f"elbow must be +1 or -1, got {elbow!r}")
+    c2 = (px * px + py * py - l1 * l1 - l2 * l2) / (2 * l1 * l2)
+    if not -1.0 <= c2 <= 1.0:
+        raise ValueError(f"p = ({px:g}, {py:g}) is out of reach of links {l1:g}, {l2:g} "
+                         f"(|p| must lie in [{abs(l1 - l2):g}, {l1 + l2:g}])")
+    q2 = elbow * math.acos(c2)
+    q1 = math.atan2(py, px) - math.atan2(l2 * math.sin(q2), l1 + l2 * math.cos(q2))
+    return np.array([q1, q2])
+
+
+#: The names of the model's parameters, in the order of ``model().params``.
+MODEL_PARAMS = ("I_1z", "I_2z", "d1", "d2", "g0", "l1", "m1", "m2")
+
+
+@lru_cache(maxsize=None)
+def model() -> RobotModel:
+    """M, c, g of the 2R (module docstring), symbolic in the parameters of ``MODEL_PARAMS`` and lambdified."""
+    robot = planar_2r()
+    mo = RobotModel.from_dh(robot.table, robot.links, g0=(0, -G0, 0))
+    names = tuple(s.name for s in mo.params)
+    if names != MODEL_PARAMS:  # a guard on the order the callers rely on
+        raise RuntimeError(f"the 2R model's parameters are {names}, expected {MODEL_PARAMS}")
+    return mo
+
+
+def parameter_values(m, d, I, lengths, g0: float) -> dict:
+    """The model's parameter values from the link masses m, CoM distances d, inertias I (about the CoM,
+    normal to the plane), the lengths and gravity g0 (0 for a horizontal plane), each checked."""
+    m = checks.positive_vector(m, 2, "m")
+    d = checks.positive_vector(d, 2, "d")
+    I = checks.positive_vector(I, 2, "I")
+    l1, _ = _lengths(lengths)
+    g0 = checks.nonnegative(g0, "g0")
+    by_name = {"d1": d[0], "d2": d[1], "g0": g0, "I_1z": I[0], "I_2z": I[1], "l1": l1, "m1": m[0], "m2": m[1]}
+    return {s: float(by_name[s.name]) for s in model().params}
