@@ -113,8 +113,8 @@ def _draw(rng: np.random.Generator) -> Params:
     elbow = int(rng.choice([1, -1]))
     axis, side = int(rng.integers(0, 2)), int(rng.choice([1, -1]))
     reach = lengths[0] + lengths[1]
-    # the contact point: on the side of the base where the wall is, at 45-85 % of the reach
-    r = rng.uniform(max(0.45 * reach, abs(lengths[0] - lengths[1]) + 0.15), 0.85 * reach)
+    # the contact point: on the side of the base where the wall is, at 30-95 % of the reach (the edges rejected)
+    r = rng.uniform(0.3 * reach, 0.95 * reach)
     lo, hi = (-0.25 * math.pi, 0.25 * math.pi)
     phi = rng.uniform(lo, hi) + {(0, 1): 0.0, (0, -1): math.pi, (1, 1): 0.5 * math.pi, (1, -1): -0.5 * math.pi}[(axis, side)]
     contact = np.array([r * math.cos(phi), r * math.sin(phi)])
@@ -312,16 +312,16 @@ def _verify(params: Params, sol: Solution) -> list[Check]:
         scale = max(1.0, np.abs(M_pin).max(), np.abs(h_pin).max())
         worst = max(worst, np.abs(M - M_pin).max() / scale, np.abs(c + g - h_pin).max() / scale,
                     np.abs(g - g_pin).max() / scale)
-    checks.append(Check("printed model vs Pinocchio", worst <= MODEL_BOUND,
+    checks.append(Check("printed model vs Pinocchio", bool(worst <= MODEL_BOUND),
                         f"M, c + g and g of the coefficients a1..a5 against CRBA, RNEA and the generalized gravity "
-                        f"at 5 random states: max relative difference {worst:.1e} (bound {MODEL_BOUND:g})", worst, MODEL_BOUND))
+                        f"at 5 random states: max relative difference {worst:.1e} (bound {MODEL_BOUND:g})", float(worst), MODEL_BOUND))
 
     q, qd, L = np.array(params.q), np.array(params.qd), params.lengths
     M_pin = crba_M(model, q, data)
     J = _fd_jacobian(q, L)
     Lambda = np.linalg.inv(J @ np.linalg.solve(M_pin, J.T))
     err = float(np.abs(Lambda - sol.Lambda).max() / np.abs(Lambda).max())
-    checks.append(Check("Lambda vs Pinocchio and finite differences", err <= 1e-7,
+    checks.append(Check("Lambda vs Pinocchio and finite differences", bool(err <= 1e-7),
                         f"(J M⁻¹ Jᵀ)⁻¹ with Pinocchio's M and J by central differences of the geometry: "
                         f"max relative difference {err:.1e} (bound 1e-7)", err, 1e-7))
 
@@ -337,7 +337,7 @@ def _verify(params: Params, sol: Solution) -> list[Check]:
         residual = inertia @ edd + D_d @ ed + K_d @ e - F
         scale = 1.0 + np.abs(F).max() + np.abs(K_d @ e).max()
         err = float(np.abs(residual).max() / scale)
-        checks.append(Check(f"closed loop {name}", err <= INSTANT_BOUND,
+        checks.append(Check(f"closed loop {name}", bool(err <= INSTANT_BOUND),
                             f"Pinocchio's ABA under tau + Jᵀ F, J̇ q̇ by a second difference of the geometry: "
                             f"max |{law} ë + D_d ė + K_d e − F| / (1 + |F| + |K_d e|) = {err:.1e} (bound {INSTANT_BOUND:g})",
                             err, INSTANT_BOUND))
@@ -369,14 +369,14 @@ def _verify_run(params: Params, sol: Solution) -> list[Check]:
     position_err = float(np.abs(run.p[-1] - sol.x_ss).max())
     force_err = float(np.abs(run.F[-1] - sol.F_ss).max() / max(np.abs(sol.F_ss).max(), 1e-12))
     steady = max(position_err, force_err)
-    checks = [Check("simulated rest position and force", steady <= STEADY_BOUND,
+    checks = [Check("simulated rest position and force", bool(steady <= STEADY_BOUND),
                     f"2R under the law with force measurement, d_n = {sol.d_crit:.4f} N s/m, against the spring wall "
                     f"({run.t.size} samples over {run.t[-1]:.3f} s): |x(t_f) − x_ss| = {position_err:.1e} m, "
                     f"|F(t_f) − F_ss| / |F_ss| = {force_err:.1e} (bound {STEADY_BOUND:g})", steady, STEADY_BOUND)]
     y = run.p[:, n] - sol.x_ss[n]
     overshoot = float(max(0.0, -(np.sign(y[0]) * y).min()))
     contact = float(min(params.side * (run.p[:, n] - params.x_e)))
-    ok = overshoot <= OVERSHOOT_BOUND and contact >= -1e-12
+    ok = bool(overshoot <= OVERSHOOT_BOUND and contact >= -1e-12)
     checks.append(Check("no overshoot along the normal", ok,
                         f"the normal coordinate goes from the surface to x_ss without passing it: overshoot "
                         f"{overshoot:.1e} m (bound {OVERSHOOT_BOUND:g}), least penetration {contact:.1e} m (in contact)",
@@ -384,7 +384,7 @@ def _verify_run(params: Params, sol: Solution) -> list[Check]:
     window = (run.t > 0) & (run.t <= 10.0 / sol.omega)
     lam, A, B = fitted_double_root(run.t[window], y[window])
     err = max(abs(lam - sol.omega) / sol.omega, abs(B / A - lam) / lam)
-    checks.append(Check("fitted double root", err <= FIT_BOUND,
+    checks.append(Check("fitted double root", bool(err <= FIT_BOUND),
                         f"least squares of (A + B t) e^(−λt) on the simulated normal error over 10/ω_n: "
                         f"λ = {lam:.6f} 1/s, ω_n = {sol.omega:.6f} rad/s, B/A = {B / A:.6f}; max relative "
                         f"difference {err:.1e} (bound {FIT_BOUND:g})", err, FIT_BOUND))
