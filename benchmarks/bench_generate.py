@@ -28,6 +28,8 @@ from helpers.practice.variant import generate
 
 SEED = 2025
 VARIANT_SEED = 7
+#: The families beyond the June 2024 four that are in this checkout (issue 17: each variant <= 2 s).
+FURTHER_FAMILIES = tuple(k for k in ("ex5", "ex6", "ex7", "ex8") if k in families.MODULES)
 
 
 def available() -> str | None:
@@ -68,6 +70,12 @@ def run(seed: int = SEED, pdf: bool | None = None) -> dict:
         clear_cache()
         _, t = _time(lambda: generate(key, VARIANT_SEED))
         figures[f"{key} seed {VARIANT_SEED}: generate, solve and verify"] = (t, "s")
+    for key in FURTHER_FAMILIES:  # issue 17's families: the median of 5 runs, each after clearing sympy's cache
+        times = []
+        for _ in range(5):
+            clear_cache()
+            times.append(_time(lambda: generate(key, VARIANT_SEED))[1])
+        figures[f"{key} seed {VARIANT_SEED}: generate, solve and verify (median of 5)"] = (sorted(times)[2], "s")
     return figures
 
 

@@ -50,6 +50,12 @@ def _ex2_task():
     return exam_task()
 
 
+def _ex8_panel():
+    from helpers.practice.families import impedance_panel
+
+    return impedance_panel.build_panel()
+
+
 def panels():
     """(name, factory) for every slider panel of the book, as the notebooks build them."""
     from helpers.exams.june2024 import ex3_panel
@@ -67,6 +73,7 @@ def panels():
         ("Ex2 second case", ex2(second_case_panel)),
         ("Ex3 motor PD", ex3_panel.build_panel),
         ("Ex4 fault residual", ex4_fault.build_panel),
+        ("Ex8 impedance contact", _ex8_panel),
     ]
 
 

@@ -150,3 +150,15 @@ def test_bad_input_raises_a_value_error_naming_it():
     with pytest.raises(ValueError, match="law"):
         simulate_contact(L, VALUES, Gains(np.eye(2), np.eye(2), np.eye(2), np.zeros(2)), imp.Wall(0, 1, 1.0, 5.0),
                          (0.0, 1.0), 1.0, law="magic")
+
+
+def test_symbolic_derivation_gives_both_closed_loops_and_the_contact_formulas():
+    out, _ = imp.symbolic_closed_loops()
+    assert all(entry == 0 for m in out.values() for entry in m)
+    c = imp.symbolic_contact()
+    x, x_d, x_e, m_d, d_d, k_d, k_e, s = c["symbols"]
+    values = {x_d: 1.05, x_e: 1.0, k_d: 1000.0, k_e: 4000.0, m_d: 1.0}
+    assert float(c["x_ss"].subs(values)) == pytest.approx(1.01)        # by hand, as above
+    assert float(c["F_ss"].subs(values)) == pytest.approx(-40.0)
+    assert float(c["d_crit"].subs(values)) == pytest.approx(2 * math.sqrt(5000.0))
+    assert float(c["double root"][0].subs(values)) == pytest.approx(-math.sqrt(5000.0))

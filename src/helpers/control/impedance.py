@@ -254,3 +254,53 @@ def contact_response(t, y0: float, m_d: float, d_d: float, k_d: float, k_e: floa
             0.5 * (1 + sigma / mu) * np.exp((mu - sigma) * t) + 0.5 * (1 - sigma / mu) * np.exp(-(mu + sigma) * t))
     omega = math.sqrt(-mu2)
     return y0 * np.exp(-sigma * t) * (np.cos(omega * t) + sigma * np.sin(omega * t) / omega)
+
+
+# ---------------------------------------------------------------------------------------------------
+# The derivation, symbolic (sympy; for the worked notebook and the tests, never in a slider callback)
+# ---------------------------------------------------------------------------------------------------
+def symbolic_closed_loops():
+    """Substitute laws (2) and (4) into the model of a generic 2-joint robot (symbolic M, c, g, J, Jdot qd,
+    F, gains) and return, per law, the closed loop's left-hand side minus F (each entry simplifies to 0):
+
+        with force:     M_d (pdd - pdd_d) + D_d ed + K_d e - F,
+        without force:  Lambda (pdd - pdd_d) + D_d ed + K_d e - F,   Lambda = J^{-T} M J^{-1},
+
+    where pdd = J qdd + Jdot qd and qdd = M^{-1}(tau + J^T F - c - g). Also the symbols used."""
+    import sympy as sp
+
+    def mat(name, symmetric=False):
+        return sp.Matrix(2, 2, lambda i, j: sp.Symbol(f"{name}{min(i, j) + 1}{max(i, j) + 1}" if symmetric
+                                                      else f"{name}{i + 1}{j + 1}"))
+
+    def vec(name):
+        return sp.Matrix(sp.symbols(f"{name}1 {name}2"))
+
+    M, J, M_d, D_d, K_d = mat("M", True), mat("J"), mat("Md", True), mat("Dd", True), mat("Kd", True)
+    c, g, h, F, e, ed, pdd_d = (vec(n) for n in ("c", "g", "h", "F", "e", "ed", "a_d"))  # h = Jdot qd
+    Jinv = J.inv()
+    tau_f = M * Jinv * (pdd_d - h + M_d.inv() * (F - D_d * ed - K_d * e)) + c + g - J.T * F
+    Lambda = Jinv.T * M * Jinv
+    tau_n = M * Jinv * (pdd_d - h) + c + g - J.T * (K_d * e + D_d * ed)
+    out = {}
+    for name, tau, inertia in (("with force", tau_f, M_d), ("without force", tau_n, Lambda)):
+        qdd = M.inv() * (tau + J.T * F - c - g)
+        pdd = J * qdd + h
+        out[name] = (inertia * (pdd - pdd_d) + D_d * ed + K_d * e - F).applyfunc(sp.simplify)
+    return out, {"M": M, "J": J, "tau_force": tau_f, "tau_no_force": tau_n, "Lambda": Lambda}
+
+
+def symbolic_contact():
+    """Along the normal, in contact: the rest position and force from k_d (x - x_d) = -k_e (x - x_e), and the
+    critical damping from a zero discriminant of m_d s^2 + d_d s + (k_d + k_e) (sympy ``solve``)."""
+    import sympy as sp
+
+    x, x_d, x_e, s = sp.symbols("x x_d x_e s", real=True)
+    m_d, d_d, k_d, k_e = sp.symbols("m_d d_d k_d k_e", positive=True)
+    x_ss = sp.solve(sp.Eq(k_d * (x - x_d), -k_e * (x - x_e)), x)[0]
+    F_ss = sp.factor(-k_e * (x_ss - x_e))
+    poly = m_d * s**2 + d_d * s + k_d + k_e
+    d_crit = [r for r in sp.solve(sp.discriminant(poly, s), d_d) if r.is_positive][0]
+    root = sp.solve(poly.subs(d_d, d_crit), s)
+    return {"x_ss": sp.simplify(x_ss), "F_ss": F_ss, "characteristic polynomial": poly, "d_crit": d_crit,
+            "double root": root, "symbols": (x, x_d, x_e, m_d, d_d, k_d, k_e, s)}

@@ -396,7 +396,7 @@ def _verify_run(params: Params, sol: Solution) -> list[Check]:
 # ---------------------------------------------------------------------------------------------------
 def wall_text(params: Params, tex: bool = True) -> str:
     name = AXIS_NAMES[params.axis] if tex else AXIS_NAMES[params.axis].replace("_", "")
-    op = (r"\ge" if params.side > 0 else r"\le") if tex else ("≥" if params.side > 0 else "≤")
+    op = (r"\geq" if params.side > 0 else r"\leq") if tex else ("≥" if params.side > 0 else "≤")
     return f"{name} {op} {params.x_e:g}"
 
 
@@ -589,7 +589,7 @@ def draw_figure(fig, params: Params) -> None:
         ax.annotate("$g$", corner + [0, -0.3], xytext=(5, 0), textcoords="offset points", fontsize=10)
     ax.set(xlim=(lo[0], hi[0]), ylim=(lo[1], hi[1]), xlabel="$x_0$ [m]", ylabel="$y_0$ [m]", aspect="equal")
     ax.grid(alpha=0.3)
-    ax.legend(loc="lower left", fontsize=7, framealpha=0.9)
+    ax.legend(loc="best", fontsize=7, framealpha=0.9)
 
 
 class ImpedanceFamily:
