@@ -167,3 +167,34 @@ def test_figure_draws_the_arm_the_wall_and_the_reference(variants):
     ax = fig.axes[0]
     assert len(ax.patches) >= 1 and ax.get_legend() is not None
     assert "wall" in v.data["figure_alt"] and "p_d" in v.data["figure_alt"] and v.draw_figure.alt == v.data["figure_alt"]
+
+
+def test_the_notebook_panel_agrees_with_the_variant_and_survives_its_extremes(variants):
+    from helpers.practice.families import impedance_panel as P
+
+    v = variants[7]
+    params, sol, again = P.worked_instance(7)
+    assert again.dumps() == v.dumps() and F.data(params, sol) == v.data  # the notebook's instance is seed 7's
+    panel = P.build_panel(v.data)
+    panel.widget()
+    answers = {a.name: a for a in v.answers}
+    n = params.axis
+    r = panel.compute(K_d=params.k_d[n], D_d=params.d_d[n], k_e=params.k_e)  # the instance's own gains
+    assert r.x_ss == pytest.approx(answers["x_ss"].value[n], abs=1e-12)
+    assert r.F_ss == pytest.approx(answers["F_ss"].value[n], rel=1e-12)
+    assert r.zeta == pytest.approx(answers["zeta"].value, rel=1e-12)
+    assert r.d_crit == pytest.approx(answers["d_crit"].value, rel=1e-12)
+    # the closed form from rest on the surface against the simulated whole arm (critical damping)
+    run = F.simulate(params, sol)
+    closed = sol.x_ss[n] + P.imp.contact_response(run.t, run.p[0, n] - sol.x_ss[n], params.m_d[n], sol.d_crit,
+                                                  params.k_d[n], params.k_e)
+    assert np.abs(run.p[:, n] - closed).max() < 1e-9
+    # every slider at both ends: a picture and a readout, never a traceback; underdamped overshoots
+    for name, control in panel.controls.items():
+        for value in (control.min, control.max):
+            panel.update(**{name: value})
+            assert panel.error is None and panel.image.value and "&zeta;" in panel.text.value
+            assert "rest x" in panel.text.value
+    low = panel.compute(K_d=2000.0, D_d=10.0, k_e=9500.0)
+    assert low.zeta < 0.1 and low.overshoot > 0
+    assert panel.compute(K_d=2000.0, D_d=low.d_crit, k_e=9500.0).overshoot < 1e-12
