@@ -463,8 +463,9 @@ def statement(params: Params, sol: Solution) -> str:
         "+ \\boldsymbol g(\\boldsymbol q) = \\boldsymbol\\tau + \\boldsymbol J^T(\\boldsymbol q)\\boldsymbol F$ (D-H angles $q_1, q_2$, "
         "$c_{12} = \\cos(q_1 + q_2)$) has",
         "",
-        r"$$ \boldsymbol M = \begin{pmatrix} a_1 + 2a_2\cos q_2 & a_3 + a_2\cos q_2 \\ a_3 + a_2\cos q_2 & a_3 \end{pmatrix},\quad "
-        r"\boldsymbol c = a_2\sin q_2\begin{pmatrix} -(2\dot q_1\dot q_2 + \dot q_2^2) \\ \dot q_1^2 \end{pmatrix},\quad "
+        r"$$ \boldsymbol M = \begin{pmatrix} a_1 + 2a_2\cos q_2 & a_3 + a_2\cos q_2 \\ a_3 + a_2\cos q_2 & a_3 \end{pmatrix}, $$",
+        "",
+        r"$$ \boldsymbol c = a_2\sin q_2\begin{pmatrix} -(2\dot q_1\dot q_2 + \dot q_2^2) \\ \dot q_1^2 \end{pmatrix},\quad "
         r"\boldsymbol g = \begin{pmatrix} a_4\cos q_1 + a_5 c_{12} \\ a_5 c_{12} \end{pmatrix} $$",
         "",
         f"with $a_1 = {num(a[0], 6)}$, $a_2 = {num(a[1], 6)}$, $a_3 = {num(a[2], 6)}$ kg m$^2$, "
@@ -517,8 +518,9 @@ def solution_text(params: Params, sol: Solution, checks=()) -> str:
         f"$\\boldsymbol e = {row(s.e)}$ m, $\\dot{{\\boldsymbol e}} = \\boldsymbol J\\dot{{\\boldsymbol q}} = {row(s.ed)}$ m/s, "
         f"$\\dot{{\\boldsymbol J}}\\dot{{\\boldsymbol q}} = {row(s.Jdot_qd)}$ m/s$^2$,",
         "",
-        f"$$ \\boldsymbol M = {matrix(s.M)},\\quad \\boldsymbol c = {column(s.c)},\\quad \\boldsymbol g = {column(s.g)},\\quad "
-        f"\\boldsymbol J = {matrix(s.J)}. $$",
+        f"$$ \\boldsymbol M = {matrix(s.M)},\\quad \\boldsymbol J = {matrix(s.J)}, $$",
+        "",
+        f"$$ \\boldsymbol c = {column(s.c)},\\quad \\boldsymbol g = {column(s.g)}. $$",
         "",
         f"**1.** $\\boldsymbol\\Lambda = (\\boldsymbol J\\boldsymbol M^{{-1}}\\boldsymbol J^T)^{{-1}} = \\boldsymbol J^{{-T}}\\boldsymbol M\\boldsymbol J^{{-1}} = {matrix(sol.Lambda)}$ kg.",
         "",
