@@ -172,7 +172,7 @@ def _reject(params: Params) -> str | None:
         return "q_end equals q_start: no motion"
     for i in range(2):
         if abs(params.q_end[i] - params.q_start[i]) < 0.1:
-            return f"joint {i + 1} moves by less than 0.1: its torque would be gravity alone"
+            return f"joint {i + 1} moves by less than 0.1 (rad or m): hardly a motion to scale"
     a, g = ts.torque_terms(dynamics(params), params.path, np.linspace(0.0, 1.0, ts.GRID))
     ratio = ts.gravity_margin(g, params.tau_max)
     for i in range(2):
