@@ -19,7 +19,7 @@ from helpers.robots.pinocchio_model import PinocchioBuilder
 from practice_variants import generate_timed
 
 SEEDS = range(50)
-NAMES = ["tau_0", "tau_half", "tau_T", "T_star", "joint", "t_star", "tau_star"]
+NAMES = ["tau_0", "tau_quarter", "tau_half", "T_star", "joint", "t_star", "tau_star"]
 
 
 @pytest.fixture(scope="module")

@@ -146,13 +146,13 @@ def _draw(rng: np.random.Generator) -> Params:
 @dataclass(frozen=True)
 class Solution:
     scaling: ts.Scaling
-    tau_nominal: tuple[tuple[float, ...], ...]   # tau at s = 0, 1/2, 1 for the nominal T
-    a: tuple[tuple[float, ...], ...]              # a(s) at s = 0, 1/2, 1
-    g: tuple[tuple[float, ...], ...]              # g(s) at s = 0, 1/2, 1
+    tau_nominal: tuple[tuple[float, ...], ...]   # tau at s = 0, 1/4, 1/2 (SAMPLES) for the nominal T
+    a: tuple[tuple[float, ...], ...]              # a(s) at SAMPLES
+    g: tuple[tuple[float, ...], ...]              # g(s) at SAMPLES
     grid_bounds: np.ndarray                       # T_i(s) on the library's grid (rows: s)
 
 
-SAMPLES = (0.0, 0.5, 1.0)
+SAMPLES = (0.0, 0.25, 0.5)
 
 
 @lru_cache(maxsize=64)
@@ -204,8 +204,8 @@ def _answers(params: Params, sol: Solution) -> tuple:
     dyn, path, sc = dynamics(params), params.path, sol.scaling
     T, unit = params.T, _vector_unit(params.kinds)
     out = []
-    labels = {0.0: r"\boldsymbol\tau(0)", 0.5: r"\boldsymbol\tau(T/2)", 1.0: r"\boldsymbol\tau(T)"}
-    for k, (s, name) in enumerate(zip(SAMPLES, ("tau_0", "tau_half", "tau_T"))):
+    labels = {0.0: r"\boldsymbol\tau(0)", 0.25: r"\boldsymbol\tau(T/4)", 0.5: r"\boldsymbol\tau(T/2)"}
+    for k, (s, name) in enumerate(zip(SAMPLES, ("tau_0", "tau_quarter", "tau_half"))):
         a, g = np.array(sol.a[k]), np.array(sol.g[k])
         answer = vector_answer(name, labels[s], sol.tau_nominal[k], unit, rtol=1e-3, atol=1e-3,
                                note=f"for the nominal duration T = {T:g} s")
@@ -319,7 +319,7 @@ def _verify(params: Params, sol: Solution) -> list[Check]:
               float((np.abs(answers - ref.torques(params.T, np.array(SAMPLES) * params.T)) / tau_max).max()))
     checks.append(Check("tau(t) vs Pinocchio RNEA", err <= PROFILE_BOUND,
                         f"max |tau - tau_RNEA| / tau_max = {err:.1e} over {DENSE} samples of [0, T] and the answers at "
-                        f"t = 0, T/2, T (bound {PROFILE_BOUND:g})", err, PROFILE_BOUND))
+                        f"t = 0, T/4, T/2 (bound {PROFILE_BOUND:g})", err, PROFILE_BOUND))
     # 2. T* again by bisection on sampled RNEA torques
     T_bis, steps = ref.bisection()
     rel = abs(T_bis - sc.T_star) / sc.T_star
@@ -461,7 +461,7 @@ def statement(params: Params) -> str:
             f"$\\boldsymbol q(s)$ with $s = t/T'$ for another duration $T'$.\n\n"
             f"Asked (torques in {_vector_unit(params.kinds)}, times in s; give at least 4 significant digits):\n\n"
             f"1. The torque profile $\\boldsymbol\\tau(t)$ for the nominal $T$: give $\\boldsymbol\\tau(0)$, "
-            f"$\\boldsymbol\\tau(T/2)$ and $\\boldsymbol\\tau(T)$.\n"
+            f"$\\boldsymbol\\tau(T/4)$ and $\\boldsymbol\\tau(T/2)$.\n"
             f"2. The minimum duration $T^*$ of a uniform scaling at which every bound holds on all of $[0, T^*]$.\n"
             f"3. Which joint reaches its bound at $T^*$ (1 or 2), and at which instant $t^*$ of the scaled motion "
             f"(seconds from its start).\n"
@@ -480,9 +480,10 @@ def solution_text(params: Params, sol: Solution, checks=()) -> str:
         "\n\n$$ \\boldsymbol\\tau(s; T) = \\frac{\\boldsymbol M(\\boldsymbol q)\\boldsymbol q''(s) + \\boldsymbol c(\\boldsymbol q, "
         "\\boldsymbol q'(s))}{T^2} + \\boldsymbol g(\\boldsymbol q) = \\frac{\\boldsymbol a(s)}{T^2} + \\boldsymbol g(s). $$\n",
         f"**Nominal profile** ($T = {T:g}$ s): $\\boldsymbol a(0) = {row(sol.a[0])}$, $\\boldsymbol g(0) = {row(sol.g[0])}$, so "
-        f"$\\boldsymbol\\tau(0) = {row(sol.tau_nominal[0])}$; $\\boldsymbol\\tau(T/2) = {row(sol.tau_nominal[1])}$ "
-        f"($\\boldsymbol a(1/2) = {row(sol.a[1])}$, $\\boldsymbol g(1/2) = {row(sol.g[1])}$); "
-        f"$\\boldsymbol\\tau(T) = {row(sol.tau_nominal[2])}$.\n",
+        f"$\\boldsymbol\\tau(0) = {row(sol.tau_nominal[0])}$; $\\boldsymbol\\tau(T/4) = {row(sol.tau_nominal[1])}$ "
+        f"($\\boldsymbol a(1/4) = {row(sol.a[1])}$, $\\boldsymbol g(1/4) = {row(sol.g[1])}$); "
+        f"$\\boldsymbol\\tau(T/2) = {row(sol.tau_nominal[2])}$ ($\\boldsymbol a(1/2) = {row(sol.a[2])}$, "
+        f"$\\boldsymbol g(1/2) = {row(sol.g[2])}$).\n",
         r"**Bound.** Since $|g_i(s)| < \tau_{\max,i}$ everywhere on the path, $|a_i/T^2 + g_i| \le \tau_{\max,i}$ holds iff "
         r"$T \ge T_i(s) = \sqrt{|a_i(s)| / (\tau_{\max,i} - \operatorname{sign}(a_i(s))\, g_i(s))}$, a condition monotone "
         r"in $T$: the feasible durations are $T \ge T^* = \max_i \max_s T_i(s)$. On a dense grid of $s$, refined by a "
