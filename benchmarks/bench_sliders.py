@@ -67,7 +67,13 @@ def panels():
         ("Ex2 second case", ex2(second_case_panel)),
         ("Ex3 motor PD", ex3_panel.build_panel),
         ("Ex4 fault residual", ex4_fault.build_panel),
+        ("Ex6 time scaling", _ex6_panel),
     ]
+
+
+def _ex6_panel():
+    from helpers.practice.families.time_scaling_panel import build_panel
+    return build_panel()
 
 
 def new_values(control, n: int) -> list:
