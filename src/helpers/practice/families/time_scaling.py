@@ -76,10 +76,6 @@ class Params:
         return {**dict(zip(fault.structure(self.kinds).params, self.values)), fault.G0: self.g0}
 
     @property
-    def q_d(self):                    # for fault.figure_points
-        return self.q_start
-
-    @property
     def path(self) -> ts.RestToRest:
         return ts.RestToRest(self.q_start, self.q_end, self.law)
 
@@ -453,7 +449,10 @@ def statement(params: Params) -> str:
             f"$\\boldsymbol q_e = {row(params.q_end, 2)}$ {qu} along the {params.law} timing law\n\n"
             f"$$ \\boldsymbol q(s) = \\boldsymbol q_s + (\\boldsymbol q_e - \\boldsymbol q_s)\\,({_law_text(params.law).replace('*', ' ')}),"
             f"\\qquad s = t/T \\in [0, 1], $$\n\n"
-            f"in the nominal duration $T = {params.T:g}$ s. The joint torques (forces) are bounded: "
+            f"in the nominal duration $T = {params.T:g}$ s. Its model is $\\boldsymbol M(\\boldsymbol q)\\ddot{{\\boldsymbol q}} + "
+            f"\\boldsymbol c(\\boldsymbol q, \\dot{{\\boldsymbol q}}) + \\boldsymbol g(\\boldsymbol q) = \\boldsymbol\\tau$: "
+            f"$\\tau_i$ is the torque (force, for a prismatic joint) of motor $i$, positive in the direction of "
+            f"increasing $q_i$. The joint torques (forces) are bounded: "
             f"$|\\tau_1(t)| \\le \\tau_{{\\max,1}} = {params.tau_max[0]:g}$ {u1} and "
             f"$|\\tau_2(t)| \\le \\tau_{{\\max,2}} = {params.tau_max[1]:g}$ {u2}, **for every** $t \\in [0, T]$ of the "
             f"motion (continuously, not only at samples; at $t = 0$ and $t = T$ the torque is that of the motion, the "
