@@ -74,7 +74,13 @@ def panels():
         ("Ex3 motor PD", ex3_panel.build_panel),
         ("Ex4 fault residual", ex4_fault.build_panel),
         ("Ex8 impedance contact", _ex8_panel),
+        ("Ex6 time scaling", _ex6_panel),
     ]
+
+
+def _ex6_panel():
+    from helpers.practice.families.time_scaling_panel import build_panel
+    return build_panel()
 
 
 def new_values(control, n: int) -> list:

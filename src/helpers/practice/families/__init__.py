@@ -11,6 +11,7 @@ MODULES = {
     "ex3": "helpers.practice.families.elastic",
     "ex4": "helpers.practice.families.fault",
     "ex8": "helpers.practice.families.impedance",
+    "ex6": "helpers.practice.families.time_scaling",
 }
 
 
