@@ -1,14 +1,25 @@
-"""A whole generated exam, for instructors: four exercises (families ``ex1`` ... ``ex4``, one variant
-each) written as a statement page, a solution page, their figures and ``answers.json``, then printed
-to PDF (``helpers.practice.pdf``).
+"""A whole generated exam, for instructors: by default four exercises (families ``ex1`` ... ``ex4``, one
+variant each), or any registered families (``families.MODULES``) given by ``--families``, written as a
+statement page, a solution page, their figures and ``answers.json``, then printed to PDF
+(``helpers.practice.pdf``).
 
-Seeds. Exercise i (i = 0..3 for ex1..ex4) of the exam with seed S has the seed
+Seeds. The exercise of family ``exN`` in the exam with seed S has the seed
+
+    family_seed(S, "exN") = numpy.random.SeedSequence(S, spawn_key=(N - 1,)).generate_state(1, uint32)[0]
+
+(a key that is not of the form ``exN`` has the spawn key ``(zlib.crc32(key),)``). The seed follows from
+the exam seed and the family alone, not from the exercise's position: ``--families ex1,ex5`` gives
+the same ex1 as the default exam of that seed, the order of ``--families`` changes only the
+numbering, and a bank of questions (``helpers.practice.moodle``) built from exam seeds holds exactly
+the exercises of those exams. For the default four the spawn key of ``exN`` is its position
+``i = N - 1``, so this is the rule that exams have always followed,
 
     exercise_seed(S, i) = numpy.random.SeedSequence(S, spawn_key=(i,)).generate_state(1, uint32)[0]
 
-which is ``SeedSequence(S).spawn(4)[i]`` as one unsigned 32-bit integer: the exercises of one exam
-are independent streams, and ``python -m helpers.practice variant ex2 --seed <that seed>``
-reproduces exercise 2 alone. The rule is stored in ``answers.json`` (``seed_rule``).
+i.e. ``SeedSequence(S).spawn(4)[i]`` as one unsigned 32-bit integer, and the default exams keep
+their bytes (their ``seed_rule`` text too). ``python -m helpers.practice variant ex2 --seed <that seed>``
+reproduces exercise 2 alone. The rule is stored in ``answers.json`` (``seed_rule``). A family can be
+chosen once per exam (twice would be the same exercise).
 
 Output folder (everything relative, so the folder can be moved or zipped):
 
@@ -25,7 +36,9 @@ from __future__ import annotations
 import html
 import json
 import os
+import re
 import shutil
+import zlib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Sequence
@@ -39,6 +52,10 @@ from helpers.practice.variant import Answer, Variant, generate, seed_value
 EXAM_FAMILIES = ("ex1", "ex2", "ex3", "ex4")
 SEED_RULE = ("exercise i (0-based, in the order of 'exercises') has seed "
              "numpy.random.SeedSequence(exam_seed, spawn_key=(i,)).generate_state(1, numpy.uint32)[0]")
+#: The same rule stated by family, for exams composed with ``--families`` (the default four keep SEED_RULE).
+FAMILY_SEED_RULE = ("the exercise of family exN has seed "
+                    "numpy.random.SeedSequence(exam_seed, spawn_key=(N - 1,)).generate_state(1, numpy.uint32)[0], "
+                    "whatever its position (a key not of the form exN: spawn_key=(zlib.crc32(key),))")
 SCHEMA_PATH = Path(__file__).with_name("answers.schema.json")
 SCHEMA_ID = "https://robotics2.example/schemas/answers-1.schema.json"
 ROOT = Path(__file__).resolve().parents[3]
@@ -57,10 +74,54 @@ def exercise_seed(exam_seed, index: int) -> int:
     return int(state[0])
 
 
+def spawn_index(family: str) -> int:
+    """The spawn key of family ``family`` in every exam: N - 1 for ``exN``, else ``zlib.crc32(family)``."""
+    m = re.fullmatch(r"ex([1-9][0-9]*)", family)
+    return int(m.group(1)) - 1 if m else zlib.crc32(family.encode("utf-8"))
+
+
+def family_seed(exam_seed, family: str) -> int:
+    """The seed of the exercise of ``family`` in the exam with seed ``exam_seed`` (see the module doc)."""
+    return exercise_seed(exam_seed, spawn_index(family))
+
+
+def parse_families(text: str) -> tuple[str, ...]:
+    """``"ex1,ex5"`` as a tuple of registered family keys (``ValueError`` naming what is wrong)."""
+    from helpers.practice.families import MODULES
+
+    names = tuple(name.strip() for name in str(text).split(","))
+    if not any(names) or not all(names):
+        raise ValueError(f"--families needs family keys separated by commas, got {text!r}")
+    unknown = [n for n in names if n not in MODULES]
+    if unknown:
+        raise ValueError(f"unknown family {unknown[0]!r}: choose from {', '.join(MODULES)}")
+    twice = sorted({n for n in names if names.count(n) > 1})
+    if twice:
+        raise ValueError(f"family {twice[0]!r} is listed twice: an exam has one exercise per family")
+    return names
+
+
+def writable_folder(path: Path) -> str | None:
+    """Why ``path`` cannot be used as an output folder, or None when it can (it is made if missing)."""
+    path = Path(path)
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        probe = path / ".write-test"
+        probe.write_bytes(b"")
+        probe.unlink()
+    except OSError as exc:
+        return f"cannot write to the output folder {str(path)!r}: {exc.strerror or exc}"
+    return None
+
+
 @dataclass
 class Exam:
     seed: int | None           # the exam seed (None for a single variant written alone)
     variants: tuple[Variant, ...]
+
+    @property
+    def families(self) -> tuple[str, ...]:
+        return tuple(v.family for v in self.variants)
 
     @property
     def title(self) -> str:
@@ -71,9 +132,10 @@ class Exam:
 
 
 def make_exam(seed, families: Sequence[str] = EXAM_FAMILIES) -> Exam:
-    """Draw, solve and verify the exam's exercises (``generate`` for each, with its derived seed)."""
+    """Draw, solve and verify the exam's exercises (``generate`` for each, with its ``family_seed``)."""
     seed = seed_value(seed)
-    return Exam(seed, tuple(generate(name, exercise_seed(seed, i)) for i, name in enumerate(families)))
+    families = parse_families(families if isinstance(families, str) else ",".join(families))
+    return Exam(seed, tuple(generate(name, family_seed(seed, name)) for name in families))
 
 
 def single(name: str, seed) -> Exam:
@@ -90,7 +152,14 @@ def answers_document(exam: Exam) -> dict:
     for number, v in enumerate(exam.variants, start=1):
         exercises.append({"number": number, **v.to_json(), "verified": v.verified})
     return {"$schema": SCHEMA_ID, "format": "r2-answers", "version": 1, "exam_seed": exam.seed,
-            "seed_rule": SEED_RULE if exam.seed is not None else None, "exercises": exercises}
+            "seed_rule": seed_rule(exam), "exercises": exercises}
+
+
+def seed_rule(exam: Exam) -> str | None:
+    """The ``seed_rule`` text of ``answers.json``: the positional one for the default four, by family else."""
+    if exam.seed is None:
+        return None
+    return SEED_RULE if exam.families == EXAM_FAMILIES else FAMILY_SEED_RULE
 
 
 def dumps(document: dict) -> str:
@@ -168,6 +237,25 @@ def write_figure(v: Variant, path: Path) -> str | None:
         path.parent.mkdir(parents=True, exist_ok=True)
         fig.savefig(path, format="svg", metadata={"Date": None, "Creator": None}, bbox_inches="tight")
     return figure_alt(v, fig)
+
+
+def figure_png(v: Variant, dpi: int = 110) -> tuple[bytes, str] | None:
+    """``v.draw_figure`` as PNG bytes (no date or software stamp, so the same seed gives the same
+    bytes) and its alt text; None when the variant has no figure. For places that take a bitmap
+    more safely than an SVG (a Moodle question's embedded file)."""
+    if v.draw_figure is None:
+        return None
+    import io
+
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=FIGURE_SIZE)
+    FigureCanvasAgg(fig)
+    v.draw_figure(fig)
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=dpi, metadata={"Software": None}, bbox_inches="tight")
+    return buffer.getvalue(), figure_alt(v, fig)
 
 
 def _asked(v: Variant) -> str:
