@@ -7,7 +7,7 @@ STAMP := $(VENV)/.installed
 REPO_URL ?=
 BOOK_FLAGS := -W -n --keep-going
 
-.PHONY: lock practice-pages book book-practice test test-layers test-helpers test-notebooks test-book test-practice test-browser test-live vendor lab execute bench exam figures clean
+.PHONY: lock practice-pages book book-practice test test-layers test-helpers test-notebooks test-book test-practice test-browser test-live vendor lab execute bench exam exams moodle figures clean
 
 # The virtual environment, made from the lock requirements.txt (every transitive version pinned; remade
 # when it changes), then the project's own package on top, without dependencies of its own.
@@ -122,9 +122,25 @@ bench: $(STAMP)
 
 # A generated four-exercise exam: pages, figures, answers.json and both PDFs in _build/exams/$(SEED)/
 # (OUT=dir elsewhere). `python -m helpers.practice variant ex2 --seed 7` does one exercise.
+# FAMILIES=ex1,ex5,ex6,ex8: any registered families instead of the June 2024 four; NO_PDF=1: HTML only.
 SEED ?= 2025
 exam: $(STAMP) vendor $(CHROMIUM)
-	$(BIN)/python -m helpers.practice exam --seed $(SEED) $(if $(OUT),--out $(OUT))
+	$(BIN)/python -m helpers.practice exam --seed $(SEED) $(if $(OUT),--out $(OUT)) \
+	  $(if $(FAMILIES),--families $(FAMILIES)) $(if $(NO_PDF),--no-pdf)
+
+# A class set: one exam per seed (in parallel, one worker per core) and its key, key.csv and key.json,
+# in _build/exams/set-<first>-<last>/ (OUT=dir elsewhere). `python -m helpers.practice grade` grades it.
+SEEDS ?= 2025-2054
+exams: $(STAMP) vendor $(CHROMIUM)
+	$(BIN)/python -m helpers.practice exams --seeds $(SEEDS) $(if $(OUT),--out $(OUT)) \
+	  $(if $(FAMILIES),--families $(FAMILIES)) $(if $(NO_PDF),--no-pdf)
+
+# A Moodle XML question bank (one Cloze question per family and seed, a category per family), in
+# _build/moodle/bank-$(SEEDS).xml (OUT=file elsewhere).
+moodle: $(STAMP)
+	@mkdir -p _build/moodle
+	$(BIN)/python -m helpers.practice moodle --seeds $(SEEDS) --out $(or $(OUT),_build/moodle/bank-$(SEEDS).xml) \
+	  $(if $(FAMILIES),--families $(FAMILIES))
 
 clean:
 	rm -rf _build book/_generated

@@ -10,8 +10,9 @@ Sections (one module each, ``run()`` -> {figure: (value, unit)}):
     mechanics  bench_mechanics   2R..6R, helpers beside sympy.physics.mechanics (Kane)
     numeric    bench_numeric     us per M(q) call: lambdified, generated C, Pinocchio CRBA, Robotics Toolbox
     generate   bench_generate    one whole generated exam (generate, solve, verify; pages; PDFs), one variant per family
+    classset   bench_classset    issue 19: a class set of 30 exams without and with PDFs (exams --seeds), a Moodle bank
 
-The targets of issues 8, 12 and 14 are checked at the end (met / missed, by how much). A module whose
+The targets of issues 8, 12, 14 and 19 are checked at the end (met / missed, by how much). A module whose
 ``available()`` gives a reason is skipped with it.
 """
 from __future__ import annotations
@@ -40,12 +41,13 @@ SECTIONS = {
     "mechanics": "bench_mechanics",
     "numeric": "bench_numeric",
     "generate": "bench_generate",
+    "classset": "bench_classset",
 }
 
 
 #: Sections run in a process of their own: sympy's global cache would otherwise remember the
 #: derivations that the notebooks' panels made earlier in this process (the 3R would take 0.01 s).
-FRESH_PROCESS = ("symbolic", "generate")
+FRESH_PROCESS = ("symbolic", "generate", "classset")
 
 
 def _in_fresh_process(section: str) -> dict:
@@ -112,6 +114,10 @@ def targets(results: dict) -> list[dict]:
         g = results["generate"]
         for name in [k for k in g if k.endswith("generate, solve and verify (4 exercises)")]:
             add(f"one whole {name}", _value(g, name), 10.0, "s")
+    if "classset" in results:                      # issue 19, on the 2-core machine
+        c = results["classset"]
+        add("issue 19: class set of 30 exams, no PDFs", _value(c, "class set of 30 exams, no PDFs"), 60.0, "s")
+        add("issue 19: class set of 30 exams, with PDFs", _value(c, "class set of 30 exams, with PDFs"), 300.0, "s")
     return rows
 
 
