@@ -38,12 +38,19 @@ def _can_print() -> bool:
     return Path(CHROMIUM).exists() and (MATHJAX_DIR / "tex-mml-chtml.js").is_file()
 
 
-def _cli(*args) -> float:
+def _cli(*args) -> tuple[float, float]:
+    """(wall seconds, CPU seconds of the command and its workers; Chromium's own processes excluded
+    when they are not waited for by the command)."""
+    import resource
+
     env = {**os.environ, "PYTHONHASHSEED": "0", "PYTHONPATH": str(ROOT / "src")}
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
     subprocess.run([sys.executable, "-m", "helpers.practice", *map(str, args)], check=True, cwd=ROOT, env=env,
                    capture_output=True, text=True)
-    return time.perf_counter() - start
+    wall = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
 def run(count: int = COUNT, first: int = FIRST, pdf: bool | None = None, jobs: int | None = None,
@@ -53,17 +60,20 @@ def run(count: int = COUNT, first: int = FIRST, pdf: bool | None = None, jobs: i
     extra = ["--jobs", jobs] if jobs else []
     figures = {}
     with tempfile.TemporaryDirectory() as tmp:
-        t = _cli("exams", "--seeds", seeds, "--out", Path(tmp) / "html", "--no-pdf", *extra)
+        t, cpu = _cli("exams", "--seeds", seeds, "--out", Path(tmp) / "html", "--no-pdf", *extra)
         figures[f"class set of {count} exams, no PDFs"] = (t, "s")
-        figures[f"class set of {count} exams, no PDFs, per exam"] = (t / count, "s")
+        figures[f"class set of {count} exams, no PDFs, CPU seconds"] = (cpu, "s")
         if pdf:
-            t = _cli("exams", "--seeds", seeds, "--out", Path(tmp) / "pdf", *extra)
+            t, cpu = _cli("exams", "--seeds", seeds, "--out", Path(tmp) / "pdf", *extra)
             figures[f"class set of {count} exams, with PDFs"] = (t, "s")
-            figures[f"class set of {count} exams, with PDFs, per exam"] = (t / count, "s")
+            figures[f"class set of {count} exams, with PDFs, CPU seconds (Chromium included)"] = (cpu, "s")
         if bank:
-            t = _cli("moodle", "--seeds", seeds, "--out", Path(tmp) / "bank.xml", *extra)
-            figures[f"Moodle bank of {count} seeds, every registered family ({len(families.MODULES)})"] = (t, "s")
+            t, cpu = _cli("moodle", "--seeds", seeds, "--out", Path(tmp) / "bank.xml", *extra)
+            name = f"Moodle bank of {count} seeds, every registered family ({len(families.MODULES)})"
+            figures[name] = (t, "s")
+            figures[name + ", CPU seconds"] = (cpu, "s")
     figures["cores"] = (float(len(os.sched_getaffinity(0))), "")
+    figures["load average (1 min) at the end"] = (os.getloadavg()[0], "")
     return figures
 
 

@@ -391,13 +391,15 @@ def check_bank(text: str, documents_by_family: dict[str, list[dict]]):
             right = alternatives[0]
             assert right["fraction"] == 1.0
             assert float(right["value_text"]) == v                          # the digits give back the float
-            assert right["tolerance"] == pytest.approx(a["atol"] + a["rtol"] * abs(v), rel=1e-12)
+            exact = a["atol"] + a["rtol"] * abs(v)
+            assert exact * (1 - 1e-3) <= right["tolerance"] <= exact               # 4 digits, rounded down
             assert M.moodle_grade(alternatives, v)[0] == 1.0
             for off in (away(a, v), 2 * v - away(a, v)):                    # 20 tolerances either side
                 assert M.moodle_grade(alternatives, off)[0] == 0.0, (a["name"], v, off)
             if a["kind"] == "expression":
                 point = a["points"][0]
-                assert all(f"{k} = " in body for k in point)               # the point is written in the text
+                for k, val in point.items():                                # the point is written in the text
+                    assert float(re.search(rf"<code>{k}</code> = (-?[0-9.]+)", body).group(1)) == val
                 names = {k: sp.Symbol(k) for k in a["variables"]}
                 expr = sp.sympify(a["expression"].replace("^", "**"), locals=names)
                 terms = sp.Add.make_args(sp.expand(expr))

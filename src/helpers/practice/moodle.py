@@ -20,7 +20,7 @@ Each exercise variant is one Cloze ("embedded answers", qtype multianswer) quest
 - each number, and each entry of a vector (a matrix row by row, in a table), is a subquestion
   ``{1:NUMERICAL:=value:tolerance#feedback~%0%mistake:tolerance#message}``. Moodle's tolerance is
   absolute, so the answer's rule |x - v| <= atol + rtol |v| becomes the tolerance
-  atol + rtol |v| of that value; the typical mistakes the family stores (``Answer.mistakes``) are
+  atol + rtol |v| of that value (rounded down to 4 significant digits); the typical mistakes the family stores (``Answer.mistakes``) are
   0 % alternatives with their messages, after the right answer (Moodle takes the first that matches);
 - an expression answer (Cloze cannot read a formula) is asked as its value at its first stored
   sample point, which the text states, with the expression's own tolerance at that value;
@@ -41,6 +41,7 @@ from __future__ import annotations
 import base64
 import html
 import re
+from decimal import ROUND_FLOOR, Decimal
 from typing import Sequence
 
 import numpy as np
@@ -64,9 +65,18 @@ def number(x: float) -> str:
     return "0" if text in ("-0", "0") else text
 
 
+def tolerance_text(value: float, a: Answer) -> str:
+    """Moodle's absolute tolerance for ``value`` under the answer's rule, atol + rtol |value|, rounded
+    down to 4 significant digits (readable in the file, and never more lenient than the pages)."""
+    exact = a.atol + a.rtol * abs(float(value))
+    if not exact > 0:
+        return "0"
+    d = Decimal(repr(exact))
+    return format(d.quantize(Decimal(1).scaleb(d.adjusted() - 3), rounding=ROUND_FLOOR).normalize(), "f")
+
+
 def moodle_tolerance(value: float, a: Answer) -> float:
-    """Moodle's absolute tolerance for ``value`` under the answer's rule: atol + rtol |value|."""
-    return a.atol + a.rtol * abs(float(value))
+    return float(tolerance_text(value, a))
 
 
 def feedback_text(text: str) -> str:
@@ -77,9 +87,9 @@ def feedback_text(text: str) -> str:
 
 def subquestion(value: float, a: Answer, mistakes: Sequence[tuple[float, str]] = (), weight: int = 1) -> str:
     """``{weight:NUMERICAL:=value:tol#correct~%0%wrong:tol#message...}``."""
-    parts = [f"={number(value)}:{number(moodle_tolerance(value, a))}#{feedback_text('correct')}"]
+    parts = [f"={number(value)}:{tolerance_text(value, a)}#{feedback_text('correct')}"]
     for wrong, message in mistakes:
-        parts.append(f"%0%{number(wrong)}:{number(moodle_tolerance(wrong, a))}#{feedback_text(message)}")
+        parts.append(f"%0%{number(wrong)}:{tolerance_text(wrong, a)}#{feedback_text(message)}")
     return "{" + f"{weight}:NUMERICAL:" + "~".join(parts) + "}"
 
 
@@ -105,7 +115,7 @@ def _unit(a: Answer) -> str:
 
 
 def _point(point: dict) -> str:
-    return ", ".join(f"\\({html.escape(name)} = {number(value)}\\)" for name, value in point.items())
+    return ", ".join(f"<code>{html.escape(name)}</code> = {number(value)}" for name, value in point.items())
 
 
 def answer_html(a: Answer) -> tuple[str, int]:
