@@ -151,6 +151,14 @@ def _pool(jobs: int) -> ProcessPoolExecutor:
     return ProcessPoolExecutor(max_workers=jobs, mp_context=multiprocessing.get_context(method))
 
 
+def preload(families: Sequence[str]) -> None:
+    """Import the families' modules (sympy, the library) once, before the workers fork and share them."""
+    from helpers.practice.families import family
+
+    for name in families:
+        family(name)
+
+
 def _map(function, tasks: list, jobs: int) -> list:
     if jobs <= 1 or len(tasks) <= 1:
         return [function(t) for t in tasks]
@@ -167,6 +175,7 @@ def write_class_set(seeds: Sequence[int], out, families: Sequence[str] = E.EXAM_
     jobs = max(1, int(jobs or default_jobs()))
     clear_previous(out)
     out.mkdir(parents=True, exist_ok=True)
+    preload(families)
     results = _map(_one_exam, [(seed, str(out / str(seed)), families) for seed in seeds], jobs)
     failed = [f"exam {seed}: {error}" for seed, _, error in results if error]
     if failed:

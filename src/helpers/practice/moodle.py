@@ -200,9 +200,10 @@ def _one(task: tuple[str, int]) -> tuple[str, str | None, str | None]:
 def bank_xml(seeds: Sequence[int], families: Sequence[str], jobs: int = 1) -> str:
     """The whole file: per family, its category and one question per seed (``RuntimeError`` naming
     every variant that failed)."""
-    from helpers.practice.classset import _map
+    from helpers.practice.classset import _map, preload
     from helpers.practice.families import family as family_of
 
+    preload(families)
     tasks = [(f, s) for f in families for s in seeds]
     results = _map(_one, tasks, jobs)
     failed = [error for _, _, error in results if error]
