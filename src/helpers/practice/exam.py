@@ -94,7 +94,7 @@ def parse_families(text: str) -> tuple[str, ...]:
         raise ValueError(f"--families needs family keys separated by commas, got {text!r}")
     unknown = [n for n in names if n not in MODULES]
     if unknown:
-        raise ValueError(f"unknown family {unknown[0]!r}: choose from {', '.join(MODULES)}")
+        raise ValueError(f"unknown family {unknown[0]!r}: choose one of {', '.join(MODULES)}")
     twice = sorted({n for n in names if names.count(n) > 1})
     if twice:
         raise ValueError(f"family {twice[0]!r} is listed twice: an exam has one exercise per family")
