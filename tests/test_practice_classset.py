@@ -387,7 +387,9 @@ def check_bank(text: str, documents_by_family: dict[str, list[dict]]):
         subs = M.read_subquestions(body)
         wanted = [(a, v) for a in x["answers"] for v in expected_entries(a)]
         assert len(subs) == len(wanted), (family, seed)
-        for (a, v), alternatives in zip(wanted, subs):
+        spans = [m.span() for m in M.ANSWER_REGEX.finditer(body)]
+        before = [body[(spans[k - 1][1] if k else 0):start] for k, (start, _) in enumerate(spans)]
+        for (a, v), alternatives, lead in zip(wanted, subs, before):
             right = alternatives[0]
             assert right["fraction"] == 1.0
             assert float(right["value_text"]) == v                          # the digits give back the float
@@ -399,7 +401,7 @@ def check_bank(text: str, documents_by_family: dict[str, list[dict]]):
             if a["kind"] == "expression":
                 point = a["points"][0]
                 for k, val in point.items():                                # the point is written in the text
-                    assert float(re.search(rf"<code>{k}</code> = (-?[0-9.]+)", body).group(1)) == val
+                    assert float(re.search(rf"<code>{k}</code> = (-?[0-9.]+)", lead).group(1)) == val
                 names = {k: sp.Symbol(k) for k in a["variables"]}
                 expr = sp.sympify(a["expression"].replace("^", "**"), locals=names)
                 terms = sp.Add.make_args(sp.expand(expr))
