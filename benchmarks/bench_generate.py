@@ -8,13 +8,15 @@ family modules are imported first (timed on its own), then the exam of ``SEED`` 
 (``helpers.practice.exam.make_exam``: draw, solve, verify, for ex1..ex4 with their derived seeds),
 then its pages, figures and answers.json are written, and its PDFs printed
 (Chromium's start included; by default when Chromium and the vendored MathJax are there). Then each family alone, seed ``VARIANT_SEED``, with sympy's cache
-cleared before each. ``--fake`` runs it all on the test's fake family (to try the benchmark itself).
+cleared before each; and each family beyond the exam's four (issue 17) five times, every cache cleared before
+each run, its median. ``--fake`` runs it all on the test's fake family (to try the benchmark itself).
 """
 from __future__ import annotations
 
 import argparse
 import importlib
 import importlib.util
+import statistics
 import sys
 import tempfile
 import time
@@ -68,7 +70,22 @@ def run(seed: int = SEED, pdf: bool | None = None) -> dict:
         clear_cache()
         _, t = _time(lambda: generate(key, VARIANT_SEED))
         figures[f"{key} seed {VARIANT_SEED}: generate, solve and verify"] = (t, "s")
+    for key in [k for k in families.MODULES if k not in E.EXAM_FAMILIES]:  # issue 17's families: <= 2 s, median of 5
+        times = []
+        for _ in range(5):
+            _clear_caches()
+            times.append(_time(lambda: generate(key, VARIANT_SEED))[1])
+        figures[f"{key} seed {VARIANT_SEED}: generate, solve and verify, median of 5"] = (statistics.median(times), "s")
     return figures
+
+
+def _clear_caches() -> None:
+    """sympy's cache and every lru_cache of the helpers, so that each timed run derives from scratch."""
+    clear_cache()
+    for module in [m for name, m in sys.modules.items() if name.startswith("helpers.")]:
+        for value in list(vars(module).values()):
+            if callable(getattr(value, "cache_clear", None)) and getattr(value, "__module__", None) == module.__name__:
+                value.cache_clear()
 
 
 def main():

@@ -67,6 +67,7 @@ def panels():
         ("Ex2 second case", ex2(second_case_panel)),
         ("Ex3 motor PD", ex3_panel.build_panel),
         ("Ex4 fault residual", ex4_fault.build_panel),
+        ("Ex5 Newton-Euler", lambda: __import__("helpers.practice.families.newton_euler_panel", fromlist=["x"]).build_panel()),
     ]
 
 

@@ -72,7 +72,8 @@ class NewtonEulerResult:
 class _Numpy:
     """3-vector algebra on numpy arrays."""
     zero = staticmethod(lambda: np.zeros(3))
-    cross = staticmethod(np.cross)
+    cross = staticmethod(lambda a, b: np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                                                a[0] * b[1] - a[1] * b[0]]))  # np.cross costs 20x more on 3-vectors
     dot = staticmethod(lambda a, b: float(a @ b))
     mul = staticmethod(lambda A, x: A @ x)
     mul_t = staticmethod(lambda A, x: A.T @ x)
@@ -194,10 +195,18 @@ class NewtonEuler:
         self._rows = sp.lambdify([table.q, self.params], rows, modules="math")
         self._links = sp.lambdify([self.params], inert, modules="math")
 
+    def _values(self, values) -> list[float]:
+        """The parameter values in the order of params: a dict by symbol, or a sequence (checked as a vector, fast)."""
+        if not self.params:
+            return []
+        if isinstance(values, dict):
+            return checks.parameter_values(self.params, values)
+        return list(checks.finite_vector(values, len(self.params), "values"))
+
     def geometry(self, q, values=()) -> tuple[list[np.ndarray], list[np.ndarray], list[np.ndarray]]:
         """(^{i-1}R_i, ^ir_{i-1,i}, ^iz_{i-1}) of every link at q, as numpy arrays."""
         q = checks.finite_vector(q, self.n, "q")
-        p = checks.parameter_values(self.params, values) if self.params else []
+        p = self._values(values)
         R, r, z = [], [], []
         for alpha, a, d, theta in self._rows(list(q), p):
             R.append(_rotation(alpha, theta, np.cos, np.sin, np.array))
@@ -207,7 +216,7 @@ class NewtonEuler:
 
     def link_data(self, values=()) -> list[tuple[float, np.ndarray, np.ndarray]]:
         """(m_i, ^ir_ci, ^iI_ci) of every link for ``values``."""
-        p = checks.parameter_values(self.params, values) if self.params else []
+        p = self._values(values)
         out = []
         for i, x in enumerate(self._links(p), start=1):
             m = checks.positive(x[0], f"values: the mass of link {i}")

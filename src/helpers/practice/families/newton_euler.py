@@ -422,13 +422,20 @@ def draw_figure(fig, params: Params) -> None:
     frames = frames_function(R.table, R.lengths)(params.q, lengths)
     ax = fig.add_subplot(projection="3d")
     first = params.joints[0]
-    arts = draw_dh_arm(ax, frames, axis_length=0.15, column=0.4 if (first.kind == "R" and not first.a and not first.d) else 0.0)
-    lim = ax.get_xlim()[1]
-    g = np.array(GRAVITIES[params.gravity], dtype=float) * 0.35 * lim
-    start = np.array([-0.8 * lim, -0.8 * lim, 0.8 * lim]) - 0.5 * g
+    column = 0.3 if (first.kind == "R" and not first.a and not first.d) else 0.0
+    arts = draw_dh_arm(ax, frames, axis_length=0.12, column=column)
+    # the arm fills the picture: a cube around its joints (and the base column), not around its reach
+    points = np.vstack([frames[:, :3, 3], [[0.0, 0.0, -column]]])
+    centre = (points.max(axis=0) + points.min(axis=0)) / 2
+    half = max(float(np.ptp(points, axis=0).max()) / 2 + 0.15, 0.3)
+    for set_lim, c in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), centre):
+        set_lim(c - half, c + half)
+    g = np.array(GRAVITIES[params.gravity], dtype=float) * 0.5 * half
+    start = centre + np.array([-0.75, -0.75, 0.75]) * half - 0.5 * g
     ax.quiver(*start, *g, color="#6c3483", lw=2, arrow_length_ratio=0.3)
     ax.text(*(start + g), r"$g_0$", color="#6c3483")
     ax.view_init(elev=20, azim=-60)
+    fig.subplots_adjust(left=0.0, right=0.95, bottom=0.02, top=1.0)
     return arts
 
 
