@@ -203,14 +203,14 @@ def _cleaned(res: NewtonEulerResult) -> NewtonEulerResult:
 
 
 MESSAGES = {
-    "no_gravity": "gravity is left out: the recursion starts from the base acceleration {}^0a_0 = -g_0, not 0",
-    "gravity_sign": "gravity has the wrong sign: the base acceleration is {}^0a_0 = -g_0 (the base accelerates upwards), not +g_0",
+    "no_gravity": "gravity is left out: the recursion starts from the base acceleration a_0 = -g_0, not 0",
+    "gravity_sign": "gravity has the wrong sign: the base acceleration is a_0 = -g_0 (the base accelerates upwards), not +g_0",
     "no_euler": "the term of the angular acceleration, wd_i x r, is missing from the linear acceleration",
     "no_centripetal": "the centripetal term w_i x (w_i x r) is missing from the linear acceleration",
     "no_coupling": "a coupling term is missing: qd_i w_{i-1} x z in wd_i (revolute joints) or the Coriolis term "
                    "2 qd_i w_i x z_{i-1} in a_i (prismatic joints)",
     "modified_dh": "this is the modified-DH (Craig) recursion, with w_{i-1} and the offset in frame i-1: with a standard "
-                   "DH table the offset r_{i-1,i} turns with joint i, so use w_i and {}^ir_{i-1,i}",
+                   "DH table the offset r_{i-1,i} turns with joint i, so use w_i and r_{i-1,i} in frame i",
 }
 
 
@@ -238,7 +238,7 @@ def _answers(params: Params, sol: Solution) -> tuple[Answer, ...]:
                                   note="in the symbols of the table, qd_i and qdd_i for the joint velocities and accelerations, and g0")
             out.append(with_mistakes(a, *((m, MESSAGES[m], sol.tau_wrong[m][i]) for m in sol.tau_wrong)))
     last = n - 1
-    in_prev = "this is the vector in frame {k} (rotated by {{}}^{k}R_{n}): every vector of link {n} is asked in frame {n}"
+    in_prev = "this is the vector in frame {k} (rotated by R_{n}): every vector of link {n} is asked in frame {n}"
     out.append(with_mistakes(
         vector_answer(f"w{n}", rf"{{}}^{{{n}}}\boldsymbol\omega_{{{n}}}", res.omega[last], "rad/s", RTOL, ATOL),
         ("frame_prev", in_prev.format(k=n - 1, n=n), _clean(Rm[last] @ res.omega[last]))))
@@ -254,8 +254,7 @@ def _answers(params: Params, sol: Solution) -> tuple[Answer, ...]:
         ("frame_prev", in_prev.format(k=n - 1, n=n), _clean(Rm[last] @ res.a_c[last]))))
     for i in reversed(range(n)):
         k = i + 1
-        frame = (f"this is the vector in frame {k - 1} (rotated by {{}}^{{{k - 1}}}R_{{{k}}}): ^{k}f_{k} and ^{k}n_{k} "
-                 f"are asked in frame {k}")
+        frame = f"this is the vector in frame {k - 1} (rotated by R_{k}): f_{k} and n_{k} are asked in frame {k}"
         for name, symbol, vec, unit in (("f", "f", res.f, "N"), ("n", "n", res.n, "N m")):
             label = rf"{{}}^{{{k}}}\boldsymbol {symbol}_{{{k}}}"
             out.append(with_mistakes(
