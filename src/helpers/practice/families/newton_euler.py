@@ -385,14 +385,14 @@ def _gravity_text(gravity: str) -> str:
 
 def variant_title(params: Params) -> str:
     shape = "planar" if params.planar else "spatial"
-    asked = "tau symbolic and numeric" if params.n == 2 else "tau numeric"
-    return f"Newton-Euler: {shape} {params.kinds} arm, gravity along {_gravity_text(params.gravity)}, {asked}"
+    asked = ", symbolic tau" if params.n == 2 else ""
+    return f"Newton-Euler: {shape} {params.kinds} arm, gravity {params.gravity}{asked}"
 
 
 def figure_alt(params: Params) -> str:
     return (f"The {params.kinds} arm drawn in 3D at q = ({', '.join(f'{x:g}' for x in params.q)}), with the origins "
             f"O_0 to O_{params.n} of its DH frames joined by the links, each frame's axes x (red), y (green), z (blue), "
-            f"and an arrow for gravity along {_gravity_text(params.gravity)}")
+            f"and an arrow for gravity along {params.gravity}")
 
 
 def data(params: Params) -> dict:

@@ -5,7 +5,7 @@ joint 2 an elbow about a horizontal axis (a_2), cylinder links, gravity along -z
 set q, qd and qdd; ``compute`` runs the numeric recursion (``robots.newton_euler.NewtonEuler``, no
 sympy) and the frames of the arm; ``draw`` shows the arm in 3D with, at O_{i-1}, the force f_i (solid)
 and the moment n_i (dashed) that link i-1 exerts on link i, rotated into frame 0; ``readout`` gives tau
-and the sizes of f_i and n_i.
+the sizes of f_i and n_i, and f_1 in frame 0 (the force the base exerts on the arm).
 """
 from __future__ import annotations
 
@@ -106,7 +106,9 @@ def readout(result: PanelResult) -> str:
     res = result.result
     f = ", ".join(f"|f<sub>{i + 1}</sub>| = {np.linalg.norm(v):.2f} N" for i, v in enumerate(res.f))
     n = ", ".join(f"|n<sub>{i + 1}</sub>| = {np.linalg.norm(v):.3f} N m" for i, v in enumerate(res.n))
-    return (f"τ = (<b>{res.tau[0]:.3f}</b>, <b>{res.tau[1]:.3f}</b>) N m; {f}; {n}")
+    base = ", ".join(f"{0.0 if abs(x) < 5e-4 else x:.2f}" for x in result.forces[0])
+    return (f"τ = (<b>{res.tau[0]:.3f}</b>, <b>{res.tau[1]:.3f}</b>) N m; {f}; {n}; "
+            f"f<sub>1</sub> in frame 0 = ({base}) N")
 
 
 def picture_alt(result: PanelResult) -> str:
