@@ -57,7 +57,7 @@ def test_the_part_holds_the_seeds_of_every_family():
 
 
 def test_seeds_are_ten_per_family_of_the_four():
-    assert set(pages.SEEDS) == {"ex1", "ex2", "ex3", "ex4"}
+    assert {"ex1", "ex2", "ex3", "ex4"} <= set(pages.SEEDS)  # and the families of issue 17
     assert all(len(set(s)) >= 10 for s in pages.SEEDS.values())
 
 
