@@ -16,8 +16,9 @@ parts:
   - caption: Further worked exercises
     chapters:
       - file: book/further
-      - file: notebooks/ex8_impedance
+      - file: notebooks/ex5_newton_euler
       - file: notebooks/ex6_time_scaling
+      - file: notebooks/ex8_impedance
   # Generated from fixed seeds by scripts/make_practice_pages.py (helpers.practice.pages.SEEDS): the
   # glob takes whatever variant pages that wrote, so regenerating never needs an edit here.
   - caption: Practice

@@ -75,6 +75,7 @@ def panels():
         ("Ex4 fault residual", ex4_fault.build_panel),
         ("Ex8 impedance contact", _ex8_panel),
         ("Ex6 time scaling", _ex6_panel),
+        ("Ex5 Newton-Euler", lambda: __import__("helpers.practice.families.newton_euler_panel", fromlist=["x"]).build_panel()),
     ]
 
 

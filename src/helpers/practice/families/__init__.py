@@ -10,8 +10,9 @@ MODULES = {
     "ex2": "helpers.practice.families.redundancy",
     "ex3": "helpers.practice.families.elastic",
     "ex4": "helpers.practice.families.fault",
-    "ex8": "helpers.practice.families.impedance",
+    "ex5": "helpers.practice.families.newton_euler",
     "ex6": "helpers.practice.families.time_scaling",
+    "ex8": "helpers.practice.families.impedance",
 }
 
 
