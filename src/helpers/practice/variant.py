@@ -190,9 +190,31 @@ def run(fam: Family, seed: int, rng: np.random.Generator | None = None, params=N
 # ---------------------------------------------------------------------------------------------------
 # Answers from library results
 # ---------------------------------------------------------------------------------------------------
+#: A float coefficient at most this fraction of the expression's largest number (or of 1) is rounding noise.
+NOISE = 1e-12
+
+
+def snap_noise(expr: sp.Expr) -> sp.Expr:
+    """``expr`` with its rounding noise set to zero: every float ``c`` with
+
+        |c| <= NOISE * max(1, max |x| over the numbers x of expr)
+
+    becomes 0 (the -1.8e-16 theta2 of a g(q_d) evaluated where a cosine vanishes), so that a term
+    that is zero in exact arithmetic is neither shown nor asked. Exact numbers are left alone."""
+    expr = sp.sympify(expr)
+    floats = expr.atoms(sp.Float)
+    if not floats:
+        return expr
+    numbers = [abs(float(x)) for x in expr.atoms(sp.Number) if x.is_finite]
+    tol = NOISE * max([1.0, *numbers])
+    noise = {x: sp.S.Zero for x in floats if abs(float(x)) <= tol}
+    return expr.xreplace(noise) if noise else expr
+
+
 def plain(expr: sp.Expr) -> str:
-    """An expression in the plain syntax a student types: ``^`` for powers, ``sin``/``cos``, ``*``."""
-    return sp.sstr(expr, order="lex").replace("**", "^")
+    """An expression in the plain syntax a student types: ``^`` for powers, ``sin``/``cos``, ``*``;
+    rounding noise snapped to zero first (``snap_noise``)."""
+    return sp.sstr(snap_noise(expr), order="lex").replace("**", "^")
 
 
 def number_answer(name: str, label: str, value: float, unit: str = "", rtol: float = 1e-3,
@@ -230,11 +252,12 @@ def sample_point(symbols: Sequence[sp.Symbol], rng: np.random.Generator) -> dict
 def expression_answer(name: str, label: str, expr: sp.Expr, rng: np.random.Generator, unit: str = "",
                       rtol: float = 1e-6, atol: float = 1e-9, note: str = "",
                       variables: Sequence[sp.Symbol] | None = None) -> Answer:
-    """An expression answer with ``N_POINTS`` sample points drawn from ``rng`` and the values there.
+    """An expression answer with ``N_POINTS`` sample points drawn from ``rng`` and the values there
+    (rounding noise in ``expr`` snapped to zero first, ``snap_noise``: the text and the values agree).
 
     ``variables`` are the symbols a student may use (default: those of ``expr``, sorted by name).
     """
-    expr = sp.sympify(expr)
+    expr = snap_noise(expr)
     symbols = sorted(variables if variables is not None else expr.free_symbols, key=lambda s: s.name)
     missing = expr.free_symbols - set(symbols)
     if missing:
