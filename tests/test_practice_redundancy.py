@@ -116,3 +116,86 @@ def test_degenerate_draws_are_rejected_with_a_reason():
     assert FAMILY.reject(stretched) is not None
     with pytest.raises(ValueError, match="params"):
         run(FAMILY, 0, params=_params(p_t=(3.0, 0.0), pd_t=(0.0, -0.5)))
+
+
+# ---------------------------------------------------------------------------------------------------
+# Typical mistakes, against a numpy re-computation from the statement data (no library call)
+# ---------------------------------------------------------------------------------------------------
+def _reference(d: dict) -> dict:
+    """Positions, J (central differences), J_alpha_d, grad H and a command builder, from the data alone."""
+    q, lengths = np.array(d["q"]), np.array(d["link_lengths"])
+    p_t, pd_t, k, beta = np.array(d["p_t"]), np.array(d["pd_t"]), d["k"], d["beta"]
+    n = q.size
+
+    def tip(q):
+        angles = np.cumsum(q)
+        return np.array([lengths @ np.cos(angles), lengths @ np.sin(angles)])
+
+    p = tip(q)
+    h = 1e-6
+    J_p = np.stack([(tip(q + h * np.eye(n)[i]) - tip(q - h * np.eye(n)[i])) / (2 * h) for i in range(n)], axis=1)
+    q_min, q_max = np.array(d["q_min"]), np.array(d["q_max"])
+    grad_H = (q - (q_min + q_max) / 2) / (q_max - q_min) ** 2 / n
+    delta = p_t - p
+    J_ad = np.array([delta[1], -delta[0]]) / (delta @ delta)
+    if d["task"] == "pointing":
+        J = (J_ad @ J_p - np.ones(n)).reshape(1, -1)
+        raw = np.arctan2(delta[1], delta[0]) - q.sum()
+        e = np.array([(raw + np.pi) % (2 * np.pi) - np.pi if d["error_wrapped"] else raw])
+        feedforward, gain = np.array([J_ad @ pd_t]), -k       # J_r qd = J_ad pd_t - k e_r
+    else:
+        J, e, feedforward, gain = J_p, delta, pd_t, k         # J_p qd = pd_t + k e
+    J_pinv = np.linalg.pinv(J)
+    null = (np.eye(n) - J_pinv @ J) @ (beta * grad_H)
+
+    def command(ff, e_used, beta_used=beta):
+        return J_pinv @ (ff + gain * e_used) - (np.eye(n) - J_pinv @ J) @ (beta_used * grad_H)
+
+    return dict(J_p=J_p, J_ad=J_ad, J=J, e=e, raw=raw if d["task"] == "pointing" else None, ff=feedforward,
+                command=command, null=null)
+
+
+def test_declared_mistakes_are_stored_or_coincide_and_have_the_wrong_formulas_value(variants):
+    counts: dict[str, int] = {}
+    for seed, v in variants.items():
+        d, ref = v.data, _reference(v.data)
+        pointing = d["task"] == "pointing"
+        by = {a.name: a for a in v.answers}
+        e_name = "e_r" if pointing else "e"
+        expected = {
+            ("qd", "qd_H"): ref["command"](ref["ff"], 0 * ref["e"]),
+            ("qd", "sign_feedforward"): ref["command"](-ref["ff"], ref["e"]),
+            ("qd", "sign_e_feedback"): ref["command"](ref["ff"], -ref["e"]),
+            ("qd_H", "qd_with_feedback"): ref["command"](ref["ff"], ref["e"]),
+            ("qd_H", "no_null_space"): ref["command"](ref["ff"], 0 * ref["e"], 0.0),
+            (e_name, "sign_e"): -ref["e"],
+        }
+        if pointing:
+            expected[("J", "J_alpha_missing")] = ref["J_ad"] @ ref["J_p"]
+            if d["error_wrapped"]:
+                expected[("e_r", "unwrapped")] = np.array([ref["raw"]])
+        else:
+            expected[("J", "J_transposed")] = ref["J_p"].T
+        for (answer, name), wrong in expected.items():
+            a = by[answer]
+            right = np.atleast_1d(a.value)
+            wrong = np.asarray(wrong, dtype=float).reshape(-1)
+            stored = {m.name: m for m in a.mistakes}
+            if name in stored:
+                counts[name] = counts.get(name, 0) + 1
+                value = np.atleast_1d(stored[name].value)
+                assert np.allclose(value, wrong, rtol=0, atol=1e-5), (seed, answer, name, value, wrong)
+                assert stored[name].message
+            else:  # dropped only when it cannot be told from the right answer
+                assert np.all(np.abs(wrong - right) <= a.atol + a.rtol * np.abs(right)), (seed, answer, name)
+        assert set(m.name for a in v.answers for m in a.mistakes) <= {n for _, n in expected}
+    # every model is shown in many variants: none is dropped everywhere
+    assert {"qd_H", "sign_feedforward", "sign_e_feedback", "qd_with_feedback", "no_null_space", "sign_e",
+            "J_alpha_missing", "J_transposed", "unwrapped"} <= set(counts), counts
+    assert min(counts[k] for k in ("qd_H", "sign_feedforward", "sign_e_feedback", "sign_e")) >= 40, counts
+
+
+def test_the_position_jacobian_is_a_matrix_answer(variants):
+    for v in variants.values():
+        J = next(a for a in v.answers if a.name == "J")
+        assert J.shape == (() if v.data["task"] == "pointing" else (2, v.data["n"]))

@@ -20,7 +20,7 @@ closed-loop run), a wrapped pointing error within 0.1 rad of +-pi, a position ta
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 
 import numpy as np
@@ -31,7 +31,7 @@ from helpers.control.pointing_sim import linear_target, simulate_pointing
 from helpers.control.position_sim import simulate_position
 from helpers.control.position_task import PositionTask, qd_position_feedback, qd_position_projected_gradient
 from helpers.practice.families._markdown import column, matrix, num, pi_multiple, pi_row, row
-from helpers.practice.variant import Check, Variant, number_answer, vector_answer
+from helpers.practice.variant import Check, Variant, number_answer, vector_answer, with_mistakes
 from helpers.robots.planar import planar_arm
 from helpers.ui.drawing import planar_joint_positions
 
@@ -312,21 +312,76 @@ class RedundancyFamily:
         if pointing:
             data["error_wrapped"] = params.wrap
         J_label = r"\boldsymbol J_r(\boldsymbol q)" if pointing else r"\boldsymbol J_p(\boldsymbol q)"
+        wrong = mistakes(params, solution)
         answers = [
             vector_answer("p", r"\boldsymbol p(\boldsymbol q)", solution.p, "m"),
             vector_answer("grad_H", r"\nabla H(\boldsymbol q)", solution.grad_H, "1/rad"),
-            vector_answer("J", J_label, solution.J, "" if pointing else "m",
-                          note="" if pointing else "row by row: (J_11, ..., J_1n, J_21, ..., J_2n)"),
-            (number_answer("e_r", r"e_r = \alpha_d - \alpha", solution.e, "rad") if pointing
-             else vector_answer("e", r"\boldsymbol e = \boldsymbol p_t - \boldsymbol p", solution.e, "m")),
-            vector_answer("qd_H", r"\dot{\boldsymbol q}_H", solution.qd_H, "rad/s", note="the command without feedback"),
-            vector_answer("qd", r"\dot{\boldsymbol q}", solution.qd, "rad/s", note="the command with feedback gain k"),
+            with_mistakes(vector_answer("J", J_label, solution.J, "" if pointing else "m", matrix=not pointing,
+                                        note="" if pointing else "row by row: (J_11, ..., J_1n; J_21, ..., J_2n)"),
+                          *wrong["J"]),
+            with_mistakes(number_answer("e_r", r"e_r = \alpha_d - \alpha", solution.e, "rad") if pointing
+                          else vector_answer("e", r"\boldsymbol e = \boldsymbol p_t - \boldsymbol p", solution.e, "m"),
+                          *wrong["e"]),
+            with_mistakes(vector_answer("qd_H", r"\dot{\boldsymbol q}_H", solution.qd_H, "rad/s",
+                                        note="the command without feedback"), *wrong["qd_H"]),
+            with_mistakes(vector_answer("qd", r"\dot{\boldsymbol q}", solution.qd, "rad/s",
+                                        note="the command with feedback gain k"), *wrong["qd"]),
         ]
-        return Variant(self.key, seed, self.title, data, statement(params), solution_text(params, solution),
+        data["figure_alt"] = figure_of(params).alt
+        return Variant(self.key, seed, variant_title(params), data, statement(params), solution_text(params, solution),
                        tuple(answers), tuple(checks), draw_figure=figure_of(params))
 
 
 FAMILY = RedundancyFamily()
+
+
+# ---------------------------------------------------------------------------------------------------
+# Typical mistakes: the library's commands with one ingredient wrong
+# ---------------------------------------------------------------------------------------------------
+def mistakes(params: Params, s: Solution) -> dict[str, list[tuple]]:
+    """The typical wrong answers of each asked quantity, each the library's formula with one
+    ingredient wrong, as ``(name, message, value)`` for ``with_mistakes``:
+
+    - J: the transpose J_p^T typed (column by column) for J_p (position); J_alpha_d J_p, without
+      - J_alpha (pointing);
+    - e: alpha - alpha_d, or p - p_t (the sign of the error); the unwrapped e_r when the statement
+      wraps it into (-pi, pi];
+    - qd_H: qd (the command with feedback); the task term alone, without the null-space term (beta = 0);
+    - qd: qd_H (no feedback); the feedforward J_alpha_d pd_t (pd_t) with its sign flipped (the printed
+      solution's own error in June 2024); the feedback with -e for e.
+    """
+    task, pointing = task_of(params), params.task == "pointing"
+    q, p_t, pd_t = np.array(params.q), np.array(params.p_t), np.array(params.pd_t)
+    e_name = "e_r = α_d − α" if pointing else "e = p_t − p"
+    out: dict[str, list[tuple]] = {"J": [], "e": [], "qd_H": [], "qd": []}
+    if pointing:
+        out["J"].append(("J_alpha_missing", "this is J_αd J_p: the task row is J_r = J_αd J_p − J_α, "
+                         "with J_α = (1, ..., 1) from α = q_1 + ... + q_n",
+                         task.J_alpha_d(q, p_t) @ task.arm.J_p(q)))
+        out["e"].append(("sign_e", "this is α − α_d: the error is e_r = α_d − α", -s.e))
+        if params.wrap:
+            out["e"].append(("unwrapped", "this is atan2(...) − Σ q_i not taken into (−π, π]: "
+                             "add or subtract 2π", task.error(q, p_t, wrap=False)))
+    else:
+        out["J"].append(("J_transposed", "this is J_p typed column by column (J_p^T): give it row by row, "
+                         "(∂p_x/∂q_1, ..., ∂p_x/∂q_n; ∂p_y/∂q_1, ...)", s.J.T))
+        out["e"].append(("sign_e", "this is p − p_t: the error is e = p_t − p", -s.e))
+    feedforward = "J_αd ṗ_t" if pointing else "ṗ_t"
+    out["qd_H"] += [
+        ("qd_with_feedback", f"this is the command with feedback k {e_name.split(' = ')[0]}: q̇_H has no error feedback",
+         s.qd),
+        ("no_null_space", "this is the task term alone: add the null-space term −(I − J^# J) β ∇H",
+         _commands(task, replace(params, beta=0.0), q, p_t, pd_t)[0]),
+    ]
+    out["qd"] += [
+        ("qd_H", "this is q̇_H, the command without error feedback: add J^# k e", s.qd_H),
+        ("sign_feedforward", f"the sign of the feedforward {feedforward} is flipped (the printed solution of June 2024 "
+         "made this error)", _commands(task, params, q, p_t, -pd_t, e=s.e)[1]),
+        ("sign_e_feedback", f"the feedback uses −e for e ({e_name}): with it the error grows instead of "
+         "decaying as ė = −k e",
+         _commands(task, params, q, p_t, pd_t, e=-s.e)[1]),
+    ]
+    return out
 
 
 # ---------------------------------------------------------------------------------------------------
@@ -451,6 +506,13 @@ def solution_text(params: Params, s: Solution) -> str:
         "$e(0)\\,e^{-kt}$.",
     ]
     return "\n".join(lines) + "\n"
+
+
+def variant_title(params: Params) -> str:
+    """What tells this variant apart: the task and the number of joints."""
+    if params.task == "pointing":
+        return f"Redundancy: a planar {params.n}R arm pointing at a moving target"
+    return f"Redundancy: the end effector of a planar {params.n}R arm on a moving target"
 
 
 def figure_of(params: Params):
