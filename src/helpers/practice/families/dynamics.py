@@ -37,8 +37,10 @@ import numpy as np
 import pinocchio as pin
 import sympy as sp
 
-from helpers.practice.variant import Answer, Check, Variant, expression_answer, number_answer, worst_at_points
+from helpers.practice.variant import (Answer, Check, Variant, expression_answer, number_answer, with_mistakes,
+                                      worst_at_points)
 from helpers.robots.dh import DHTable, dh_table
+from helpers.robots.known_parameters import count_with_known
 from helpers.robots.lagrange import coriolis_vector, gravity_vector, potential_energy_dh
 from helpers.robots.moving_frames import LinkInertia, LinkStep, inertia_from_steps, moving_frames, velocity_symbols
 from helpers.robots.parametrization import LinearParametrization, minimal_parametrization, rank_certificate
@@ -372,7 +374,7 @@ class DynamicsFamily:
         return _verify(params, solution)
 
     def variant(self, seed: int, params: Params, solution: Solution, checks) -> Variant:
-        return Variant(KEY, seed, TITLE, data(params, solution), statement(params, solution),
+        return Variant(KEY, seed, variant_title(params, solution), data(params, solution), statement(params, solution),
                        solution_text(params, solution, checks), solution.answers, tuple(checks),
                        draw_figure=lambda fig: draw_figure(fig, params))
 
@@ -389,6 +391,53 @@ def _unit(kind_i: str, kind_k: str | None = None) -> str:
     return {"RR": "kg m^2", "RP": "kg m", "PR": "kg m", "PP": "kg"}[kind_i + kind_k]
 
 
+RHO_NOTE = ("the lengths a_i, d_i belong to rho like the masses, so that Y depends on q and qdd only; "
+            "the basis of rho is not unique: its number of coefficients is asked, and M(q) entry by entry")
+
+
+def _origin_mistake(params: Params, sol: Solution, answer: Answer, k: int) -> tuple | None:
+    """^n v_n typed for ^n v_cn (component k): the centre of mass taken at O_n, as when a_n is written
+    for d_cn in ^n r_cn = (d_cn - a_n, 0, 0) (the printed solution's error 1 of June 2024)."""
+    n, last = params.n, sol.steps[-1]
+    wrong = display_form(last.v[k], sol.q)
+    if not {s.name for s in sp.sympify(wrong).free_symbols} <= set(answer.variables):
+        return None  # it needs a symbol the answer does not use: it cannot be typed in this field
+    joint = params.joints[-1]
+    if params.inertia != "generic" and joint.a:
+        message = (f"a_{n} is written for d_c{n}: this is ^{n}v_{n}, the velocity of O_{n}; the centre of mass "
+                   f"is at ^{n}r_c{n} = (d_c{n} - a_{n}, 0, 0), so add ^{n}ω_{n} × ^{n}r_c{n} "
+                   "(the printed solution of June 2024 made this error)")
+    else:
+        message = (f"this is ^{n}v_{n}, the velocity of the origin O_{n}: the centre of mass needs "
+                   f"^{n}v_c{n} = ^{n}v_{n} + ^{n}ω_{n} × ^{n}r_c{n}")
+    return ("v_origin", message, wrong)
+
+
+def _cosine_mistakes(params: Params, sol: Solution, entry: sp.Expr) -> list[tuple]:
+    """c_{j-1} written for c_j in an entry of M (two revolute joints j-1, j): the printed regressor's
+    error 2 of June 2024 (c2 for c3 in Y_35)."""
+    out = []
+    for j in range(2, params.n + 1):
+        if params.joints[j - 1].kind == params.joints[j - 2].kind == "R":
+            cos_j, cos_before = sp.cos(sol.q[j - 1]), sp.cos(sol.q[j - 2])
+            if entry.has(cos_j):
+                out.append((f"c{j - 1}_for_c{j}", f"c{j - 1} is written where c{j} belongs (cos q{j - 1} for cos q{j}; "
+                            "the printed regressor of June 2024 has this error)", entry.xreplace({cos_j: cos_before})))
+    return out
+
+
+def _entry_variables(entry: sp.Expr, q) -> list:
+    """The symbols of an entry of M(q) and every joint variable: M_ik(q) may be typed in any q_i
+    (and c2 typed for c3 is then a wrong answer, not an unknown symbol)."""
+    return sorted(sp.sympify(entry).free_symbols | set(q), key=lambda s: s.name)
+
+
+def rho_count_with_known_lengths(sol: Solution) -> int:
+    """The other reading of the count: the lengths a_i, d_i known, kept in Y (``known_parameters``)."""
+    R = sol.robot
+    return count_with_known(sol.M, sol.q, [s for s in R.params if s not in R.lengths], R.lengths)
+
+
 def _answers(params: Params, sol: Solution) -> tuple[tuple[Answer, ...], tuple[int, ...]]:
     rng = np.random.default_rng(SAMPLE_SEED)
     n, kinds = params.n, params.kinds
@@ -400,15 +449,22 @@ def _answers(params: Params, sol: Solution) -> tuple[tuple[Answer, ...], tuple[i
     for name, label, vector, unit in (("w", r"\omega_{%d}" % n, last.omega, "rad/s"),
                                       ("vc", r"v_{c%d}" % n, last.v_c, "m/s")):
         for k, axis in enumerate("xyz"):
-            answers.append(expression_answer(f"{name}{n}_{axis}", rf"\left({{}}^{{{n}}}{label}\right)_{axis}",
-                                             display_form(vector[k], sol.q), rng, unit=unit))
+            answer = expression_answer(f"{name}{n}_{axis}", rf"\left({{}}^{{{n}}}{label}\right)_{axis}",
+                                       display_form(vector[k], sol.q), rng, unit=unit)
+            if name == "vc" and (mistake := _origin_mistake(params, sol, answer, k)):
+                answer = with_mistakes(answer, mistake)
+            answers.append(answer)
     for i in range(n):
         for k in range(i, n):
-            answers.append(expression_answer(f"M{i + 1}{k + 1}", rf"M_{{{i + 1}{k + 1}}}(\boldsymbol q)",
-                                             sol.in_parameters(sol.M_rho[i, k]), rng, unit=_unit(kinds[i], kinds[k])))
-    answers.append(number_answer(
-        "n_rho", r"\dim \boldsymbol\rho", sol.par.n_coefficients, rtol=0.0, atol=0.01,
-        note="the basis of rho is not unique: its number of coefficients is asked, and M(q) entry by entry"))
+            entry = sol.in_parameters(sol.M_rho[i, k])
+            answers.append(with_mistakes(
+                expression_answer(f"M{i + 1}{k + 1}", rf"M_{{{i + 1}{k + 1}}}(\boldsymbol q)", entry, rng,
+                                  unit=_unit(kinds[i], kinds[k]), variables=_entry_variables(entry, sol.q)),
+                *_cosine_mistakes(params, sol, entry)))
+    answers.append(with_mistakes(
+        number_answer("n_rho", r"\dim \boldsymbol\rho", sol.par.n_coefficients, rtol=0.0, atol=0.01, note=RHO_NOTE),
+        ("lengths_known", "this is the count with the lengths a_i, d_i known and kept in Y: here they belong to "
+         "ρ, and Y depends on q and q̈ only", rho_count_with_known_lengths(sol))))
     if sol.c_rho is not None:
         for i in range(n):
             answers.append(expression_answer(f"c{i + 1}", rf"c_{{{i + 1}}}(\boldsymbol q, \dot{{\boldsymbol q}})",
@@ -529,8 +585,30 @@ def data(params: Params, sol: Solution) -> dict:
              for L in R.links]
     return {"n": params.n, "joints": params.kinds, "dh": rows, "inertia": params.inertia, "links": links,
             "gravity": ["0", "0", "-g0"] if params.gravity else None,
+            "figure_alt": figure_alt(params),
             "asked": [f"T{i}" for i in sol.asked_T] + [f"omega{params.n}", f"v_c{params.n}", "M", "n_rho"]
             + (["c"] if sol.c_rho is not None else []) + (["g"] if params.gravity else [])}
+
+
+def variant_title(params: Params, sol: Solution) -> str:
+    """What tells this variant apart: the joints (RPR, 4R), the inertia assumption and what is asked beyond M."""
+    kinds = f"{params.n}R" if params.kinds == "R" * params.n else params.kinds
+    extra = [name for name, asked in (("c", sol.c_rho is not None), ("g", params.gravity)) if asked]
+    inertia = {"cylinder": "cylindrical links", "principal": "principal inertias", "generic": "generic inertias"}[params.inertia]
+    asked = f"; with {' and '.join(extra)}" if extra else ""
+    return f"Dynamics of {'an' if kinds[0] == 'R' else 'a'} {kinds} robot by moving frames ({inertia}{asked})"
+
+
+def figure_alt(params: Params) -> str:
+    """What the figure shows, for its alt text and caption."""
+    values, q = figure_values(params)
+    R = robot(params)
+    lengths = ", ".join(f"{s.name} = {v:g} m" for s, v in zip(R.lengths, values))
+    return (f"The {params.kinds} robot in 3-D at q = ({', '.join(f'{x:g}' for x in q)}) (rad for a revolute joint, m for a "
+            "prismatic one)"
+            + (f" with {lengths}" if lengths else "")
+            + f": its links from the base O_0 to O_{params.n} as thick segments, each joint as a circle, and each DH "
+            f"frame i at its origin O_i with the axes x_i (red), y_i (green) and z_i (blue), labelled x_0 ... z_{params.n}.")
 
 
 def figure_values(params: Params) -> tuple[list[float], np.ndarray]:
@@ -541,6 +619,10 @@ def figure_values(params: Params) -> tuple[list[float], np.ndarray]:
     return values, q
 
 
+#: The axis length of the frames in the figure [m], beside links of 0.5 m (a_i) and 0.3 m (d_i).
+FIGURE_AXIS = 0.16
+
+
 def draw_figure(fig, params: Params) -> None:
     """The arm with its DH frames (``ui.arm3d``), at a configuration that shows every joint."""
     from helpers.ui.arm3d import draw_dh_arm, frames_function
@@ -549,9 +631,10 @@ def draw_figure(fig, params: Params) -> None:
     values, q = figure_values(params)
     frames = frames_function(R.table, R.lengths)(q, values)
     ax = fig.add_subplot(projection="3d")
+    ax.view_init(elev=22, azim=-55)
     first = params.joints[0]
-    draw_dh_arm(ax, frames, axis_length=0.15, column=0.4 if (first.kind == "R" and not first.a and not first.d) else 0.0)
-    ax.view_init(elev=20, azim=-60)
+    column = 0.3 if (first.kind == "R" and not first.a and not first.d) else 0.0
+    draw_dh_arm(ax, frames, axis_length=FIGURE_AXIS, column=column, fit="tight")
 
 
 def june2024_params() -> Params:
@@ -621,9 +704,12 @@ def statement(params: Params, sol: Solution) -> str:
              f"energy $T_i$ of every link with the moving-frames method.{_asked_T_text(sol, n)}",
              r"Give the inertia matrix $\boldsymbol M(\boldsymbol q)$ (its entries $M_{ik}$, $i \le k$).",
              r"Find a minimal linear parametrization $\boldsymbol M(\boldsymbol q)\ddot{\boldsymbol q} = "
-             r"\boldsymbol Y(\boldsymbol q, \ddot{\boldsymbol q})\,\boldsymbol\rho$. How many dynamic coefficients "
-             r"does $\boldsymbol\rho$ have? (The choice of $\boldsymbol\rho$ is not unique: give their number; "
-             r"$\boldsymbol M$ is checked entry by entry.)"]
+             r"\boldsymbol Y(\boldsymbol q, \ddot{\boldsymbol q})\,\boldsymbol\rho$, in which the regressor "
+             r"$\boldsymbol Y$ depends on $\boldsymbol q$ and $\ddot{\boldsymbol q}$ only: the DH lengths "
+             + (", ".join(f"${_l(x, q)}$" for x in R.lengths) + " belong" if R.lengths else r"$a_i$, $d_i$ (none here) would belong")
+             + r" to $\boldsymbol\rho$ like the masses and the other link parameters. How many dynamic "
+             r"coefficients does $\boldsymbol\rho$ have? (The choice of $\boldsymbol\rho$ is not unique: give their "
+             r"number; $\boldsymbol M$ is checked entry by entry.)"]
     if sol.c_rho is not None:
         items.append(r"Give $\boldsymbol c(\boldsymbol q, \dot{\boldsymbol q})$ from the Christoffel symbols of $\boldsymbol M$.")
     if params.gravity:
