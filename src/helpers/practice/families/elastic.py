@@ -20,7 +20,7 @@ library's lambdified V; V >= 0 at random states; alpha against the library's gri
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
 
 import numpy as np
@@ -33,7 +33,8 @@ from helpers.control.elastic_pd import (PDGains, V_dot_residual_polynomial, damp
 from helpers.control.elastic_sim import (ElasticSimulator, gravity_compensated_reference, gravity_equilibrium,
                                          gravity_gain_margin, simulate)
 from helpers.practice.families._markdown import diag, num, pi_row, row, wrap_plain
-from helpers.practice.variant import Check, Variant, expression_answer, number_answer, plain, vector_answer
+from helpers.practice.variant import (Check, Variant, expression_answer, number_answer, plain, vector_answer,
+                                      with_mistakes)
 from helpers.robots.elastic import planar_elastic
 
 G0 = 9.81
@@ -91,6 +92,7 @@ class Solution:
     k_min: float | None = None
     lambda_min: float | None = None
     t_final: float = 0.0
+    wrong: dict = field(default_factory=dict)   # answer name -> [(name, message, value)], see ``mistakes``
 
 
 # ---------------------------------------------------------------------------------------------------
@@ -140,11 +142,16 @@ def gravity_bound(params: Params) -> float:
     |dg/dq(q)| <= |dg/dq(q_up)| entrywise, q_up = (pi/2, 0, ..., 0), where every sine is 1; and the
     spectral norm is monotone in the entrywise absolute values (Perron-Frobenius).
     """
-    _, sim, _, _, dg = model(params.n, True)
     q_up = np.zeros(params.n)
     q_up[0] = np.pi / 2
-    J = np.array(dg(q_up, list(sim.parameter_vector(params.values()))), dtype=float)
-    return float(np.linalg.norm(J, 2))
+    return gravity_jacobian_norm(params, q_up)
+
+
+def gravity_jacobian_norm(params: Params, q, ord=2) -> float:
+    """||dg/dq(q)|| in the matrix norm ``ord`` of ``numpy.linalg.norm`` (2: spectral, "fro": Frobenius)."""
+    _, sim, _, _, dg = model(params.n, True)
+    J = np.array(dg(np.asarray(q, dtype=float), list(sim.parameter_vector(params.values()))), dtype=float)
+    return float(np.linalg.norm(J.reshape(params.n, params.n), ord))
 
 
 def trig_sum(expr: sp.Expr) -> sp.Expr:
@@ -325,11 +332,11 @@ class ElasticFamily:
                    **dict(zip(u_0_sym, map(short_float, u_0)))}
         if params.gravity:
             numbers[sp.Symbol("g0", positive=True)] = exact(G0)
-        V = display_lyapunov(params, numbers, u_0)
+        V_unshifted = display_lyapunov(params, numbers, u_0)
         at_rest = dict(zip(robot.state, _rest_state(q_e, theta_e)))
-        V_rest = float(V.xreplace({s: sp.Float(x, 30) for s, x in at_rest.items()}).evalf(30))
-        if params.gravity:
-            V = V - short_float(V_rest)
+        V_rest = float(V_unshifted.xreplace({s: sp.Float(x, 30) for s, x in at_rest.items()}).evalf(30))
+        shift = short_float(V_rest) if params.gravity else sp.Integer(0)
+        V = V_unshifted - shift
         V_dot = damping_power(robot, gains).xreplace(numbers)
         sol = Solution(theta_d, u_0, q_e, theta_e, q_e - np.array(params.q_d), V, V_dot)
         if params.gravity:
@@ -337,6 +344,7 @@ class ElasticFamily:
             sol.k_min = minimum_stiffness(sol.alpha, params.K_P)
             sol.lambda_min, _ = gravity_gain_margin(sim, params.values(), params.K_P, n_grid=5)
         sol.t_final = horizon(params)
+        sol.wrong = mistakes(params, sol, numbers, V_unshifted, shift)
         return sol
 
     def verify(self, params: Params, solution: Solution) -> list[Check]:
@@ -416,20 +424,82 @@ class ElasticFamily:
             answers.append(vector_answer("u_0", r"\boldsymbol u_0 = \boldsymbol g(\boldsymbol q_d)", solution.u_0, "N m"))
         answers += [
             expression_answer("V", r"V(\boldsymbol x)", solution.V, rng, "J", rtol=1e-6, atol=1e-6, variables=state,
-                              note="shifted so that V(x_e) = 0"),
+                              note="shifted so that V(x_e) = 0; q1dot (or dq1) is the rate of q1, not q_d"),
             expression_answer("V_dot", r"\dot V(\boldsymbol x)", solution.V_dot, rng, "W", variables=state),
         ]
         if params.gravity:
             answers += [
-                number_answer("alpha", r"\alpha = \max_{\boldsymbol q}\|\partial\boldsymbol g/\partial\boldsymbol q\|",
-                              solution.alpha, "N m/rad"),
-                number_answer("k_min", r"k_{\min}", solution.k_min, "N m/rad"),
+                number_answer("alpha", r"\alpha = \max_{\boldsymbol q}\|\partial\boldsymbol g/\partial\boldsymbol q\|_2",
+                              solution.alpha, "N m/rad", note="the spectral norm (largest singular value)"),
+                number_answer("k_min", r"k_{\min}", solution.k_min, "N m/rad",
+                              note="the infimum: the condition holds for every k > k_min"),
             ]
-        return Variant(self.key, seed, self.title, data, statement(params), solution_text(params, solution),
-                       tuple(answers), tuple(checks), draw_figure=figure_of(params, solution))
+        answers = [with_mistakes(a, *solution.wrong.get(a.name, ())) for a in answers]
+        figure = figure_of(params, solution)
+        data["figure_alt"] = figure.alt
+        return Variant(self.key, seed, variant_title(params), data, statement(params), solution_text(params, solution),
+                       tuple(answers), tuple(checks), draw_figure=figure)
 
 
 FAMILY = ElasticFamily()
+
+
+# ---------------------------------------------------------------------------------------------------
+# Typical mistakes: the library's results with one ingredient wrong
+# ---------------------------------------------------------------------------------------------------
+def mistakes(params: Params, s: Solution, numbers: dict, V_unshifted: sp.Expr, shift) -> dict[str, list[tuple]]:
+    """The typical wrong answers, ``{answer name: [(name, message, value)]}`` for ``with_mistakes``:
+
+    - q_e, theta_e, q_e - q_d (PD under gravity): the equilibrium without gravity, the library's
+      ``gravity_equilibrium`` with g0 = 0 (q_e = theta_e = theta_d, no sag);
+    - theta_e (PD + g): q_d, the motor reference of ``gravity_compensated_reference`` with g0 = 0
+      (without the K^{-1} g(q_d) that holds the link);
+    - V: without the constant that makes V(x_e) = 0 (under gravity); without the virtual spring
+      1/2 (theta_d - theta)^T K_P (theta_d - theta) (``display_lyapunov`` with K_P = 0);
+    - Vdot: -qd^T K_D qd, the damping put on the links instead of the motors;
+    - alpha: the Frobenius norm of dg/dq at the upright pose (instead of the spectral norm); the norm
+      at q_d instead of its maximum over q;
+    - k_min: alpha itself (k > alpha is not the condition); k_min for the Frobenius alpha.
+    """
+    n = params.n
+    robot, sim, gains, _, _ = model(n, params.gravity)
+    out: dict[str, list[tuple]] = {}
+    if params.gravity and params.law == "PD":
+        q_0, theta_0 = gravity_equilibrium(sim, {**params.values(), "g0": 0.0}, params.K_P, s.theta_d)
+        message = ("this is the equilibrium without gravity (q_e = θ_e = θ_d): under gravity the PD law leaves "
+                   "the link sagging, solve g(q) + K(q − θ) = 0 with K(θ − q) = K_P(θ_d − θ)")
+        out["q_e"] = [("no_gravity", message, q_0)]
+        out["theta_e"] = [("no_gravity", message, theta_0)]
+        out["sag"] = [("no_gravity", "this is the sag without gravity: under gravity the PD law does not bring the link "
+                       "to q_d", q_0 - np.array(params.q_d))]
+    if params.law == "PD+g":
+        theta_0, _ = gravity_compensated_reference(sim, {**params.values(), "g0": 0.0}, params.q_d)
+        out["theta_e"] = [("theta_is_q_d", "this is q_d: to hold the link at q_d against gravity the motor sits at "
+                           "θ_d = q_d + K⁻¹ g(q_d)", theta_0)]
+    no_spring = display_lyapunov(params, {**numbers, **dict.fromkeys(gains.K_P.diagonal(), sp.Integer(0))},
+                                 s.u_0) - shift
+    out["V"] = [("no_KP_spring", "the energy of the virtual spring ½(θ_d − θ)ᵀ K_P (θ_d − θ) "
+                 "is missing", no_spring)]
+    if params.gravity:
+        out["V"].insert(0, ("not_shifted", "V is not zero at the equilibrium: subtract its value V(x_e) (a constant)",
+                            V_unshifted))
+    on_links = damping_power(robot, gains).xreplace(dict(zip(robot.theta_dot, robot.qd))).xreplace(numbers)
+    out["V_dot"] = [("damping_on_links", "this is −q̇ᵀ K_D q̇: the PD damps the motors, "
+                     "V̇ = −θ̇ᵀ K_D θ̇", on_links)]
+    if params.gravity:
+        alpha_fro = gravity_jacobian_norm(params, [np.pi / 2] + [0.0] * (n - 1), "fro")
+        out["alpha"] = [
+            ("frobenius", "this is the Frobenius norm of ∂g/∂q: α is the spectral norm (the largest "
+             "singular value)", alpha_fro),
+            ("at_q_d", "this is ‖∂g/∂q‖ at q_d: α is its maximum over every q (at the upright pose)",
+             gravity_jacobian_norm(params, params.q_d)),
+        ]
+        out["k_min"] = [("alpha", "this is α: the condition is λ_min(A) > α, and λ_min(A) < k; solve "
+                         "(2k + K_Pi − √(4k² + K_Pi²))/2 = α", s.alpha)]
+        if np.all(np.asarray(params.K_P) > 2 * alpha_fro):
+            out["k_min"].append(("frobenius", "this is k_min for the Frobenius norm of ∂g/∂q: α is the "
+                                 "spectral norm", minimum_stiffness(alpha_fro, params.K_P)))
+    return out
 
 
 # ---------------------------------------------------------------------------------------------------
@@ -484,17 +554,33 @@ def statement(params: Params) -> str:
         "the joints and of the virtual spring $\\boldsymbol K_P$"
         + (", the potential energy $U(\\boldsymbol q)$ of gravity" if g else "")
         + (" and the term $-\\boldsymbol\\theta^T\\boldsymbol g(\\boldsymbol q_d)$" if params.law == "PD+g" else "")
-        + ", plus the constant that makes $V = 0$ at the equilibrium, written out for these data in the variables "
-        + ", ".join(f"`{s}`" for s in _variable_names(n)) + "; and its time derivative $\\dot V$ along the closed loop;",
+        + ", plus the constant that makes $V = 0$ at the equilibrium, written out for these data in "
+        + _variables_text(n) + "; and its time derivative $\\dot V$ along the closed loop;",
     ]
     if g:
         lines += [
             "4. the sufficient condition for a unique equilibrium is $\\lambda_{\\min}(\\boldsymbol A) > \\alpha$, with "
             "$\\boldsymbol A = \\begin{pmatrix} \\boldsymbol K & -\\boldsymbol K \\\\ -\\boldsymbol K & \\boldsymbol K + \\boldsymbol K_P \\end{pmatrix}$ "
-            "and $\\alpha = \\max_{\\boldsymbol q}\\|\\partial\\boldsymbol g/\\partial\\boldsymbol q\\|$: give $\\alpha$ [N m/rad] and, for "
-            "$\\boldsymbol K = k\\boldsymbol I$ and the given $\\boldsymbol K_P$, the smallest stiffness $k_{\\min}$ for which it holds.",
+            "and $\\alpha = \\max_{\\boldsymbol q}\\|\\partial\\boldsymbol g/\\partial\\boldsymbol q\\|_2$, the maximum over "
+            "$\\boldsymbol q$ of the spectral norm (the largest singular value) of $\\partial\\boldsymbol g/\\partial\\boldsymbol q$: "
+            "give $\\alpha$ [N m/rad] and, for $\\boldsymbol K = k\\boldsymbol I$ and the given $\\boldsymbol K_P$, the bound "
+            "$k_{\\min}$ such that the condition holds for every $k > k_{\\min}$ (at $k = k_{\\min}$, "
+            "$\\lambda_{\\min}(\\boldsymbol A) = \\alpha$: the inequality is strict, so $k_{\\min}$ is an infimum, "
+            "not a stiffness that satisfies it).",
         ]
     return "\n".join(lines) + "\n"
+
+
+def _variables_text(n: int) -> str:
+    """The variables of V and Vdot as the statement names them: dot names for the rates (q1dot, not qd1,
+    which reads like q_d); the checker reads qd1 and dq1 as q1dot too."""
+    qs = ", ".join(f"`q{i}`" for i in range(1, n + 1))
+    thetas = ", ".join(f"`theta{i}`" for i in range(1, n + 1))
+    qdots = ", ".join(f"`q{i}dot`" for i in range(1, n + 1))
+    thetadots = ", ".join(f"`thetadot{i}`" for i in range(1, n + 1))
+    return (f"the variables {qs} (link positions), {thetas} (motor positions), {qdots} (the rates "
+            f"$\\dot q_i$, also typed `dq1` or `qd1`; not to be confused with $q_{{d,i}}$) and {thetadots} "
+            "(the rates $\\dot\\theta_i$)")
 
 
 def _variable_names(n: int) -> list[str]:
@@ -572,14 +658,23 @@ def solution_text(params: Params, s: Solution) -> str:
     return "\n".join(lines) + "\n"
 
 
+def variant_title(params: Params) -> str:
+    """What tells this variant apart: the number of links, gravity, and the control law."""
+    where = "under gravity" if params.gravity else "in a horizontal plane"
+    law = "PD with gravity compensation" if params.law == "PD+g" else "PD on the motors"
+    return f"Elastic joints: a planar {params.n}R arm {where}, {law}"
+
+
 def figure_of(params: Params, solution: Solution):
     """``draw_figure(fig)`` for the variant, with its alt text as the attribute ``alt`` (read by the exam writer)."""
     def draw(fig):
         draw_figure(fig, params, solution)
 
-    draw.alt = (f"The planar {params.n}R arm with elastic joints: the desired link pose q_d in grey, the motor "
-                "positions theta_e faint red and the links at rest at q_e in blue"
-                + (", with gravity g0 pointing down." if params.gravity else ", in a horizontal plane."))
+    rad = lambda v: ", ".join(f"{x:.3f}" for x in v)  # noqa: E731
+    draw.alt = (f"The planar {params.n}R arm with elastic joints, three poses drawn over each other: the desired link pose "
+                f"q_d = ({rad(params.q_d)}) rad in grey, the motor positions theta_e = ({rad(solution.theta_e)}) rad "
+                f"in faint red, and the links at rest at q_e = ({rad(solution.q_e)}) rad in blue with their joint labels"
+                + (", with an arrow for gravity g0 pointing down." if params.gravity else ", in a horizontal plane (no gravity)."))
     return draw
 
 

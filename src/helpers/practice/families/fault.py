@@ -425,7 +425,7 @@ class FaultFamily:
         return _verify(params, solution)
 
     def variant(self, seed: int, params: Params, solution: Solution, checks) -> Variant:
-        return Variant(KEY, seed, TITLE, data(params), statement(params, solution),
+        return Variant(KEY, seed, variant_title(params), data(params), statement(params, solution),
                        solution_text(params, solution, checks), solution.answers, tuple(checks),
                        draw_figure=lambda fig: draw_figure(fig, params))
 
@@ -447,7 +447,7 @@ def data(params: Params) -> dict:
     fault = {"shape": params.shape, "joint": params.joint + 1, "size": params.size, "onset": params.onset}
     if params.shape == "ramp":
         fault["rise"] = params.rise
-    return {"robot": params.kinds, "plane": "vertical" if params.gravity else "horizontal",
+    return {"robot": params.kinds, "plane": "vertical" if params.gravity else "horizontal", "figure_alt": figure_alt(params),
             "gravity": params.gravity, "dh": rows,
             "links": [{"m": _text(L.m), "r_c": [_text(x) for x in L.r_c], "I_c": [[_text(x) for x in row] for row in L.I_c.tolist()]}
                       for L in S.links],
@@ -456,6 +456,23 @@ def data(params: Params) -> dict:
             "residual_gains": list(params.k), "fault": fault,
             "simulation": {"values": {s.name: v for s, v in zip(S.params, params.values)}, "g0": params.g0,
                            "rate": RATE, "t_final": params.t_final}}
+
+
+def variant_title(params: Params) -> str:
+    """What tells this variant apart: the robot, its plane, and the fault's shape and joint."""
+    plane = "vertical plane" if params.gravity else "horizontal plane"
+    return (f"Fault detection: {'an' if params.kinds[0] == 'R' else 'a'} {params.kinds} robot in a {plane}, "
+            f"a {params.shape} fault on joint {params.joint + 1}")
+
+
+def figure_alt(params: Params) -> str:
+    """What the figure shows, for its alt text and caption."""
+    q = ", ".join(f"{x:g}" for x in params.q_d)
+    gravity = (f"and an arrow g_0 for gravity (along {params.gravity}), pointing down" if params.gravity
+               else "in a horizontal plane (no gravity)")
+    return (f"The planar {params.kinds} robot at its set point q_d = ({q}) (rad for a revolute joint, m for a prismatic "
+            f"one), drawn in its plane: the links in blue, a revolute joint as a circle and a prismatic one as a carriage "
+            f"on a grey guide, the centres of mass as red dots, the joint labels q_1 and q_2, {gravity}.")
 
 
 def figure_points(params: Params, q=None) -> dict:
