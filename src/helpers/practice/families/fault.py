@@ -33,7 +33,8 @@ import sympy as sp
 
 from helpers.control.fault_sim import Fault, PDGravity, simulate_lsoda
 from helpers.control.residual import MomentumTerms, alpha, generalized_momentum, residual_from_momentum, residual_response
-from helpers.practice.variant import Answer, Check, Variant, expression_answer, number_answer, plain, vector_answer, worst_at_points
+from helpers.practice.variant import (Answer, Check, Variant, expression_answer, number_answer, plain, vector_answer,
+                                      with_mistakes, worst_at_points)
 from helpers.robots.dh import DHTable, dh_table
 from helpers.robots.lagrange import RobotModel, coriolis_matrix, gravity_vector, potential_energy_dh
 from helpers.robots.moving_frames import LinkInertia, inertia_from_steps, moving_frames, velocity_symbols
@@ -273,21 +274,74 @@ def _answers(params: Params, sol: Solution) -> tuple[Answer, ...]:
                               ("alpha", r"\alpha_{%d}(\boldsymbol q, \dot{\boldsymbol q})", "force"),
                               ("p", r"p_{%d}(\boldsymbol q, \dot{\boldsymbol q})", "momentum")):
         for i in range(2):
-            out.append(expression_answer(f"{name}{i + 1}", label % (i + 1), short[name][i], rng,
-                                         unit=_unit(kinds[i], what)))
+            # alpha_i may be typed in the symbols of c_i and g_i too (and c_i + g_i is then a named mistake)
+            variables = (sorted(set().union(*(sp.sympify(short[x][i]).free_symbols for x in ("alpha", "c", "g"))),
+                                key=lambda s: s.name) if name == "alpha" else None)
+            answer = expression_answer(f"{name}{i + 1}", label % (i + 1), short[name][i], rng,
+                                       unit=_unit(kinds[i], what), variables=variables)
+            if name == "alpha":
+                answer = _with_fitting_mistakes(answer, alpha_mistakes(params, i))
+            out.append(answer)
     r_t = sol.response[0][2]
     points = _time_points(params, rng)
     f = sp.lambdify([T_SYMBOL], r_t, modules="math")
     interval = (f"t0 <= t <= t0 + T = {params.onset + params.rise:g} s" if params.shape == "ramp" else "t >= t0")
-    out.append(Answer(f"r{j + 1}_t", rf"r_{{{j + 1}}}(t)", "expression", _unit(kinds[j], "force"), expression=plain(r_t),
-                      variables=(T_SYMBOL.name,), points=points,
-                      values=tuple(round(float(f(p[T_SYMBOL.name])), 12) for p in points), rtol=1e-6, atol=1e-9,
-                      note=f"for {interval} (t in seconds)"))
-    out.append(number_answer(f"r{j + 1}_steady", rf"\lim_{{t\to\infty}} r_{{{j + 1}}}(t)", params.size,
-                             unit=_unit(kinds[j], "force")))
-    out.append(vector_answer("responds", r"(r_1, r_2)\ \text{respond}", [1.0 if i == j else 0.0 for i in range(2)],
-                             rtol=0.0, atol=0.01, note="1 for a residual that departs from zero, 0 for one that stays at zero"))
+    out.append(with_mistakes(
+        Answer(f"r{j + 1}_t", rf"r_{{{j + 1}}}(t)", "expression", _unit(kinds[j], "force"), expression=plain(r_t),
+               variables=(T_SYMBOL.name,), points=points,
+               values=tuple(round(float(f(p[T_SYMBOL.name])), 12) for p in points), rtol=1e-6, atol=1e-9,
+               note=f"for {interval} (t in seconds)"),
+        *response_mistakes(params)))
+    out.append(with_mistakes(
+        number_answer(f"r{j + 1}_steady", rf"\lim_{{t\to\infty}} r_{{{j + 1}}}(t)", params.size,
+                      unit=_unit(kinds[j], "force")),
+        ("back_to_zero", f"the residual does not return to zero: it follows the fault, r_{j + 1} \u2192 a while the "
+         "fault lasts", 0.0)))
+    out.append(with_mistakes(
+        vector_answer("responds", r"(r_1, r_2)\ \text{respond}", [1.0 if i == j else 0.0 for i in range(2)],
+                      rtol=0.0, atol=0.01, note="1 for a residual that departs from zero, 0 for one that stays at zero"),
+        ("both", f"only r_{j + 1} responds: with K diagonal, \u1e59 = K(u_f \u2212 r) decouples the residuals, and u_f "
+         f"acts on joint {j + 1} alone", [1.0, 1.0])))
     return tuple(out)
+
+
+def _first_piece(pieces) -> sp.Expr:
+    return pieces[0][2]
+
+
+def response_mistakes(params: Params) -> list[tuple]:
+    """Typical wrong r_j(t) on the asked piece, each ``residual_response`` with one datum wrong: the
+    residual without its gain (k = 1: rdot = u_f - r), the time counted from 0 instead of the onset
+    t0, and (a ramp) the response to a step of the same size."""
+    j, rise = params.joint, (params.rise if params.shape == "ramp" else None)
+    k = params.k[j]
+    out = [("no_gain", f"this is the residual without its gain (k = 1): \u1e59 = K(u_f \u2212 r) with k_{j + 1} = {k:g}, "
+            f"so its time constant is 1/k_{j + 1}",
+            _first_piece(residual_response(params.shape, T_SYMBOL, params.size, params.onset, 1.0, rise))),
+           ("from_zero", "the response starts at the onset: write it in t \u2212 t0, not t",
+            _first_piece(residual_response(params.shape, T_SYMBOL, params.size, 0.0, k, rise)))]
+    if params.shape == "ramp":
+        out.append(("step_for_ramp", "this is the response to a step of size a: the fault is a ramp that reaches a "
+                    "after T", _first_piece(residual_response("step", T_SYMBOL, params.size, params.onset, k))))
+    return out
+
+
+def alpha_mistakes(params: Params, i: int) -> list[tuple]:
+    """Typical wrong alpha_i: c_i + g_i (the whole Coriolis term, as in the Lagrange equations), and
+    +1/2 qd^T dM/dq_i qd + g_i (its sign flipped), from the library's model and ``residual.alpha``."""
+    mo = model(params.kinds, params.gravity)
+    a, g = alpha(mo)[i], mo.g[i]
+    return [("c_plus_g", f"this is c_{i + 1} + g_{i + 1}: \u03b1_{i + 1} = \u2212\u00bd q\u0307\u1d40(\u2202M/\u2202q_{i + 1})q\u0307 "
+             f"+ g_{i + 1}, since \u1e57 = u \u2212 \u03b1 holds part of c", mo.c[i] + g),
+            ("sign_quadratic", f"the sign of \u00bd q\u0307\u1d40(\u2202M/\u2202q_{i + 1})q\u0307 is flipped: "
+             f"\u03b1_{i + 1} = \u2212\u00bd q\u0307\u1d40(\u2202M/\u2202q_{i + 1})q\u0307 + g_{i + 1}", 2 * g - a)]
+
+
+def _with_fitting_mistakes(answer: Answer, mistakes: list[tuple]) -> Answer:
+    """``with_mistakes`` for the mistakes written in the answer's variables (a wrong formula that needs
+    another symbol cannot be typed in the field)."""
+    names = set(answer.variables)
+    return with_mistakes(answer, *(m for m in mistakes if {s.name for s in sp.sympify(m[2]).free_symbols} <= names))
 
 
 # ---------------------------------------------------------------------------------------------------
