@@ -158,3 +158,67 @@ def test_the_figure_draws_each_robot(variants):
     assert seen == set(F.STRUCTURES)
     with pytest.raises(ValueError, match="kinds"):
         draw_two_joint_robot(plt.figure().add_subplot(), "RRR", (0, 0), (1, 0), (2, 0), [(1, 0), (1, 0)])
+
+
+# ---------------------------------------------------------------------------------------------------
+# Typical mistakes: each stored one is the wrong formula's value, computed here independently
+# ---------------------------------------------------------------------------------------------------
+def _params_of(seed: int) -> F.Params:
+    """The draw that ``generate`` keeps for ``seed`` (the same loop as ``variant.run``)."""
+    rng = np.random.default_rng(seed)
+    while True:
+        params = F.FAMILY.draw(rng)
+        if F.FAMILY.reject(params) is None:
+            return params
+
+
+def _integrated(shape, size, onset, k, rise, times) -> np.ndarray:
+    """r(t) of rdot = k (u_f - r), r(0) = 0, by solve_ivp (not the closed form under test). The asked
+    piece of a ramp is its rising part, a formula that a mistake may evaluate past t0 + T: the ramp
+    here keeps rising (slope a/T) until 1000 T."""
+    fault = Fault(shape, size * (1000.0 if shape == "ramp" else 1.0), onset, rise=1000.0 * rise if rise else 1.0)
+    end = float(max(times)) + 0.01
+    return solve_ivp(lambda s, y: k * (fault.value(s) - y), (0, end), [0.0], t_eval=sorted(times), rtol=1e-11,
+                     atol=1e-12, max_step=2e-3).y[0]
+
+
+def _check_mistakes(answer, expected: dict, seen: dict, seed):
+    stored = {m.name: m for m in answer.mistakes}
+    assert set(stored) <= set(expected), (seed, answer.name, set(stored) - set(expected))
+    right = np.array(answer.values if answer.kind == "expression" else np.atleast_1d(answer.value), dtype=float)
+    for name, wrong in expected.items():
+        wrong = np.atleast_1d(np.asarray(wrong, dtype=float))
+        if name in stored:
+            m = stored[name]
+            value = np.array(m.values if answer.kind == "expression" else np.atleast_1d(m.value), dtype=float)
+            assert np.allclose(value, wrong, rtol=1e-7, atol=1e-7), (seed, answer.name, name, value, wrong)
+            assert m.message
+            seen[name] = seen.get(name, 0) + 1
+        else:
+            assert np.all(np.abs(wrong - right) <= answer.atol + answer.rtol * np.abs(right)), (seed, answer.name, name)
+
+
+def test_declared_mistakes_are_stored_or_coincide_and_have_the_wrong_formulas_value(variants):
+    seen: dict = {}
+    for seed, v in variants.items():
+        params, by = _params_of(seed), {a.name: a for a in v.answers}
+        assert v.data["robot"] == params.kinds and v.data["fault"]["size"] == params.size
+        j, fault = params.joint, v.data["fault"]
+        k, rise = params.k[j], fault.get("rise")
+        r_t = by[f"r{j + 1}_t"]
+        times = [p["t"] for p in r_t.points]
+        expected = {"no_gain": _integrated(fault["shape"], fault["size"], fault["onset"], 1.0, rise, times),
+                    "from_zero": _integrated(fault["shape"], fault["size"], 0.0, k, rise, times)}
+        if fault["shape"] == "ramp":
+            expected["step_for_ramp"] = _integrated("step", fault["size"], fault["onset"], k, None, times)
+        _check_mistakes(r_t, expected, seen, seed)
+        _check_mistakes(by[f"r{j + 1}_steady"], {"back_to_zero": 0.0}, seen, seed)
+        _check_mistakes(by["responds"], {"both": [1.0, 1.0]}, seen, seed)
+        ref = F._Reference(params)
+        for i in (1, 2):
+            a = by[f"alpha{i}"]
+            at = [{n: ref.quantity(f"{n}{i}", p) for n in ("c", "g", "alpha")} for p in a.points]  # Pinocchio
+            _check_mistakes(a, {"c_plus_g": [x["c"] + x["g"] for x in at],
+                                "sign_quadratic": [2 * x["g"] - x["alpha"] for x in at]}, seen, seed)
+    assert {"no_gain", "from_zero", "step_for_ramp", "back_to_zero", "both", "c_plus_g", "sign_quadratic"} <= set(seen)
+    assert min(seen[n] for n in ("no_gain", "back_to_zero", "both")) == 50, seen
