@@ -164,3 +164,90 @@ def test_degenerate_or_inconsistent_data_are_rejected_with_a_reason():
     assert "too slow" in FAMILY.reject(_params(K_D=(0.05,)))
     with pytest.raises(ValueError, match="params"):
         run(FAMILY, 0, params=_params(law="PI"))
+
+
+# ---------------------------------------------------------------------------------------------------
+# Typical mistakes: each stored one is the wrong formula's value, computed here from the data (numpy)
+# ---------------------------------------------------------------------------------------------------
+def _gravity(d: dict):
+    """U(q) and dg/dq(q) of the planar arm under g0 along -y0, by hand: with phi_k = q_1 + ... + q_k and
+    c_k = m_k d_k + l_k sum_{i>k} m_i, U = g0 sum_k c_k sin(phi_k) and
+    (dg/dq)_ab = -g0 sum_{k >= max(a, b)} c_k sin(phi_k)."""
+    l, dc, m, g0 = (np.array(d[x], dtype=float) for x in ("link_lengths", "com_distances", "masses", "g0"))
+    n = l.size
+    c = np.array([m[k] * dc[k] + l[k] * m[k + 1:].sum() for k in range(n)])
+
+    def U(q):
+        return float(g0 * c @ np.sin(np.cumsum(q)))
+
+    def dg(q):
+        s = c * np.sin(np.cumsum(q))
+        return np.array([[-g0 * s[max(a, b):].sum() for b in range(n)] for a in range(n)])
+
+    return U, dg
+
+
+def _check(answer, expected: dict, seen: dict, seed, rtol=1e-7):
+    stored = {m.name: m for m in answer.mistakes}
+    assert set(stored) <= set(expected), (seed, answer.name, set(stored) - set(expected))
+    right = np.array(answer.values if answer.kind == "expression" else np.atleast_1d(answer.value), dtype=float)
+    for name, wrong in expected.items():
+        wrong = np.atleast_1d(np.asarray(wrong, dtype=float))
+        if name in stored:
+            m = stored[name]
+            value = np.array(m.values if answer.kind == "expression" else np.atleast_1d(m.value), dtype=float)
+            assert np.allclose(value, wrong, rtol=rtol, atol=1e-6), (seed, answer.name, name, value, wrong)
+            seen[name] = seen.get(name, 0) + 1
+        else:
+            assert np.all(np.abs(wrong - right) <= answer.atol + answer.rtol * np.abs(right)), (seed, answer.name, name)
+
+
+def test_declared_mistakes_are_stored_or_coincide_and_have_the_wrong_formulas_value(variants):
+    from scipy.optimize import brentq
+
+    seen: dict = {}
+    for seed, v in variants.items():
+        d, a = v.data, answers(v)
+        n, q_d = d["n"], np.array(d["q_d"])
+        K, K_P, K_D = (np.array(d[x], dtype=float) for x in ("K", "K_P", "K_D"))
+        theta_e, q_e = np.array(a["theta_e"].value), np.array(a["q_e"].value)
+        theta_d = theta_e if d["law"] == "PD+g" else q_d
+        if d["gravity"] and d["law"] == "PD":  # without gravity the PD law rests at q = theta = theta_d = q_d
+            for name in ("q_e", "theta_e"):
+                _check(a[name], {"no_gravity": q_d}, seen, seed)
+            _check(a["sag"], {"no_gravity": np.zeros(n)}, seen, seed)
+        if d["law"] == "PD+g":
+            _check(a["theta_e"], {"theta_is_q_d": q_d}, seen, seed)
+        V = a["V"]
+        names = lambda p, x: np.array([p[f"{x}{i}"] for i in range(1, n + 1)])  # noqa: E731
+        spring = [0.5 * K_P @ (theta_d - names(p, "theta")) ** 2 for p in V.points]
+        expected = {"no_KP_spring": np.array(V.values) - spring}
+        if d["gravity"]:
+            U, dg = _gravity(d)
+            u_0 = np.array(a["u_0"].value) if d["law"] == "PD+g" else np.zeros(n)
+            at_rest = U(q_e) + 0.5 * K @ (q_e - theta_e) ** 2 + 0.5 * K_P @ (theta_d - theta_e) ** 2 - theta_e @ u_0
+            expected["not_shifted"] = np.array(V.values) + at_rest
+            expected["no_KP_spring"] = expected["no_KP_spring"]
+            up = np.r_[np.pi / 2, np.zeros(n - 1)]
+            fro, spectral = np.linalg.norm(dg(up), "fro"), np.linalg.norm(dg(up), 2)
+            assert a["alpha"].value == pytest.approx(spectral, rel=1e-9)
+            _check(a["alpha"], {"frobenius": fro, "at_q_d": np.linalg.norm(dg(q_d), 2)}, seen, seed)
+            lam = lambda k: np.min([(2 * k + kp - np.hypot(2 * k, kp)) / 2 for kp in K_P])  # noqa: E731
+            k_expected = {"alpha": spectral}
+            if np.all(K_P > 2 * fro):  # lambda_min(A(k)) = fro has a root below K_P / 2
+                k_expected["frobenius"] = brentq(lambda k: lam(k) - fro, fro, 1e6)
+            _check(a["k_min"], k_expected, seen, seed)
+        _check(V, expected, seen, seed, rtol=1e-6)
+        Vd = a["V_dot"]
+        _check(Vd, {"damping_on_links": [-K_D @ names(p, "qd") ** 2 for p in Vd.points]}, seen, seed)
+    assert {"no_gravity", "theta_is_q_d", "no_KP_spring", "not_shifted", "frobenius", "at_q_d", "alpha",
+            "damping_on_links"} <= set(seen), seen
+    assert seen["damping_on_links"] == seen["no_KP_spring"] == 50
+
+
+def test_statement_names_the_norm_the_infimum_and_the_rates(variants):
+    for v in variants.values():
+        if v.data["gravity"]:
+            assert "spectral norm" in v.statement and "infimum" in v.statement
+            assert "k > k_{\\min}" in v.statement
+        assert "`q1dot`" in v.statement and "`qd1`" in v.statement  # the dot name, and qd1 said to be read
