@@ -13,7 +13,7 @@ from helpers.exams.june2024 import ex1
 from helpers.practice.families import dynamics as D
 from helpers.practice.variant import UnverifiedVariant, generate, run
 from helpers.robots.moving_frames import moving_frames
-from helpers.robots.pinocchio_model import PinocchioBuilder, link_velocities
+from helpers.robots.pinocchio_model import PinocchioBuilder, coefficient_count, link_velocities
 from helpers.ui.latex import same
 
 SEEDS = range(50)
@@ -149,3 +149,102 @@ def test_the_figure_draws_the_arm(variants):
         ax = fig.axes[0]
         assert ax.name == "3d" and len(ax.lines) >= 3 * (variants[seed].data["n"] + 1)
         plt.close(fig)
+
+
+# ---------------------------------------------------------------------------------------------------
+# The reading of the count, and the typical mistakes
+# ---------------------------------------------------------------------------------------------------
+def _params_of(seed: int) -> D.Params:
+    """The draw that ``generate`` keeps for ``seed`` (the loop of ``variant.run``)."""
+    rng = np.random.default_rng(seed)
+    while True:
+        params = D.FAMILY.draw(rng)
+        if D.FAMILY.reject(params) is None:
+            return params
+
+
+def _count_with_lengths_fixed(R: D.Robot, seed: int = 11) -> int:
+    """The other reading from Pinocchio alone: the rank of M_CRBA(q) qdd over models whose DH lengths are
+    one fixed set of numbers and whose other parameters are random (no symbolic M, no parametrization)."""
+    from helpers.robots.parametrization import inertial_term_rank
+    from helpers.robots.pinocchio_model import crba_M
+
+    rng = np.random.default_rng(seed)
+    lengths = {s: float(rng.uniform(0.3, 1.0)) for s in R.lengths}
+    builder = PinocchioBuilder(R.table, list(R.links), R.params)
+    K = 2 * len(R.params) + 10
+    models = []
+    for _ in range(K):
+        values = [lengths.get(s, float(rng.uniform(0.2, 1.0))) for s in R.params]
+        model = builder.model(values, physical=False)
+        models.append((model, model.createData()))
+    return inertial_term_rank(lambda q, k: crba_M(models[k][0], q, models[k][1]), R.table.n, K,
+                              state_samples=max(12, K // R.table.n + 4))
+
+
+def test_the_count_follows_the_reading_the_statement_fixes(variants):
+    differ = 0
+    for seed, v in variants.items():
+        R = D.robot(_params_of(seed))
+        n_rho = next(a for a in v.answers if a.name == "n_rho")
+        assert "depends on $\\boldsymbol q$ and $\\ddot{\\boldsymbol q}$ only" in v.statement
+        assert "to $\\boldsymbol\\rho$ like the masses" in v.statement
+        for s in R.lengths:  # each DH length is named among those that belong to rho
+            assert f"${sp.latex(s)}$" in v.statement.split("belong")[0].rsplit("only: the DH lengths", 1)[1]
+        # the answer is the count with the lengths in rho: Pinocchio's rank with every parameter random
+        assert n_rho.value == coefficient_count(R.table, list(R.links), R.params)
+        other = _count_with_lengths_fixed(R)
+        stored = {m.name: m.value for m in n_rho.mistakes}
+        if other != n_rho.value:
+            differ += 1
+            assert stored == {"lengths_known": other}, (seed, stored, other)
+        else:
+            assert stored == {}
+    assert differ >= 10, differ  # the two readings differ often: the statement has to fix one
+
+
+def test_declared_mistakes_are_stored_or_coincide_and_have_the_wrong_formulas_value(variants):
+    seen: dict = {}
+    for seed, v in variants.items():
+        params = _params_of(seed)
+        sol = D.derive(params)
+        ref = D._Reference(sol)
+        n, by = params.n, {a.name: a for a in v.answers}
+        for k, axis in enumerate("xyz"):  # ^n v_n for ^n v_cn, from Pinocchio's body velocity of O_n
+            a = by[f"vc{n}_{axis}"]
+            typable = {s.name for s in sol.steps[-1].v[k].free_symbols} <= set(a.variables)
+            expected = [ref.quantity(f"v{n}_{axis}", p) for p in a.points] if typable else None
+            for m in a.mistakes:
+                assert m.name == "v_origin" and m.message and typable
+                assert np.allclose(m.values, expected, rtol=1e-9, atol=1e-9), (seed, a.name)
+                seen["v_origin"] = seen.get("v_origin", 0) + 1
+            if not a.mistakes and typable:  # dropped: then v_n equals v_cn at the points
+                assert np.allclose(expected, a.values, rtol=a.rtol, atol=a.atol), (seed, a.name)
+        names = {s: sp.Symbol(s) for v_ in by.values() for s in v_.variables}
+        for a in v.answers:
+            if not (a.name.startswith("M") and len(a.name) == 3):
+                continue
+            expr = sp.parse_expr(a.expression.replace("^", "**"), local_dict=names)
+            stored = {m.name: m for m in a.mistakes}
+            assert set(stored) <= {f"c{j - 1}_for_c{j}" for j in range(2, n + 1)}, (seed, a.name, set(stored))
+            for j in range(2, n + 1):
+                qj, qb = sp.Symbol(f"q{j}"), sp.Symbol(f"q{j - 1}")
+                if not expr.has(sp.cos(qj)) or params.kinds[j - 2:j] != "RR":
+                    assert f"c{j - 1}_for_c{j}" not in stored
+                    continue
+                f = sp.lambdify(list(names.values()), expr.xreplace({sp.cos(qj): sp.cos(qb)}), "math")
+                wrong = [f(*(p.get(s, 0.0) for s in names)) for p in a.points]
+                name = f"c{j - 1}_for_c{j}"
+                if name in stored:
+                    assert np.allclose(stored[name].values, wrong, rtol=1e-9, atol=1e-9), (seed, a.name, name)
+                    seen[name[:2]] = seen.get(name[:2], 0) + 1
+                else:
+                    assert np.allclose(wrong, a.values, rtol=a.rtol, atol=a.atol), (seed, a.name, name)
+    assert seen.get("v_origin", 0) >= 25 and sum(n for k, n in seen.items() if k != "v_origin") >= 25, seen
+
+
+def test_the_figure_caption_says_what_is_drawn(variants):
+    for v in variants.values():
+        alt = v.data["figure_alt"]
+        assert v.data["joints"] in alt and "x_i (red)" in alt and "z_i (blue)" in alt and "at q = (" in alt
+        assert v.data["joints"] in v.title or f"{v.data['n']}R" in v.title
