@@ -51,8 +51,30 @@ def page_name(v: Variant) -> str:
 
 
 def page_title(v: Variant) -> str:
-    """The page's heading (and its sidebar entry): a family's titles repeat, so the seed is in it."""
-    return v.title if str(v.seed) in v.title else f"{v.title} (seed {v.seed})"
+    """The page's heading (and its sidebar entry): the variant's title, which names what differs
+    (joints, task, gravity, law, fault), and its seed, which tells apart two variants that agree."""
+    return v.title if str(v.seed) in v.title else f"{v.title}, seed {v.seed}"
+
+
+def joints(v: Variant) -> int | None:
+    """The number of joints of the variant's robot, from its data (``n``, or the letters of ``robot``)."""
+    data = v.data if isinstance(v.data, dict) else {}
+    if isinstance(data.get("n"), int):
+        return data["n"]
+    robot = data.get("robot")
+    return len(robot) if isinstance(robot, str) and robot and set(robot) <= set("RP") else None
+
+
+def difficulty(v: Variant) -> str:
+    """The index's measure of size: the number of joints and of answers to give."""
+    n = joints(v)
+    answers = f"{len(v.answers)} answer{'s' if len(v.answers) != 1 else ''}"
+    return f"{n} joint{'s' if n != 1 else ''}, {answers}" if n else answers
+
+
+def index_entry(v: Variant) -> str:
+    """One line of the index: the page (its title names what differs) and its size."""
+    return f"- {{ref}}`practice-{page_name(v)}` ({difficulty(v)})"
 
 
 # ---------------------------------------------------------------------------------------------------
@@ -73,8 +95,16 @@ def write_figure(v: Variant, path: Path) -> bool:
 
 
 def figure_alt(v: Variant) -> str:
+    """What the figure shows (its alt text and caption): ``data["figure_alt"]``, else the ``alt`` of the
+    variant's drawing function, else its title."""
     alt = v.data.get("figure_alt") if isinstance(v.data, dict) else None
-    return str(alt or f"The figure of the exercise: {v.title}")
+    alt = alt or getattr(v.draw_figure, "alt", None)
+    return str(alt or f"The figure of the exercise: {v.title}").strip()
+
+
+def figure_caption(v: Variant) -> str:
+    """The caption under the figure: the same words as its alt text, ending with one full stop."""
+    return figure_alt(v).rstrip(".") + "."
 
 
 # ---------------------------------------------------------------------------------------------------
@@ -126,7 +156,7 @@ def variant_page(v: Variant, figure: str | None) -> str:
     figure_md = ""
     if figure:
         figure_md = (f"```{{figure}} {figure}\n:alt: {figure_alt(v)}\n:width: 420px\n:name: fig-{name}\n\n"
-                     f"{html.escape(figure_alt(v), quote=False)}.\n```\n\n")
+                     f"{html.escape(figure_caption(v), quote=False)}\n```\n\n")
     return (
         f"(practice-{name})=\n"
         f"# {page_title(v)}\n\n"
@@ -184,7 +214,7 @@ def index_page(variants: Sequence[Variant], modules: Mapping[str, str] | None = 
         by_family.setdefault(v.family, []).append(v)
     for key, vs in by_family.items():
         lines += [f"## {family_title(key, modules or MODULES)}", ""]
-        lines += [f"- {{ref}}`practice-{page_name(v)}` ({len(v.answers)} answers)" for v in vs]
+        lines += [index_entry(v) for v in vs]
         lines.append("")
     if not variants:
         lines += ["No variants are generated yet: `python scripts/make_practice_pages.py` writes them.", ""]
