@@ -190,7 +190,7 @@ def test_the_count_follows_the_reading_the_statement_fixes(variants):
         assert "depends on $\\boldsymbol q$ and $\\ddot{\\boldsymbol q}$ only" in v.statement
         assert "to $\\boldsymbol\\rho$ like the masses" in v.statement
         for s in R.lengths:  # each DH length is named among those that belong to rho
-            assert f"${sp.latex(s)}$" in v.statement.split("belong")[0].rsplit("only: the DH lengths", 1)[1]
+            assert f"${sp.latex(s)}$" in v.statement.split(" belong")[0].rsplit("only: the DH length", 1)[1]
         # the answer is the count with the lengths in rho: Pinocchio's rank with every parameter random
         assert n_rho.value == coefficient_count(R.table, list(R.links), R.params)
         other = _count_with_lengths_fixed(R)

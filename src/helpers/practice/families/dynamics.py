@@ -692,6 +692,14 @@ def _asked_T_text(sol: Solution, n: int) -> str:
     return f" Give {names} and {vectors}."
 
 
+def _lengths_belong(R: Robot, q) -> str:
+    """'the DH lengths $a_{1}$, $d_{2}$ belong' (or 'length ... belongs', or none): they are part of rho."""
+    names = ", ".join(f"${_l(x, q)}$" for x in R.lengths)
+    if not R.lengths:
+        return r"the DH lengths $a_i$, $d_i$ (none here) would belong"
+    return f"the DH length {names} belongs" if len(R.lengths) == 1 else f"the DH lengths {names} belong"
+
+
 def statement(params: Params, sol: Solution) -> str:
     R, q, n = sol.robot, sol.q, params.n
     links = "\n".join(
@@ -705,8 +713,8 @@ def statement(params: Params, sol: Solution) -> str:
              r"Give the inertia matrix $\boldsymbol M(\boldsymbol q)$ (its entries $M_{ik}$, $i \le k$).",
              r"Find a minimal linear parametrization $\boldsymbol M(\boldsymbol q)\ddot{\boldsymbol q} = "
              r"\boldsymbol Y(\boldsymbol q, \ddot{\boldsymbol q})\,\boldsymbol\rho$, in which the regressor "
-             r"$\boldsymbol Y$ depends on $\boldsymbol q$ and $\ddot{\boldsymbol q}$ only: the DH lengths "
-             + (", ".join(f"${_l(x, q)}$" for x in R.lengths) + " belong" if R.lengths else r"$a_i$, $d_i$ (none here) would belong")
+             r"$\boldsymbol Y$ depends on $\boldsymbol q$ and $\ddot{\boldsymbol q}$ only: "
+             + _lengths_belong(R, q)
              + r" to $\boldsymbol\rho$ like the masses and the other link parameters. How many dynamic "
              r"coefficients does $\boldsymbol\rho$ have? (The choice of $\boldsymbol\rho$ is not unique: give their "
              r"number; $\boldsymbol M$ is checked entry by entry.)"]
