@@ -246,5 +246,5 @@ def test_declared_mistakes_are_stored_or_coincide_and_have_the_wrong_formulas_va
 def test_the_figure_caption_says_what_is_drawn(variants):
     for v in variants.values():
         alt = v.data["figure_alt"]
-        assert v.data["joints"] in alt and "x_i (red)" in alt and "z_i (blue)" in alt and "at q = (" in alt
+        assert v.data["joints"] in alt and "x_i (red) and z_i (blue)" in alt and "at q = (" in alt
         assert v.data["joints"] in v.title or f"{v.data['n']}R" in v.title

@@ -604,11 +604,18 @@ def figure_alt(params: Params) -> str:
     values, q = figure_values(params)
     R = robot(params)
     lengths = ", ".join(f"{s.name} = {v:g} m" for s, v in zip(R.lengths, values))
-    return (f"The {params.kinds} robot in 3-D at q = ({', '.join(f'{x:g}' for x in q)}) (rad for a revolute joint, m for a "
-            "prismatic one)"
-            + (f" with {lengths}" if lengths else "")
-            + f": its links from the base O_0 to O_{params.n} as thick segments, each joint as a circle, and each DH "
-            f"frame i at its origin O_i with the axes x_i (red), y_i (green) and z_i (blue), labelled x_0 ... z_{params.n}.")
+    q_text = ", ".join(f"{x:g} {'rad' if j.kind == 'R' else 'm'}" for x, j in zip(q, params.joints))
+    column = " on a grey base column" if figure_column(params) else ""
+    return (f"The {params.kinds} robot in 3-D at q = ({q_text})" + (f" with {lengths}" if lengths else "")
+            + f"{column}: its links from the base O_0 to O_{params.n} as thick blue segments, the joints as circles, "
+            f"and each DH frame i at its origin O_i with the axes x_i (red) and z_i (blue) labelled x_0, z_0 to "
+            f"x_{params.n}, z_{params.n}, and y_i as a thin green segment.")
+
+
+def figure_column(params: Params) -> float:
+    """The height of the base column drawn under O_0 when link 1 lies on the axis of joint 1 (0: none)."""
+    first = params.joints[0]
+    return 0.3 if (first.kind == "R" and not first.a and not first.d) else 0.0
 
 
 def figure_values(params: Params) -> tuple[list[float], np.ndarray]:
@@ -632,9 +639,7 @@ def draw_figure(fig, params: Params) -> None:
     frames = frames_function(R.table, R.lengths)(q, values)
     ax = fig.add_subplot(projection="3d")
     ax.view_init(elev=22, azim=-55)
-    first = params.joints[0]
-    column = 0.3 if (first.kind == "R" and not first.a and not first.d) else 0.0
-    draw_dh_arm(ax, frames, axis_length=FIGURE_AXIS, column=column, fit="tight")
+    draw_dh_arm(ax, frames, axis_length=FIGURE_AXIS, column=figure_column(params), fit="tight")
 
 
 def june2024_params() -> Params:

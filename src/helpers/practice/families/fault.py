@@ -521,12 +521,14 @@ def variant_title(params: Params) -> str:
 
 def figure_alt(params: Params) -> str:
     """What the figure shows, for its alt text and caption."""
-    q = ", ".join(f"{x:g}" for x in params.q_d)
+    q = ", ".join(f"{x:g} {'rad' if kind == 'R' else 'm'}" for x, kind in zip(params.q_d, params.kinds))
+    drawn = {"R": "a revolute joint as a circle", "P": "a prismatic joint sliding along a grey guide"}
+    joints = " and ".join(drawn[k] for k in dict.fromkeys(params.kinds))
     gravity = (f"and an arrow g_0 for gravity (along {params.gravity}), pointing down" if params.gravity
                else "in a horizontal plane (no gravity)")
-    return (f"The planar {params.kinds} robot at its set point q_d = ({q}) (rad for a revolute joint, m for a prismatic "
-            f"one), drawn in its plane: the links in blue, a revolute joint as a circle and a prismatic one as a carriage "
-            f"on a grey guide, the centres of mass as red dots, the joint labels q_1 and q_2, {gravity}.")
+    return (f"The planar {params.kinds} robot at its set point q_d = ({q}), drawn in its plane: the links in blue, {joints}, "
+            f"{'joint 1 on a hatched base' if params.kinds[0] == 'R' else 'the guide of joint 1 fixed to the base'}, the centres of mass as red dots, the joint labels q_1 and q_2, "
+            f"{gravity}.")
 
 
 def figure_points(params: Params, q=None) -> dict:
