@@ -117,3 +117,10 @@ def test_bad_input_is_named():
     with pytest.raises(ValueError, match="t_final"):
         tp.simulate_task_priority(tp.planar_tasks(3, (1.0, 1.0, 1.0), "orientation"), [0, 1, 1], [1, 1], [0, 0],
                                   [0.5], 1.0, 0.0)
+
+
+def test_the_simulation_fast_path_is_the_damped_law():
+    rng = np.random.default_rng(3)
+    J1, J2, xd1, xd2 = rng.normal(size=(2, 4)), rng.normal(size=(2, 4)), rng.normal(size=2), rng.normal(size=2)
+    assert np.allclose(tp.qd_damped(J1, J2, xd1, xd2, 0.1), tp.task_priority(J1, J2, xd1, xd2, damping=0.1).qd)
+    assert np.allclose(J1 @ tp.qd_damped(J1, J2, xd1, xd2, 0.1), xd1)

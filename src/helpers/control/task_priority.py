@@ -148,6 +148,18 @@ def task_priority(J1, J2, xd1, xd2, damping: float = 0.0) -> TaskPriority:
     return TaskPriority(qd, qd_1, P1, J2P1, xd2 - J2 @ qd, sigma, rank, full_rank)
 
 
+def qd_damped(J1, J2, xd1, xd2, damping: float) -> np.ndarray:
+    """The task-priority law with the damped inverse of J_2 P_1, by linear solves (no SVD, inputs not checked:
+    the simulation's inner loop; J_1 of full row rank is required):
+
+        J_1^# = J_1^T (J_1 J_1^T)^{-1},  A = J_2 P_1,  qd = J_1^# xd_1 + A^T (A A^T + lambda^2 I)^{-1} (xd_2 - J_2 J_1^# xd_1).
+    """
+    J1_pinv = np.linalg.solve(J1 @ J1.T, J1).T
+    qd_1 = J1_pinv @ xd1
+    A = J2 - (J2 @ J1_pinv) @ J1
+    return qd_1 + A.T @ np.linalg.solve(A @ A.T + damping**2 * np.eye(A.shape[0]), xd2 - J2 @ qd_1)
+
+
 def secondary_residual(J2, qd, xd2) -> np.ndarray:
     """r_2 = xd_2 - J_2 qd (the secondary task velocity not realized by qd)."""
     J2 = _matrix(J2, "J2")
@@ -263,9 +275,12 @@ class TaskPrioritySimulation:
 
 def simulate_task_priority(tasks: PlanarTasks, q0, p_d0, pd_d, x2_d, k: float, t_final: float,
                            damping: float = 0.0, n_samples: int = 101, rtol: float = 1e-10,
-                           atol: float = 1e-12) -> TaskPrioritySimulation:
-    """Integrate qd = task-priority(q, t) (``scipy.integrate.solve_ivp``) from q(0) = q0 with the
-    end-effector reference p_d(t) = p_d0 + pd_d t and a fixed secondary target x_2d, over [0, t_final]."""
+                           atol: float = 1e-12, max_evaluations: int = 20000) -> TaskPrioritySimulation:
+    """Integrate qd = task-priority(q, t) (``scipy.integrate.solve_ivp``, DOP853: a third of RK45's evaluations at rtol 1e-10) from q(0) = q0 with the
+    end-effector reference p_d(t) = p_d0 + pd_d t and a fixed secondary target x_2d, over [0, t_final].
+
+    A run that needs more than ``max_evaluations`` evaluations of the law (a stiff passage near a
+    singularity) raises ValueError, as does a singular J_1 on the way."""
     t_final = positive(t_final, "t_final")
     q0 = tasks.arm.check_q(q0)
     p_d0, pd_d = finite_vector(p_d0, 2, "p_d0"), finite_vector(pd_d, 2, "pd_d")
@@ -275,11 +290,20 @@ def simulate_task_priority(tasks: PlanarTasks, q0, p_d0, pd_d, x2_d, k: float, t
     def reference(t: float) -> np.ndarray:
         return p_d0 + pd_d * t
 
+    evaluations = [0]
+
     def rhs(t, q):
-        return tasks.command(q, reference(t), pd_d, x2_d, k, damping).qd
+        evaluations[0] += 1
+        if evaluations[0] > max_evaluations:
+            raise ValueError(f"the closed loop needs more than {max_evaluations} evaluations by t = {t:.3f} s "
+                             "(a stiff passage near a singularity)")
+        if damping > 0:            # the damped law by two small solves, no SVD (it runs at every step)
+            xd1, xd2 = tasks.task_velocities(q, reference(t), pd_d, x2_d, k)
+            return qd_damped(tasks.J1(q), tasks.J2(q), xd1, xd2, damping)
+        return tasks.command(q, reference(t), pd_d, x2_d, k).qd
 
     t_eval = np.linspace(0.0, t_final, n_samples)
-    sol = solve_ivp(rhs, (0.0, t_final), q0, t_eval=t_eval, rtol=rtol, atol=atol)
+    sol = solve_ivp(rhs, (0.0, t_final), q0, method="DOP853", t_eval=t_eval, rtol=rtol, atol=atol)
     if not sol.success:
         raise ValueError(f"the closed-loop integration failed: {sol.message}")
     q = sol.y.T

@@ -10,6 +10,7 @@ MODULES = {
     "ex2": "helpers.practice.families.redundancy",
     "ex3": "helpers.practice.families.elastic",
     "ex4": "helpers.practice.families.fault",
+    "ex7": "helpers.practice.families.task_priority",
 }
 
 
