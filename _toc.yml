@@ -16,6 +16,7 @@ parts:
   - caption: Further worked exercises
     chapters:
       - file: book/further
+      - file: notebooks/ex7_task_priority
   # Generated from fixed seeds by scripts/make_practice_pages.py (helpers.practice.pages.SEEDS): the
   # glob takes whatever variant pages that wrote, so regenerating never needs an edit here.
   - caption: Practice

@@ -15,6 +15,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import importlib.util
+import statistics
 import sys
 import tempfile
 import time
@@ -68,6 +69,12 @@ def run(seed: int = SEED, pdf: bool | None = None) -> dict:
         clear_cache()
         _, t = _time(lambda: generate(key, VARIANT_SEED))
         figures[f"{key} seed {VARIANT_SEED}: generate, solve and verify"] = (t, "s")
+    for key in [k for k in families.MODULES if k not in E.EXAM_FAMILIES]:  # the further families (issue 17)
+        times = []
+        for _ in range(5):
+            clear_cache()
+            times.append(_time(lambda: generate(key, VARIANT_SEED))[1])
+        figures[f"{key} seed {VARIANT_SEED}: generate, solve and verify, median of 5"] = (statistics.median(times), "s")
     return figures
 
 

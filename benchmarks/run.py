@@ -112,6 +112,8 @@ def targets(results: dict) -> list[dict]:
         g = results["generate"]
         for name in [k for k in g if k.endswith("generate, solve and verify (4 exercises)")]:
             add(f"one whole {name}", _value(g, name), 10.0, "s")
+        for name in [k for k in g if k.endswith("generate, solve and verify, median of 5")]:
+            add(f"issue 17: {name}", _value(g, name), 2.0, "s")
     return rows
 
 

@@ -36,10 +36,12 @@ SEEDS: dict[str, tuple[int, ...]] = {
     "ex2": tuple(range(201, 211)),
     "ex3": tuple(range(301, 311)),
     "ex4": tuple(range(401, 411)),
+    "ex7": tuple(range(701, 711)),
 }
 
 FAMILY_NAMES = {"ex1": "Dynamics by moving frames", "ex2": "Redundancy resolution of a planar arm",
-                "ex3": "Regulation of an elastic-joint robot", "ex4": "Fault detection with the momentum residual"}
+                "ex3": "Regulation of an elastic-joint robot", "ex4": "Fault detection with the momentum residual",
+                "ex7": "Redundancy resolution with task priority"}
 
 FIGURE_SIZE = (5.0, 4.0)
 FIGURE_DPI = 100
