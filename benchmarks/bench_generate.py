@@ -71,10 +71,11 @@ def run(seed: int = SEED, pdf: bool | None = None) -> dict:
         figures[f"{key} seed {VARIANT_SEED}: generate, solve and verify"] = (t, "s")
     for key in [k for k in families.MODULES if k not in E.EXAM_FAMILIES]:  # the further families (issue 17)
         times = []
-        for _ in range(5):
+        for seed in range(VARIANT_SEED, VARIANT_SEED + 5):  # five seeds: a family's own caches cannot serve a repeat
             clear_cache()
-            times.append(_time(lambda: generate(key, VARIANT_SEED))[1])
-        figures[f"{key} seed {VARIANT_SEED}: generate, solve and verify, median of 5"] = (statistics.median(times), "s")
+            times.append(_time(lambda: generate(key, seed))[1])
+        figures[f"{key} seeds {VARIANT_SEED}-{VARIANT_SEED + 4}: generate, solve and verify, median of 5"] = (
+            statistics.median(times), "s")
     return figures
 
 

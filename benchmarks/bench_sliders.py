@@ -55,6 +55,7 @@ def panels():
     from helpers.exams.june2024 import ex3_panel
     from helpers.exams.june2024 import ex4 as ex4_fault
     from helpers.exams.june2024.ex2_panels import nominal_panel, second_case_panel
+    from helpers.ui import task_priority_panel
 
     task = {}
 
@@ -67,6 +68,7 @@ def panels():
         ("Ex2 second case", ex2(second_case_panel)),
         ("Ex3 motor PD", ex3_panel.build_panel),
         ("Ex4 fault residual", ex4_fault.build_panel),
+        ("Ex7 task priority", task_priority_panel.build_panel),
     ]
 
 

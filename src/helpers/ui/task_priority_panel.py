@@ -120,4 +120,4 @@ def build_panel() -> Panel:
         "x2d_y": slider(EXAMPLE["x2_d"][1], 0.0, 2.0, 0.05, "x_2d,y [m]"),
         "k": slider(EXAMPLE["k"], 0.0, 10.0, 0.5, "k [1/s]"),
     }
-    return Panel(controls, compute, draw, readout, figsize=(5.5, 5.0), alt=picture_alt)
+    return Panel(controls, compute, draw, readout, figsize=(5.0, 4.5), alt=picture_alt)
