@@ -11,7 +11,7 @@ xd_2 = k (x_2d - x_2), and the joint velocity is the task-priority solution of
     qd = J_1^# xd_1 + (J_2 P_1)^# (xd_2 - J_2 J_1^# xd_1),        P_1 = I - J_1^# J_1.
 
 Asked: J_1 and J_2 (matrices), xd_1 and xd_2, qd, the secondary residual r_2 = xd_2 - J_2 qd and its
-Euclidean norm, the rank of J_2 P_1 and whether q is an algorithmic singularity. About a quarter of
+Euclidean norm, the rank of J_2 P_1 and whether q is an algorithmic singularity. About a fifth of
 the draws are put on one on purpose (orientation: q_2 = ... = q_{n-1} = 0, the chain to the wrist
 stretched; point of frame n - 2: q_n = 0, the last two links aligned); a 3R with the wrist as
 secondary point has more secondary components (2) than null-space directions (1), so its residual is
