@@ -18,6 +18,7 @@ parts:
       - file: book/further
       - file: notebooks/ex5_newton_euler
       - file: notebooks/ex6_time_scaling
+      - file: notebooks/ex7_task_priority
       - file: notebooks/ex8_impedance
   # Generated from fixed seeds by scripts/make_practice_pages.py (helpers.practice.pages.SEEDS): the
   # glob takes whatever variant pages that wrote, so regenerating never needs an edit here.

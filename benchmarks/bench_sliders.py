@@ -61,6 +61,7 @@ def panels():
     from helpers.exams.june2024 import ex3_panel
     from helpers.exams.june2024 import ex4 as ex4_fault
     from helpers.exams.june2024.ex2_panels import nominal_panel, second_case_panel
+    from helpers.ui import task_priority_panel
 
     task = {}
 
@@ -76,6 +77,7 @@ def panels():
         ("Ex8 impedance contact", _ex8_panel),
         ("Ex6 time scaling", _ex6_panel),
         ("Ex5 Newton-Euler", lambda: __import__("helpers.practice.families.newton_euler_panel", fromlist=["x"]).build_panel()),
+        ("Ex7 task priority", task_priority_panel.build_panel),
     ]
 
 

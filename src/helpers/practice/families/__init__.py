@@ -12,6 +12,7 @@ MODULES = {
     "ex4": "helpers.practice.families.fault",
     "ex5": "helpers.practice.families.newton_euler",
     "ex6": "helpers.practice.families.time_scaling",
+    "ex7": "helpers.practice.families.task_priority",
     "ex8": "helpers.practice.families.impedance",
 }
 
