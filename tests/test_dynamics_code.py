@@ -123,3 +123,14 @@ def test_bad_input_is_named(call, match):
     model = RobotModel.from_dh(robot.table, robot.links, G0)
     with pytest.raises(ValueError, match=match):
         call(model, np.full(len(model.params), 0.5))
+
+
+def test_gravity_may_be_a_parameter():
+    """g0 = (0, -g, 0) with g a parameter (a model for both planes): g_num follows its value."""
+    g = sp.Symbol("g0", nonnegative=True)
+    table, links, _ = rpr_robot()
+    model = RobotModel.from_dh(table, links, (0, -g, 0))
+    fixed = RobotModel.from_dh(table, links, (0, -9.81, 0))
+    q = [0.4, 0.3, -0.8]
+    np.testing.assert_allclose(model.g_num(q, [9.81]), fixed.g_num(q), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(model.g_num(q, [0.0]), np.zeros(3), rtol=0, atol=1e-15)

@@ -74,7 +74,8 @@ def test_kept_axes_and_background_give_the_full_picture(build, moves):
         assert panel.error is None
         assert panel.figure.axes == axes  # built once: no fig.clear() per update
         assert_same_picture(panel)
-    assert 1 <= len(panel._backgrounds) <= len(moves) + 1
+    kept_views = [k for k in panel._backgrounds if k[0] in ("axes", "figure")]
+    assert 1 <= len(kept_views) <= (len(moves) + 1) * len(axes)
 
 
 def test_a_draw_without_animated_artists_is_rendered_in_full_each_time():
@@ -91,7 +92,7 @@ def test_a_draw_without_animated_artists_is_rendered_in_full_each_time():
     panel.widget()
     first = panel.image.value
     x.value = 7.0  # same limits, new data: the picture must change
-    assert panel.image.value != first and not panel._backgrounds
+    assert panel.image.value != first and not [k for k in panel._backgrounds if k[0] != "animated"]
 
 
 def test_stepped_limits():

@@ -234,16 +234,20 @@ class CValue:
         return self.emitter.value(f"-{self.name}")
 
 
+def _c_value(expr, emitter: Emitter, inputs: dict):
+    """A datum as a float (a number) or a ``CValue`` (an input, or an expression of the inputs)."""
+    expr = sp.sympify(expr)
+    if expr.is_number:
+        return float(expr)
+    if expr in inputs:
+        return inputs[expr]
+    return emitter.value(sp.ccode(expr.xreplace({s: sp.Symbol(v.name) for s, v in inputs.items()})))
+
+
 def _c_data(table: DHTable, links: Sequence[LinkInertia], emitter: Emitter, inputs: dict) -> RobotData:
     """The robot's data as numbers (folded) and ``CValue``s of the inputs (q, and parameters by symbol)."""
     def value(expr):
-        expr = sp.sympify(expr)
-        if expr.is_number:
-            return float(expr)
-        if expr in inputs:
-            return inputs[expr]
-        to_c = {s: sp.Symbol(v.name) for s, v in inputs.items()}
-        return emitter.value(sp.ccode(expr.xreplace(to_c)))
+        return _c_value(expr, emitter, inputs)
 
     cos_t, sin_t, d = [], [], []
     for row, qi in zip(table.rows, table.q):
@@ -299,9 +303,10 @@ class CompiledDynamics:
             "M": ((q, params), (n, n), lambda e, x: [v for row in inertia_matrix(data(e, x)) for v in row]),
             "c": ((q, qd, params), (n, 1), lambda e, x: velocity_terms(data(e, x), [x[s] for s in qd])),
         }
-        if g0 is not None:
-            g0 = [float(v) for v in sp.Matrix(g0)]
-            sources["g"] = ((q, params), (n, 1), lambda e, x: gravity_vector(data(e, x), g0))
+        if g0 is not None:  # numbers, or expressions of the parameters (a symbol g0)
+            g0 = list(sp.Matrix(g0))
+            sources["g"] = ((q, params), (n, 1),
+                            lambda e, x: gravity_vector(data(e, x), [_c_value(v, e, x) for v in g0]))
         self._sources, self._f = sources, {}
         self._has_g = g0 is not None
 

@@ -51,6 +51,7 @@ import ipywidgets as widgets
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from matplotlib.transforms import Bbox
 from PIL import Image
 from traitlets import Unicode
 
@@ -182,7 +183,8 @@ class Panel:
         self.note = widgets.HTML(KERNEL_NOTE, layout=widgets.Layout(display="none")).add_class("r2-kernel-note")
         self.result = None
         self.error: str | None = None
-        # view_key -> (the rendered figure without its animated artists, those artists in drawing order)
+        # what render_png keeps: ("base", size), ("axes", one axes' view), ("figure", view_key) regions, and
+        # ("animated", the axes) -> the animated artists in drawing order
         self._backgrounds: OrderedDict = OrderedDict()
         for name, control in controls.items():
             on_step_grid(name, control)
@@ -221,29 +223,66 @@ class Panel:
         return " ".join(html.unescape(re.sub(r"<[^>]+>", " ", text)).split())
 
     def render_png(self) -> bytes:
-        """The figure as PNG: one Agg render (or a kept background plus the animated artists), PIL encoding."""
+        """The figure as PNG, by kept parts when it has animated artists: the figure without its axes,
+        then each axes without its animated artists, kept by that axes' own view (``view_key``), then
+        the animated artists drawn over them; PIL encoding. A slider that changes one axes' limits
+        redraws that axes alone. Axes whose regions overlap are kept as one picture of the whole figure."""
         figure, canvas = self.figure, self.figure.canvas
-        key = view_key(figure)
-        kept = self._backgrounds.get(key)
-        if kept is None:
-            animated = sorted((a for a in figure.findobj() if a.get_animated()), key=lambda a: a.get_zorder())
-            canvas.draw()  # skips the animated artists
-            if animated:
-                kept = self._backgrounds[key] = (canvas.copy_from_bbox(figure.bbox), animated)
-                if len(self._backgrounds) > BACKGROUNDS_KEPT:
-                    self._backgrounds.popitem(last=False)
-        else:
-            self._backgrounds.move_to_end(key)
-            canvas.restore_region(kept[0])
-        if kept is not None:
-            for ax in figure.axes:  # 3D axes: the projection of the current limits (set by a full draw only)
-                if hasattr(ax, "get_proj"):
-                    ax.M = ax.get_proj()
-                    ax.invM = np.linalg.inv(ax.M)
-            for artist in kept[1]:
-                if artist.get_visible():
-                    figure.draw_artist(artist)
+        axes = ("animated", tuple(map(id, figure.axes)))  # the artists are made with the axes (persistent_draw)
+        if axes not in self._backgrounds:
+            self._backgrounds[axes] = sorted((a for a in figure.findobj() if a.get_animated()), key=lambda a: a.get_zorder())
+        animated = self._backgrounds[axes]
+        if not animated:
+            canvas.draw()
+            return encode_png(canvas)
+        parts = self._kept_parts(figure, canvas)
+        for ax in figure.axes:  # 3D axes: the projection of the current limits (set by a full draw only)
+            if hasattr(ax, "get_proj"):
+                ax.M = ax.get_proj()
+                ax.invM = np.linalg.inv(ax.M)
+        for region in parts:
+            canvas.restore_region(region)
+        for artist in animated:
+            if artist.get_visible():
+                figure.draw_artist(artist)
         return encode_png(canvas)
+
+    def _kept_parts(self, figure: Figure, canvas: FigureCanvasAgg) -> list:
+        """The kept regions to restore, in order: [the whole figure] when its axes overlap, else the
+        figure without its axes and one region per axes (each rendered on first use of its view)."""
+        key = view_key(figure)
+        whole = self._backgrounds.get(("figure", key))
+        if whole is not None:
+            self._backgrounds.move_to_end(("figure", key))
+            return [whole]
+        size = ("base", figure.bbox.bounds)
+        if size not in self._backgrounds:  # the figure with every axes hidden
+            shown = [ax.get_visible() for ax in figure.axes]
+            for ax in figure.axes:
+                ax.set_visible(False)
+            canvas.draw()
+            for ax, visible in zip(figure.axes, shown):
+                ax.set_visible(visible)
+            self._backgrounds[size] = canvas.copy_from_bbox(figure.bbox)
+        parts, boxes = [self._backgrounds[size]], []
+        for ax, ax_key in zip(figure.axes, key[1:]):
+            kept = self._backgrounds.get(("axes", ax_key))
+            if kept is None:
+                canvas.restore_region(self._backgrounds[size])
+                figure.draw_artist(ax)  # the axes without its animated artists
+                box = Bbox.intersection(ax.get_tightbbox(canvas.get_renderer()).padded(2), figure.bbox) or figure.bbox
+                kept = self._backgrounds[("axes", ax_key)] = (canvas.copy_from_bbox(box), box)
+            else:
+                self._backgrounds.move_to_end(("axes", ax_key))
+            parts.append(kept[0])
+            boxes.append(kept[1])
+        if any(a.overlaps(b) for i, a in enumerate(boxes) for b in boxes[i + 1:]):
+            canvas.draw()  # skips the animated artists
+            parts = [canvas.copy_from_bbox(figure.bbox)]
+            self._backgrounds[("figure", key)] = parts[0]
+        while len(self._backgrounds) > BACKGROUNDS_KEPT * (1 + len(figure.axes)):
+            self._backgrounds.popitem(last=False)
+        return parts
 
     def _on_change(self, _change):
         self.update()
