@@ -75,7 +75,7 @@ def test_unknown_symbol_lists_the_allowed_ones(inertia):
 
 @pytest.mark.parametrize("typed, reason, position", [
     ("m3 +", "the formula ends too early", 5),
-    ("2 m3", "a '*' is missing", 3),
+    ("2 3", "this is not a formula here", 3),
     ("m3*(d_c3", "a bracket is not closed", 4),
     ("(m3 + (d_c3)", "a bracket is not closed", 1),
     ("m3)", "')' closes no bracket", 3),
@@ -99,7 +99,7 @@ def test_number_and_vector_tolerance():
     assert check(v, "1, -0.5, pi").correct and check(v, "[1, -1/2, 3.14159]").correct
     assert check(v, "(1, -0.5, 3.1416)").correct
     assert check(v, "1, -0.5").message == "not correct: the answer has 3 entries, you gave 2"
-    assert check(v, "1, 0.5, pi").message == "not correct: entry 2 is outside the tolerance of the answer"
+    assert check(v, "1, 0.5, pi").message == "not correct: entry 2 is wrong; the others are right"
     assert check(v, "1, , pi").message == "cannot read this: entry 2 is empty at character 3"
     assert check(v, "1, q2, pi").verdict == "unknown symbol"
 
