@@ -160,3 +160,210 @@ def test_parse_maps_to_sympy():
                                      (0.000123456, "0.000123456"), (100, "100"), (0.1 + 0.2, "0.3")])
 def test_fmt(x, text):
     assert fmt(x) == text
+
+
+# ---------------------------------------------------------------------------------------------------
+# Issue 18: input as people type it, tolerance that follows the digits, mistakes named
+# ---------------------------------------------------------------------------------------------------
+from helpers.practice.check import fmt_pair, resolve, spellings  # noqa: E402
+from helpers.practice.pages import answer_field, answer_hint, page_answer_json  # noqa: E402
+from helpers.practice.variant import with_mistakes  # noqa: E402
+
+POINT = {"m3": 1.7, "d_c3": 0.35, "q2": 0.8, "q3": -0.6, "qd1": 1.3, "m2": 2.2}
+
+
+@pytest.mark.parametrize("typed, expected", [
+    # math.js's precedences, each value written out by hand with math
+    ("2q2", 2 * 0.8),
+    ("q2 qd1", 0.8 * 1.3),
+    ("m3(d_c3 - q3)^2", 1.7 * (0.35 + 0.6) ** 2),           # a variable before ( is a product; ^ is the bracket's
+    ("m3 (d_c3 - q3)^2 + (m2 + m3)q2^2", 1.7 * 0.95 ** 2 + 3.9 * 0.64),
+    ("1/2q2", 0.5 * 0.8),                                  # rule 2: number / number name
+    ("q3/2q2", -0.6 / (2 * 0.8)),                          # implicit product binds tighter than /
+    ("2q2^2", 2 * 0.64),
+    ("-q2^2", -0.64),
+    ("2^-1 q2", 0.5 * 0.8),
+    ("(q2)(q3)", 0.8 * -0.6),
+    ("sin(q2)(q3)", math.sin(0.8) * -0.6),
+    ("q2 2", 1.6),
+    ("2 pi", 2 * math.pi),
+    ("m_3 dc3", 1.7 * 0.35),                               # spellings
+    ("dq1 + q1dot - qd1", 1.3),
+    ("c_2 + s23", math.cos(0.8) + math.sin(0.2)),
+])
+def test_implicit_products_and_spellings_read_as_math_js(typed, expected):
+    f = parse(typed, ["m2", "m3", "d_c3", "q2", "q3", "qd1"])
+    assert f.value(POINT) == pytest.approx(expected, rel=1e-13)
+
+
+@pytest.mark.parametrize("typed, reason", [
+    ("2 3", "this is not a formula here at character 3"),      # math.js refuses a number after a number
+    ("q2^2 3", "this is not a formula here at character 6"),   # ... and after an operator
+    ("q2 mod 2", "'mod' is not part of a formula at character 4"),
+    ("2e-q2", "a digit is missing after the exponent at character 2"),
+    ("2.*q2", "'.' is only a decimal point at character 2"),
+    ("0,5 q2", "use a decimal point (0.5, not 0,5) at character 2"),
+    ("sin^2(q2)", "sin needs its argument in brackets at character 4"),
+    ("m3()", "empty brackets"),
+])
+def test_refused_forms_say_why(typed, reason):
+    a = expression_answer("x", "x", q2, np.random.default_rng(1), variables=[q2, m3])
+    assert check(a, typed).message == f"cannot read this: {reason}"
+
+
+def test_an_unknown_name_stays_unknown_called_or_not():
+    a = expression_answer("x", "x", q2, np.random.default_rng(1), variables=[q2, m3])
+    assert check(a, "foo(q2)").verdict == "unknown symbol"
+    assert check(a, "x q2").message.startswith("unknown symbol x:")
+    assert resolve("d_c3", ["d_c3", "dc3"]) == "d_c3" and resolve("d__c3", ["d_c3", "dc3"]) is None  # ambiguous
+
+
+@pytest.fixture(scope="module")
+def vec4():
+    return vector_answer("qd", r"\dot q", [0.1659, 0.3372, -1.0973, 0.4254], "rad/s")
+
+
+@pytest.mark.parametrize("typed", [
+    "0.1659, 0.3372, -1.0973, 0.4254", "[0.1659 0.3372 -1.0973 0.4254]", "(0.1659 0.3372 -1.0973 0.4254)",
+    "0.1659; 0.3372; -1.0973; 0.4254", "[0.1659; 0.3372; -1.0973; 0.4254]", "0.1659 0.3372 -1.0973 0.4254 rad/s",
+    "(0.1659, 0.3372, -1.0973, 0.4254) rad/s", "0.166 0.337 -1.10 0.425", "0.1659, 0.3372, -1.0973, 0.4253",
+])
+def test_vector_forms(vec4, typed):
+    assert check(vec4, typed).message == "correct"
+
+
+@pytest.mark.parametrize("typed, message", [
+    ("0,1659, 0,3372, -1,0973, 0,4254", "cannot read this: use a decimal point (0.5, not 0,5): the answer has 4 entries, you gave 8"),
+    ("0.1659 0.3372 - 1.0973 0.4254", "not correct: the answer has 4 entries, you gave 3"),   # "a - b" is one entry
+    ("0.1659 0.3372 1.0973 0.4254", "not correct: entry 3 is wrong; the others are right"),
+    ("-0.1659 -0.3372 1.0973 -0.4254", "not correct: the sign is flipped"),
+    ("0.17, 0.34, -1.1, 0.43", "not correct: give at least 3 significant digits (entry 3)"),
+    ("0.1659 0.3372 -1.0973 0.4254 m/s", "not correct: this is in m/s; the answer is in rad/s"),
+    ("0.1659 0.3372 -1.0973 0.4254 N", "not correct: this is in N; the answer is in rad/s"),
+    ("0.1659 0.3372 -1.0950 0.4254", "not correct: entry 3 is wrong; the others are right"),
+])
+def test_vector_messages(vec4, typed, message):
+    assert check(vec4, typed).message == message
+
+
+def test_digits_count_against_the_largest_entry():
+    e = vector_answer("e", "e", [-0.02431, 0.43374])
+    assert check(e, "-0.024, 0.434").correct                      # the issue's example
+    assert check(e, "-0.0243 0.4337").correct
+    assert check(e, "-0.02, 0.43").message == "not correct: give at least 3 significant digits (entries 1, 2)"
+    assert check(e, "-0.026, 0.434").message == "not correct: entry 1 is wrong; the other is right"
+
+
+@pytest.mark.parametrize("typed, message", [
+    ("-4.5 N", "correct"), ("-4.5N", "correct"), ("-4.50", "correct"), ("-4.5 * 1", "correct"),
+    ("-4.49", "correct"), ("-4.51", "correct"),                      # one unit of the last digit
+    ("-4.52", "not correct: outside the tolerance of the answer"),  # two units
+    ("-4.6", "not correct: outside the tolerance of the answer"),   # 2 digits that do not round right
+    ("-4,5", "cannot read this: use a decimal point (0.5, not 0,5) at character 3"),
+    ("4.5", "not correct: the sign is flipped"),
+    ("-4.5 m", "not correct: this is in m; the answer is in N"),
+    ("-4.5 N m", "not correct: this is in N m; the answer is in N"),
+])
+def test_number_forms_and_units(typed, message):
+    assert check(number_answer("f", "f", -4.5, "N"), typed).message == message
+
+
+def test_three_digits_of_a_number_and_fewer():
+    a = number_answer("x", "x", 0.43374)
+    assert check(a, "0.434").correct and check(a, "0.4337").correct and check(a, "0.433").correct
+    assert check(a, "0.432").message == "not correct: outside the tolerance of the answer"
+    assert check(a, "0.43").message == "not correct: give at least 3 significant digits"
+    assert check(a, "0.4").message == "not correct: give at least 3 significant digits"
+    assert check(a, "0.5").message == "not correct: outside the tolerance of the answer"
+
+
+def test_exact_integers_and_counts():
+    """An integer as typed is exact: the stored tolerance alone judges it, and no digit is asked for."""
+    count = number_answer("n", "n", 7.0, rtol=0.0, atol=0.01)
+    assert check(count, "7").correct and check(count, "7.0").correct
+    assert check(count, "6").message == "not correct: outside the tolerance of the answer"
+    assert check(number_answer("z", "z", 0.0), "0").correct
+    assert check(number_answer("z", "z", 2.0), "2").correct
+    small = number_answer("s", "s", 0.0004)
+    assert check(small, "0").message == "not correct: outside the tolerance of the answer"
+
+
+def test_degrees_for_radians():
+    a = number_answer("a", "a", math.pi / 6, "rad")
+    assert check(a, "30").message == "not correct: this is in degrees; the answer is in rad"
+    assert check(a, "30.0").mistake == "degrees"
+    assert check(a, "30 deg").mistake == "degrees"
+    assert check(a, "0.5236 rad").correct and check(a, "pi/6").correct
+    v = vector_answer("q", "q", [math.pi / 6, -math.pi / 4], "rad")
+    assert check(v, "30, -45").message == "not correct: this is in degrees; the answer is in rad"
+    assert check(number_answer("l", "l", 0.5, "m"), "28.6479").mistake == ""  # not an angle
+
+
+@pytest.fixture(scope="module")
+def jac():
+    J = np.array([[1.53, 1.38, 0.2], [-0.68, 0.5, 1.1]])
+    return with_mistakes(vector_answer("J", "J", J, matrix=True), ("J_sign", "this is -J", -J))
+
+
+@pytest.mark.parametrize("typed, message", [
+    ("[[1.53, 1.38, 0.2], [-0.68, 0.5, 1.1]]", "correct"),
+    ("[1.53, 1.38, 0.2], [-0.68, 0.5, 1.1]", "correct"),
+    ("1.53 1.38 0.2; -0.68 0.5 1.1", "correct"),
+    ("[1.53, 1.38, 0.2; -0.68, 0.5, 1.1]", "correct"),
+    ("1.53, 1.38, 0.2, -0.68, 0.5, 1.1", "correct"),
+    ("1.53, -0.68, 1.38, 0.5, 0.2, 1.1", "not correct: this is the matrix column by column: type it row by row"),
+    ("[[1.53, -0.68], [1.38, 0.5], [0.2, 1.1]]", "not correct: this is the transpose of the matrix"),
+    ("-1.53 -1.38 -0.2; 0.68 -0.5 -1.1", "not correct: this is -J"),          # stored before generic
+    ("1.53 1.38 0.2 -0.68; 0.5 1.1", "cannot read this: the rows have different lengths"),
+])
+def test_matrix_forms(jac, typed, message):
+    assert check(jac, typed).message == message
+
+
+def test_stored_mistakes_of_each_kind():
+    n = with_mistakes(number_answer("x", "x", 1.25), ("half", "this is half of it", 0.625))
+    assert check(n, "0.625") == check(n, "0.6250")
+    assert check(n, "0.625").message == "not correct: this is half of it" and check(n, "0.625").mistake == "half"
+    assert check(n, "0.626").mistake == "half"                     # within one unit of its last digit
+    e = expression_answer("T", "T", m3 * d_c3 ** 2 * q2, np.random.default_rng(3), variables=[m3, d_c3, q2])
+    e = with_mistakes(e, ("no_sq", "the square of d_c3 is missing", m3 * d_c3 * q2))
+    fb = check(e, "m3 d_c3 q2")
+    assert (fb.verdict, fb.message, fb.mistake) == ("not correct", "not correct: the square of d_c3 is missing", "no_sq")
+    assert check(e, "-m3 d_c3^2 q2").message == "not correct: the sign is flipped"
+
+
+def test_decimals_inside_a_formula_set_its_tolerance():
+    """The issue's r1(t): coefficients typed to four decimals are accepted, to two they are not."""
+    t = sp.Symbol("t")
+    a = expression_answer("r1", "r_1", -sp.Rational(45, 7) * (t - sp.Rational(7, 100))
+                          + sp.Rational(2922, 10000) * (1 - sp.exp(-22 * (t - sp.Rational(7, 100)))),
+                          np.random.default_rng(4), variables=[t])
+    assert check(a, "-6.4286*(t-0.07) + 0.2922*(1-exp(-22*(t-0.07)))").correct
+    assert check(a, "-6.43(t - 0.07) + 0.292(1 - exp(-22(t - 0.07)))").correct
+    fb = check(a, "-6.4*(t-0.07) + 0.29*(1-exp(-22*(t-0.07)))")
+    assert fb.verdict == "not correct"
+    mine, right = fb.message.split(" your answer is ")[1].split(" and the correct value is ")
+    assert mine != right
+
+
+@pytest.mark.parametrize("x, v", [(-1.40852, -1.4085), (1.0000001, 1.0), (2.5, 2.5000000001), (-3e-7, -3.0000001e-7)])
+def test_two_values_never_print_alike(x, v):
+    a, b = fmt_pair(x, v)
+    assert a != b and float(a) == pytest.approx(x, rel=1e-9) and float(b) == pytest.approx(v, rel=1e-9)
+
+
+def test_the_page_holds_no_formula_and_hints_every_spelling():
+    from helpers.practice.variant import Variant
+    expr = m3 * d_c3 ** 2 + sp.Symbol("qd1") * q2
+    a = expression_answer("T", "T", expr, np.random.default_rng(7), variables=[m3, d_c3, q2, sp.Symbol("qd1")])
+    assert "expression" not in page_answer_json(a)
+    v = Variant("ex1", 1, "t", {}, "", "", (a,), ())
+    html_text = answer_field(v, a)
+    assert a.expression not in html_text and "d_c3^2" not in html_text
+    hint = answer_hint(a)
+    for name in a.variables:
+        for other in spellings(name):
+            assert other in hint
+            typed = a.expression.replace(name, other) if name != "q2" else a.expression
+            assert check(a, typed).correct, (name, other)
+    assert {"dq1", "q1dot", "dc3", "m_3"} <= set(s for n in a.variables for s in spellings(n))

@@ -631,7 +631,71 @@
     if (ms !== undefined) field.setAttribute("data-check-ms", ms.toFixed(3));
   }
 
-  function checkField(field) {
+  // ---------------------------------------------------------------------------------------------
+  // Progress, in this browser only: localStorage["r2-practice:<page>"] = {total, fields: {name: {text, verdict}}}
+  // ---------------------------------------------------------------------------------------------
+  var STORE_PREFIX = "r2-practice:";
+
+  function storage() {
+    try { return window.localStorage || null; } catch (err) { return null; }  // blocked: no progress kept
+  }
+
+  function loadProgress(page) {
+    var store = storage();
+    if (!store || !page) return null;
+    try {
+      var saved = JSON.parse(store.getItem(STORE_PREFIX + page) || "null");
+      return saved && typeof saved === "object" && saved.fields && typeof saved.fields === "object" ? saved : null;
+    } catch (err) { return null; }
+  }
+
+  function saveProgress(field, text, verdict) {
+    var store = storage(), page = field.getAttribute("data-page"), name = field.getAttribute("data-name");
+    if (!store || !page || !name) return;
+    var saved = loadProgress(page) || { fields: {} };
+    saved.total = parseInt(field.getAttribute("data-page-answers"), 10) || 0;
+    saved.fields[name] = { text: String(text).slice(0, MAX_LENGTH), verdict: verdict };
+    try { store.setItem(STORE_PREFIX + page, JSON.stringify(saved)); } catch (err) { /* full or blocked */ }
+  }
+
+  function solved(saved) {
+    if (!saved || !saved.total) return false;
+    var correct = 0;
+    Object.keys(saved.fields).forEach(function (k) { if (saved.fields[k] && saved.fields[k].verdict === "correct") correct += 1; });
+    return correct >= saved.total;
+  }
+
+  // The Practice index: how many exercises of each kind are solved here, and a button that forgets them.
+  function showProgress(block) {
+    var kinds;
+    try { kinds = JSON.parse(block.getAttribute("data-kinds")); } catch (err) { return; }
+    block.querySelectorAll(".r2-progress-kind").forEach(function (item) {
+      var pages = kinds[item.getAttribute("data-kind")] || [], count = 0;
+      pages.forEach(function (page) { if (solved(loadProgress(page))) count += 1; });
+      var out = item.querySelector(".r2-progress-count");
+      if (out) out.textContent = String(count);
+      item.setAttribute("data-solved", String(count));
+    });
+    block.setAttribute("data-r2-progress", "ready");
+  }
+
+  function bindProgress(block) {
+    var button = block.querySelector(".r2-progress-clear");
+    if (button) button.addEventListener("click", function () {
+      var store = storage();
+      if (store) {
+        var keys = [];
+        for (var i = 0; i < store.length; i++) if (String(store.key(i)).indexOf(STORE_PREFIX) === 0) keys.push(store.key(i));
+        keys.forEach(function (k) { store.removeItem(k); });
+      }
+      showProgress(block);
+      var note = block.querySelector(".r2-progress-note");
+      if (note) note.textContent = "Your progress on this computer is cleared.";
+    });
+    showProgress(block);
+  }
+
+  function checkField(field, restoring) {
     var input = field.querySelector(".r2-answer-input");
     if (!engine) {
       field.setAttribute("data-pending", "1");
@@ -646,6 +710,8 @@
     var t0 = performance.now();
     var result = check(answer, input.value);
     show(field, result, performance.now() - t0);
+    field.setAttribute("data-mistake", result.mistake || "");
+    if (!restoring) saveProgress(field, input.value, result.verdict);
   }
 
   function bind(field) {
@@ -654,6 +720,20 @@
       if (ev.key === "Enter") { ev.preventDefault(); checkField(field); }
     });
     button.addEventListener("click", function () { checkField(field); });
+  }
+
+  function restore(fields) {
+    var byPage = {};
+    fields.forEach(function (field) {
+      var page = field.getAttribute("data-page");
+      if (!(page in byPage)) byPage[page] = loadProgress(page);
+      var saved = byPage[page], name = field.getAttribute("data-name");
+      var entry = saved && saved.fields[name];
+      if (entry && typeof entry.text === "string" && entry.text) {
+        field.querySelector(".r2-answer-input").value = entry.text;
+        field.setAttribute("data-restored", "1");
+      }
+    });
   }
 
   function loadMath(done) {
@@ -673,9 +753,11 @@
   }
 
   function start() {
+    document.querySelectorAll(".r2-progress[data-kinds]").forEach(bindProgress);
     var fields = [].slice.call(document.querySelectorAll(".r2-answer[data-answer]"));
     if (!fields.length) return;
     fields.forEach(bind);
+    restore(fields);
     loadMath(function (mathjs) {
       if (!mathjs) {
         fields.forEach(function (f) { show(f, { verdict: "", message: "the checker could not load (vendor/mathjs/math.js is missing)" }); });
@@ -683,7 +765,10 @@
       }
       engine = makeEngine(mathjs);
       document.documentElement.setAttribute("data-r2-practice", "ready");
-      fields.forEach(function (f) { if (f.getAttribute("data-pending")) { f.removeAttribute("data-pending"); checkField(f); } });
+      fields.forEach(function (f) {
+        if (f.getAttribute("data-pending")) { f.removeAttribute("data-pending"); checkField(f); }
+        else if (f.getAttribute("data-restored")) checkField(f, true);
+      });
     });
   }
 

@@ -19,11 +19,12 @@ from __future__ import annotations
 
 import html
 import json
+import re
 from pathlib import Path
 from typing import Callable, Mapping, Sequence
 
 from helpers.practice.check import check as check_answer
-from helpers.practice.check import shorthand_examples
+from helpers.practice.check import shorthand_examples, spellings
 from helpers.practice.families import MODULES
 from helpers.practice.variant import Answer, Variant, generate
 
@@ -80,32 +81,63 @@ def figure_alt(v: Variant) -> str:
 # ---------------------------------------------------------------------------------------------------
 # Answer fields
 # ---------------------------------------------------------------------------------------------------
+def variable_hint(variable: str) -> str:
+    """A variable as the hint names it, with its other accepted spellings: ``qd1 = q̇1 (or dq1, q1dot)``."""
+    dot = re.fullmatch(r"qd(\d+)", variable)
+    name = f"{variable} = q\u0307{dot.group(1)}" if dot else variable
+    other = spellings(variable)
+    return f"{name} (or {', '.join(other)})" if other else name
+
+
 def answer_hint(a: Answer) -> str:
-    """What to type, under the field (plain text)."""
-    if a.kind == "number":
-        hint = "a number (pi, sqrt(2), 1e-3 are read)"
+    """What to type, under the field (plain text): every accepted form and spelling of this answer."""
+    unit = f"; the unit may follow ({a.unit})" if a.unit else ""
+    digits = "at least 3 significant digits (0.434, not 0.43); a decimal point, not a comma"
+    if a.kind == "number" and float(a.value).is_integer() and a.rtol == 0 and a.atol < 1:
+        hint = f"a whole number{unit}"
+    elif a.kind == "number":
+        hint = f"a number: 0.25, -1.5e-3, pi/4, sqrt(2)/2, 2pi; {digits}{unit}"
+    elif a.kind == "vector" and len(a.shape) == 2:
+        r, c = a.shape
+        hint = (f"a {r}×{c} matrix row by row: [[a, b], [c, d]], or rows separated by ';' "
+                f"(a b; c d), or its {r * c} entries row by row; {digits}{unit}")
     elif a.kind == "vector":
-        hint = f"{len(a.value)} numbers separated by commas"
+        hint = (f"{len(a.value)} numbers, in ( ) or [ ] or bare, separated by commas, semicolons or spaces: "
+                f"(0.1, -0.2), [0.1 -0.2], 0.1; -0.2; {digits}{unit}")
     else:
-        hint = "a formula in " + ", ".join(a.variables)
+        hint = ("a formula in " + ", ".join(variable_hint(v) for v in a.variables) if a.variables
+                else "a number or a formula of numbers (pi, sqrt(2), ...)")
         short = shorthand_examples(a.variables)
         if short:
             hint += "; shorthands such as " + ", ".join(short[:4]) + " are read"
-        hint += "; ^ or ** for powers"
+        if a.variables:
+            hint += "; products as 2*q2, 2q2 or q2 qd1, m3(d_c3 - q3)^2"
+        hint += "; ^ or ** for powers; a decimal of 3 or more significant digits is read as rounded"
     if a.note:
         hint += f". {a.note}"
     return hint
 
 
+def page_answer_json(a: Answer) -> dict:
+    """The Answer as the page holds it: points, values, tolerances and mistakes, but not the correct
+    expression's text (the folded solution shows it; a page's data should not give it away)."""
+    d = a.to_json()
+    d.pop("expression", None)
+    return d
+
+
 def answer_field(v: Variant, a: Answer) -> str:
     """The HTML of one answer field: label (with math), input, button, live feedback. One line per
-    element and no blank line, so that MyST keeps it as one raw HTML block."""
+    element and no blank line, so that MyST keeps it as one raw HTML block. ``data-page``,
+    ``data-name`` and ``data-page-answers`` are where the page keeps the reader's progress."""
     fid = f"r2-{v.family}-{v.seed}-{a.name}".replace("_", "-")
     unit = f" [{html.escape(a.unit)}]" if a.unit else ""
-    data = html.escape(json.dumps(a.to_json(), sort_keys=True, ensure_ascii=False, separators=(",", ":")), quote=True)
+    data = html.escape(json.dumps(page_answer_json(a), sort_keys=True, ensure_ascii=False, separators=(",", ":")),
+                       quote=True)
     label = html.escape(a.label, quote=False)
     return "\n".join([
-        f'<div class="r2-answer" data-kind="{a.kind}" data-answer="{data}">',
+        f'<div class="r2-answer" data-kind="{a.kind}" data-page="{page_name(v)}" data-name="{html.escape(a.name)}" '
+        f'data-page-answers="{len(v.answers)}" data-answer="{data}">',
         f'<label for="{fid}"><span class="math notranslate nohighlight">\\({label}\\)</span>{unit}'
         f'<span class="r2-sr-only"> (answer {html.escape(a.name)})</span></label>',
         f'<input id="{fid}" class="r2-answer-input" type="text" autocomplete="off" autocapitalize="off" '
@@ -115,6 +147,29 @@ def answer_field(v: Variant, a: Answer) -> str:
         f'<div id="{fid}-feedback" class="r2-answer-feedback" role="status" aria-live="polite"></div>',
         "</div>",
     ])
+
+
+def progress_block(variants: Sequence[Variant], modules: Mapping[str, str] | None = None) -> str:
+    """The index's progress: per kind, how many of its exercises this browser has solved (every
+    answer correct, kept in localStorage by the pages), and a button that clears it. Raw HTML, one
+    block; r2-practice.js fills the counts. Nothing is sent anywhere."""
+    by_family: dict[str, list[str]] = {}
+    for v in variants:
+        by_family.setdefault(v.family, []).append(page_name(v))
+    if not by_family:
+        return ""
+    data = html.escape(json.dumps(by_family, sort_keys=True, separators=(",", ":")), quote=True)
+    items = [f'<li class="r2-progress-kind" data-kind="{key}">{html.escape(family_title(key, modules or MODULES))}: '
+             f'<span class="r2-progress-count">0</span> of {len(pages)} solved</li>'
+             for key, pages in by_family.items()]
+    return "\n".join([
+        f'<div class="r2-progress" data-kinds="{data}" role="region" aria-label="Your progress">',
+        "<p><strong>Your progress</strong> (kept in this browser only; nothing is sent anywhere):</p>",
+        '<ul class="r2-progress-list">', *items, "</ul>",
+        '<button type="button" class="r2-progress-clear">Clear my progress</button>',
+        '<span class="r2-progress-note" role="status" aria-live="polite"></span>',
+        "</div>",
+    ]) + "\n"
 
 
 # ---------------------------------------------------------------------------------------------------
@@ -179,6 +234,7 @@ def index_page(variants: Sequence[Variant], modules: Mapping[str, str] | None = 
         "The solutions fold out under each exercise (the practice edition, `make book-practice`, has none).",
         "",
     ]
+    lines += [progress_block(variants, modules)] if variants else []
     by_family: dict[str, list[Variant]] = {}
     for v in variants:
         by_family.setdefault(v.family, []).append(v)
