@@ -367,3 +367,84 @@ def test_the_page_holds_no_formula_and_hints_every_spelling():
             typed = a.expression.replace(name, other) if name != "q2" else a.expression
             assert check(a, typed).correct, (name, other)
     assert {"dq1", "q1dot", "dc3", "m_3"} <= set(s for n in a.variables for s in spellings(n))
+
+
+# ---------------------------------------------------------------------------------------------------
+# The same rules in the page: the page's checker under Node (math.js's parser) against this one
+# ---------------------------------------------------------------------------------------------------
+import json  # noqa: E402
+import random  # noqa: E402
+import shutil  # noqa: E402
+import subprocess  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+MATHJS = ROOT / "assets" / "node_modules" / "mathjs"
+NODE = shutil.which("node")
+
+
+def random_formulas(seed: int, n: int) -> list[str]:
+    """Formulas as students might type them: implicit products, spellings, calls, powers, spaces."""
+    names = ["q2", "q3", "qd1", "dq1", "q1dot", "m_3", "m3", "dc3", "d_c3", "m2", "c2", "s23", "pi", "x"]
+    numbers = ["2", "0.5", "1.234", "3", "12.5", ".25", "2e-1", "1e999"]
+    r = random.Random(seed)
+
+    def gen(d):
+        if d <= 0 or r.random() < 0.3:
+            return r.choice(names + numbers)
+        k = r.choice(["bin", "bin", "imp", "neg", "fn", "call", "paren", "pow"])
+        if k == "bin":
+            return gen(d - 1) + r.choice(["+", "-", "*", "/", " + ", " - ", " / ", "**"]) + gen(d - 1)
+        if k == "imp":
+            return gen(d - 1) + r.choice([" ", ""]) + r.choice(names + ["(" + gen(d - 1) + ")"])
+        if k == "neg":
+            return "-" + gen(d - 1)
+        if k == "fn":
+            return r.choice(["sin", "cos", "exp", "sqrt", "abs", "log"]) + "(" + gen(d - 1) + ")"
+        if k == "call":
+            return r.choice(["m3", "q2", "dc3", "m_2"]) + "(" + gen(d - 1) + ")" + r.choice(["", "^2", "^-1"])
+        if k == "pow":
+            return gen(d - 1) + "^" + r.choice(["2", "-1", "(1/2)", "q2"])
+        return "(" + gen(d - 1) + ")"
+    return [gen(4) for _ in range(n)]
+
+
+def random_texts(seed: int, n: int) -> list[str]:
+    """Fragments glued at random: mostly unreadable, to compare the reasons and positions."""
+    atoms = ["q2", "qd1", "m_3", "dc3", "2", "0.5", "1.23", "-", "+", "*", "/", "^", "**", "(", ")", " ",
+             ",", ";", "[", "]", "sin", "pi", "e", "1e-3", "3,5", "N", "rad/s", "deg", "c2", "x", ".", "mod"]
+    r = random.Random(seed)
+    return ["".join(r.choice(atoms) for _ in range(r.randint(1, 9))) for _ in range(n)]
+
+
+@pytest.mark.skipif(NODE is None or not MATHJS.is_dir(), reason="node or assets/node_modules/mathjs missing (make vendor)")
+def test_the_page_gives_the_same_feedback():
+    """Every verdict, message and mistake name of the page's checker equals this one's, on formulas
+    typed in every form (implicit products as math.js reads them) and on thousands of broken texts."""
+    rng = np.random.default_rng(2)
+    T = m3 * (d_c3 - q3) ** 2 + (sp.Symbol("m2") + m3) * q2 ** 2 + q2 * sp.Symbol("qd1")
+    answers = [
+        with_mistakes(expression_answer("T", "T", T, rng, variables=[sp.Symbol("m2"), m3, d_c3, q2, q3, sp.Symbol("qd1")]),
+                      ("sq", "the square is missing", T - m3 * (d_c3 - q3) ** 2 + m3 * (d_c3 - q3))),
+        vector_answer("v", "v", [0.1659, 0.3372, -1.0973, 0.4254], "rad/s"),
+        vector_answer("J", "J", np.array([[1.5, 1.0, 0.2], [2.0, -0.5, 1.1]]), matrix=True),
+        number_answer("F", "F", -4.5, "N"),
+        number_answer("a", "a", math.pi / 6, "rad"),
+    ]
+    cases = [(answers[0], t) for t in random_formulas(1, 1500)]
+    cases += [(answers[i % len(answers)], t) for i, t in enumerate(random_texts(2, 2500))]
+    cases += [(answers[0], "m3(d_c3 - q3)^2 + (m_2 + m3)q2^2 + q2 dq1"), (answers[3], "4.5 N"),
+              (answers[0], "m3(d_c3 - q3) + (m2 + m3)q2^2 + q2 qd1"), (answers[0], "-(m3(dc3 - q3)^2 + (m2 + m3)q2^2 + q2 qd1)"),
+              (answers[1], "[0.166 0.337 -1.10 0.425] rad/s"), (answers[2], "1.5 1 0.2; 2 -0.5 1.1"),
+              (answers[2], "1.5, 2, 1, -0.5, 0.2, 1.1"), (answers[3], "-4.50 N"), (answers[4], "30")]
+    request = [{"answer": page_answer_json(a), "text": t} for a, t in cases]
+    out = subprocess.run([NODE, str(ROOT / "tests" / "practice_check_node.js"), str(ROOT / "assets" / "static" / "r2-practice.js"),
+                          str(MATHJS)], input=json.dumps(request), capture_output=True, text=True, timeout=120, check=True)
+    page = json.loads(out.stdout)
+    python = [check(a, t) for a, t in cases]
+    differ = [(t, f, p) for (a, t), f, p in zip(cases, python, page)
+              if (f.verdict, f.message, f.mistake) != (p["verdict"], p["message"], p["mistake"])]
+    assert not differ, "\n".join(f"{t!r}: Python {f.message!r}, page {p['message']!r}" for t, f, p in differ[:10])
+    assert {f.mistake for f in python} >= {"sign", "transposed", "degrees", "decimal_comma", "unit", "sq"}
+    verdicts = {f.verdict for f in python}
+    assert verdicts == {"correct", "not correct", "cannot read", "unknown symbol"}  # every path was exercised

@@ -156,11 +156,16 @@
     if (opened.length) throw cannotRead("a bracket is not closed", opened[0]);
     var comma = /\d,\d/.exec(text);
     if (comma) throw cannotRead("use a decimal point (0.5, not 0,5)", offset + comma.index + 2, "decimal_comma");
-    var previous = null, m;
+    var previous = null, covered = 0, m;
     TOKEN.lastIndex = 0;
     while ((m = TOKEN.exec(text)) !== null) {
+      // a '.' that belongs to no number (q2.5 is q2 and .5, q2. is not)
+      if (m.index !== covered) throw cannotRead("'.' is only a decimal point", offset + covered + 1);
+      covered = m.index + m[0].length;
       if (m[4]) continue;
       var kind = m[1] ? "number" : m[2] ? "name" : "op", tok = m[0];
+      if (kind === "number" && /e/i.test(tok) && text[covered] === ".")
+        throw cannotRead("'.' is only a decimal point", offset + covered + 1);
       if (kind === "name" && has(MATHJS_WORDS, tok)) throw cannotRead("'" + tok + "' is not part of a formula", offset + m.index + 1);
       if (kind === "number" && /^[eE][+-]/.test(text.slice(m.index + tok.length, m.index + tok.length + 2)))
         throw cannotRead("a digit is missing after the exponent", offset + m.index + tok.length + 1);
@@ -168,6 +173,7 @@
         throw cannotRead(previous.text + " needs its argument in brackets", offset + m.index + 1);
       previous = { kind: kind, text: tok };
     }
+    if (covered !== text.length) throw cannotRead("'.' is only a decimal point", offset + covered + 1);
   }
 
   function significant(literal) {
@@ -299,7 +305,7 @@
   }
 
   function formulaOf(parse, text, variables, offset) {
-    var source = text.replace(/\*\*/g, " ^"), node;
+    var source = text.replace(/\*\*/g, "^ "), node;  // same length: positions unchanged
     try {
       node = parse(source);
     } catch (err) {

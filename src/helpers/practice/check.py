@@ -45,6 +45,7 @@ from __future__ import annotations
 import math
 import re
 from dataclasses import dataclass
+from decimal import ROUND_HALF_UP, Decimal
 from typing import Mapping, Sequence
 
 import sympy as sp
@@ -95,6 +96,11 @@ class ReadError(ValueError):
         self.feedback = feedback
 
 
+def _to_fixed(x: float, decimals: int) -> str:
+    """JavaScript's ``x.toFixed(decimals)``: the exact binary value rounded half away from zero."""
+    return str(Decimal(x).quantize(Decimal(1).scaleb(-decimals), rounding=ROUND_HALF_UP))
+
+
 def fmt(x: float, digits: int = 6) -> str:
     """A value as the feedback shows it: ``digits`` significant digits, no trailing zeros (as the JS)."""
     if x == 0:
@@ -103,11 +109,11 @@ def fmt(x: float, digits: int = 6) -> str:
         return "undefined"
     exponent = math.floor(math.log10(abs(x)))
     if -4 <= exponent < 6:
-        text = f"{x:.{max(0, digits - 1 - exponent)}f}"
+        text = _to_fixed(x, max(0, digits - 1 - exponent))
         if "." in text:
             text = text.rstrip("0").rstrip(".")
         return "0" if text in ("-0", "") else text
-    mantissa = f"{x / 10 ** exponent:.{digits - 1}f}".rstrip("0").rstrip(".")
+    mantissa = _to_fixed(x / 10.0 ** exponent, digits - 1).rstrip("0").rstrip(".")
     return f"{mantissa}e{exponent}"
 
 
@@ -237,11 +243,16 @@ def precheck(text: str, offset: int = 0) -> None:
     if re.search(r"\d,\d", text):
         m = re.search(r"\d,\d", text)
         raise cannot_read("use a decimal point (0.5, not 0,5)", offset + m.start() + 2, "decimal_comma")
-    previous = None
+    previous, covered = None, 0
     for m in TOKEN.finditer(text):
+        if m.start() != covered:            # a '.' that belongs to no number (q2.5 is q2 and .5, q2. is not)
+            raise cannot_read("'.' is only a decimal point", offset + covered + 1)
+        covered = m.end()
         kind = m.lastgroup
         if kind == "space":
             continue
+        if kind == "number" and "e" in m.group().lower() and text[m.end():m.end() + 1] == ".":
+            raise cannot_read("'.' is only a decimal point", offset + m.end() + 1)
         if kind == "name" and m.group() in MATHJS_WORDS:
             raise cannot_read(f"'{m.group()}' is not part of a formula", offset + m.start() + 1)
         if kind == "number" and re.match(r"[eE][+-]", text[m.end():m.end() + 2]):
@@ -249,6 +260,8 @@ def precheck(text: str, offset: int = 0) -> None:
         if previous is not None and previous[0] == "name" and previous[1] in FUNCTIONS and m.group() != "(":
             raise cannot_read(f"{previous[1]} needs its argument in brackets", offset + m.start() + 1)
         previous = (kind, m.group())
+    if covered != len(text):
+        raise cannot_read("'.' is only a decimal point", offset + covered + 1)
 
 
 def tokens(text: str) -> list[tuple[str, str, int]]:
@@ -450,10 +463,31 @@ _FLOAT_FUNCTIONS = {"sin": math.sin, "cos": math.cos, "tan": math.tan, "asin": m
                     "log": math.log, "abs": abs}
 
 
+# Floating point as in the page (IEEE 754, JavaScript's Math): an overflow is an infinity and a domain
+# error NaN, never an exception, so that a page and Python reach the same value at every step.
+def _div(a: float, b: float) -> float:
+    if b == 0:
+        return math.nan if a == 0 or a != a else math.copysign(math.inf, a) * math.copysign(1.0, b)
+    return a / b
+
+
 def _pow(a: float, b: float) -> float:
-    if a < 0 and not float(b).is_integer():
+    if b != b or (a < 0 and not float(b).is_integer()) or (math.isinf(b) and abs(a) == 1):
         return math.nan
-    return math.pow(a, b)
+    try:
+        return math.pow(a, b)
+    except (OverflowError, ValueError):     # too large, or 0 to a negative power: an infinity
+        odd = float(b).is_integer() and not math.isinf(b) and int(b) % 2 == 1
+        return math.copysign(math.inf, a) if odd else math.inf
+
+
+def _apply(name: str, x: float) -> float:
+    try:
+        return float(_FLOAT_FUNCTIONS[name](x))
+    except OverflowError:                   # exp of a large number
+        return math.inf
+    except ValueError:                      # log 0 is -inf; sqrt(-1), asin(2), sin(inf) are NaN
+        return -math.inf if name == "log" and x == 0 else math.nan
 
 
 def _value(node, env, bump):
@@ -470,10 +504,10 @@ def _value(node, env, bump):
     if kind == "neg":
         return -_value(node[1], env, bump)
     if kind == "fn":
-        return float(_FLOAT_FUNCTIONS[node[1]](_value(node[2], env, bump)))
+        return _apply(node[1], _value(node[2], env, bump))
     a, b = _value(node[2], env, bump), _value(node[3], env, bump)
     op = node[1]
-    return a + b if op == "+" else a - b if op == "-" else a * b if op == "*" else a / b if op == "/" else _pow(a, b)
+    return a + b if op == "+" else a - b if op == "-" else a * b if op == "*" else _div(a, b) if op == "/" else _pow(a, b)
 
 
 def _decimals(node, out):
