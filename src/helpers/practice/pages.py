@@ -252,20 +252,25 @@ def index_page(variants: Sequence[Variant], modules: Mapping[str, str] | None = 
         "(practice)=",
         "# Practice",
         "",
-        "New exercises of the exam's four kinds, generated from fixed seeds, solved and verified by the "
-        "same code as the worked exercises. Each page checks your answers itself, in the browser, "
-        "with no kernel and no network: type an answer and press Enter.",
+        "New exercises of the exam's four kinds and of the course's other kinds, generated from fixed "
+        "seeds, solved and verified by the same code as the worked exercises. Each page checks your "
+        "answers itself, in the browser, with no kernel and no network: type an answer and press Enter.",
         "",
         "**How to type an answer.**",
         "",
-        "- A number: `0.25`, `-1.5e-3`, `pi/4`, `sqrt(2)/2`. A vector: its entries separated by commas, "
-        "`0.1, -0.2, 0.3` (brackets are optional).",
-        "- A formula: plain syntax, `I_c3z + m3*d_c3^2`, `cos(q2)`, `^` or `**` for powers, `*` between "
-        "factors. The book's shorthands are read: `c2` = cos(q2), `s23` = sin(q2 + q3), `c12` = "
-        "cos(q1 + q2). Functions: sin, cos, tan, asin, acos, atan, sqrt, exp, log, abs.",
+        "- A number: `0.25`, `-1.5e-3`, `pi/4`, `sqrt(2)/2`, with its unit after it if you like (`-4.5 N`). "
+        "Give at least 3 significant digits: a value rounded to the digits you type is right.",
+        "- A vector: in `( )` or `[ ]` or bare, its entries separated by commas, semicolons or spaces, "
+        "`0.1, -0.2, 0.3`. A matrix row by row: `[[a, b], [c, d]]` or `a b; c d`. Use a decimal point, "
+        "not a comma.",
+        "- A formula: plain syntax, `I_c3z + m3*d_c3^2`, `cos(q2)`, `^` or `**` for powers; products may "
+        "be written `2q2`, `q2 qd1` or `m3(d_c3 - q3)^2`. `m_2` and `m2`, `d_c3` and `dc3`, `qd1`, `dq1` "
+        "and `q1dot` (for q̇1) are read alike. The book's shorthands are read: `c2` = cos(q2), `s23` = "
+        "sin(q2 + q3), `c12` = cos(q1 + q2). Functions: sin, cos, tan, asin, acos, atan, sqrt, exp, log, abs.",
         "- A formula is checked by its values at a few random points of its variables; any correct form "
         "is accepted. When an answer is wrong, the feedback names a point where it differs and the two "
-        "values there.",
+        "values there, or the typical mistake it matches (a sign flipped, a term left out, a matrix "
+        "transposed, one entry wrong).",
         "",
         "The solutions fold out under each exercise (the practice edition, `make book-practice`, has none).",
         "",
