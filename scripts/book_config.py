@@ -3,6 +3,9 @@
     --practice        the book without solutions, for exam practice: sphinx-exercise's ``hide_solutions``,
                       and a table of contents without the parts that hold worked solutions
                       (SOLUTION_PARTS), written as _toc.yml next to the config, for ``--toc``
+    --pdf             the one-page build that ``make book-pdf`` prints (``--builder singlehtml``): adds the
+                      extension ``offline_book.singlehtml`` (sphinx-proof's nodes on that builder); combines
+                      with ``--practice``
     --repo-url URL    the book's public repository: turns on the repository button and the launch
                       buttons (Binder, Colab, JupyterHub); without it no button points nowhere
 
@@ -43,6 +46,7 @@ def practice_toc(toc: dict) -> tuple[dict, list[str]]:
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--practice", action="store_true")
+    parser.add_argument("--pdf", action="store_true")
     parser.add_argument("--repo-url", default="")
     parser.add_argument("--out", default=str(ROOT / "_build" / "config" / "_config.yml"))
     args = parser.parse_args()
@@ -57,6 +61,8 @@ def main():
         config["sphinx"]["config"]["book_edition"] = "practice"  # offline_book.edition: {only} and {worked}
         config["exclude_patterns"] += [f"{file}.*" for file in dropped]
         config["title"] += " (practice edition, no solutions)"
+    if args.pdf:
+        config["sphinx"]["extra_extensions"] = config["sphinx"]["extra_extensions"] + ["offline_book.singlehtml"]
     if args.repo_url:
         if not args.repo_url.startswith(("https://", "http://")):
             raise SystemExit(f"REPO_URL must be an http(s) URL, got {args.repo_url!r}")
