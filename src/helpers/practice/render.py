@@ -47,25 +47,30 @@ def markdown_html(text: str) -> str:
 
 
 #: MathJax 3 configuration of the pages: TeX in, CommonHTML out, no context menu (nothing to load
-#: on demand beyond the fonts), and the \bm macro of the book's notation. MathJax 3 does not break
-#: long displayed formulas, so once the page is typeset each display wider than its column is scaled
-#: down to fit (to 50% at most; beyond that it scrolls on screen): ``MathJax.startup.promise``
-#: resolves after that, so a printer that waits for it prints the fitted page.
+#: on demand beyond the fonts), and the \bm macro of the book's notation. MathJax 3 (3.2.2 here) does
+#: not break long formulas: the text splits long sums into aligned lines at whole terms
+#: (``helpers.ui.latex.split_lines``). Once the page is typeset, a display still a little wider than
+#: its column is scaled down to fit, but never below ``MIN_MATH_SCALE`` of the text size (it used to go
+#: down to 50 %, which printed T_3 of exam 2025 at 64 %); beyond that it scrolls on screen and the
+#: print test fails. ``MathJax.startup.promise`` resolves after that, so a printer that waits for it
+#: prints the fitted page.
+MIN_MATH_SCALE = 0.85
 MATHJAX_CONFIG = r"""window.MathJax = {
   tex: {inlineMath: [['\\(', '\\)']], displayMath: [['\\[', '\\]']], processEscapes: false,
         macros: {bm: ['\\boldsymbol{#1}', 1]}},
   options: {enableMenu: false, renderActions: {assistiveMml: []}},
   startup: {pageReady: function () {
+    var MIN_PERCENT = MIN_SCALE_PERCENT;
     return MathJax.startup.defaultPageReady().then(function () {
       document.querySelectorAll('mjx-container[display="true"]').forEach(function (box) {
         var math = box.querySelector('mjx-math');
         if (!math || math.offsetWidth <= box.clientWidth) return;
         var base = parseFloat(box.style.fontSize) || 100;
-        box.style.fontSize = (base * Math.max(0.5, box.clientWidth / math.offsetWidth)).toFixed(1) + '%';
+        box.style.fontSize = Math.max(MIN_PERCENT, base * 0.98 * box.clientWidth / math.offsetWidth).toFixed(1) + '%';
       });
     });
   }}
-};"""
+};""".replace("MIN_SCALE_PERCENT", str(round(100 * MIN_MATH_SCALE)))
 
 PAGE_CSS = """body { font-family: "DejaVu Serif", Georgia, serif; max-width: 48rem; margin: 1.5rem auto;
   padding: 0 1rem; line-height: 1.45; color: #111; }
@@ -76,7 +81,8 @@ figcaption { font-size: 0.9rem; color: #333; } .math.display { display: block; o
 table.answers { width: 100%; } table.answers td.value code { overflow-wrap: anywhere; }
 .exercise { break-inside: auto; } .exercise + .exercise { break-before: page; }
 @page { size: A4; margin: 18mm 16mm; }
-@media print { body { max-width: none; margin: 0; padding: 0; } }
+@media print { body { max-width: none; margin: 0; padding: 0; }
+  .math.display { overflow-x: visible; } }
 """
 
 

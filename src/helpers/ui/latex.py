@@ -140,3 +140,154 @@ def multiline_latex(lhs: str, expr, q, per_line: int = 2) -> str:
     lines = [" + ".join(terms[k:k + per_line]) for k in range(0, len(terms), per_line)]
     body = r" \\ &\quad + ".join(lines).replace("+ -", "-")
     return rf"\begin{{aligned}} {lhs} &= {body} \end{{aligned}}"
+
+
+# ---------------------------------------------------------------------------------------------------
+# Long formulas on paper: MathJax 3 does not break lines, so a long sum is split here, at whole terms.
+# ---------------------------------------------------------------------------------------------------
+#: The printed width, in characters of ``tex_width``, that one line of a displayed formula may take.
+#: Measured in Chromium: one character is about 11.6 px of MathJax's output next to 16 px text (T_3, T_4
+#: and M_11 of exam 2025 agree within 3 %), so an A4 text column (178 mm, 673 px) holds about 58; 44
+#: leaves room for the ``lhs &=`` column and for a narrower column.
+LINE_WIDTH = 44
+
+_COMMAND = re.compile(r"\\([A-Za-z]+|.)")
+_NO_WIDTH = {"left", "right", "big", "Big", "bigl", "bigr", "Bigl", "Bigr", "boldsymbol", "mathbf", "mathrm",
+             "text", "operatorname", "displaystyle", "tfrac", "dfrac", "frac", "dot", "ddot", "hat", "bar",
+             "tilde", "vec", "mathcal", "limits", "nolimits", "color", "begin", "end"}
+_SPACES = {"quad": 2.0, "qquad": 4.0, ",": 0.3, ";": 0.5, ":": 0.4, " ": 0.5, "!": 0.0}
+
+
+def _groups(tex: str, start: int, count: int) -> tuple[list[str], int]:
+    """The ``count`` brace groups of ``tex`` from ``start`` (each without its braces), and where they end."""
+    groups, i = [], start
+    for _ in range(count):
+        while i < len(tex) and tex[i] == " ":
+            i += 1
+        if i >= len(tex) or tex[i] != "{":
+            return groups, i
+        depth, j = 0, i
+        while j < len(tex):
+            depth += tex[j] == "{"
+            depth -= tex[j] == "}"
+            if depth == 0:
+                break
+            j += 1
+        groups.append(tex[i + 1:j])
+        i = j + 1
+    return groups, i
+
+
+def tex_width(tex: str) -> float:
+    """A rough printed width of ``tex``, in characters: a command that prints a glyph (``\\rho``,
+    ``\\cdot``) counts 1, layout commands (``\\left``, ``\\boldsymbol``) nothing, a fraction the wider of
+    its numerator and denominator, sub- and superscripts 0.7 of their length, spaces their em width.
+    For choosing where to break a line, not for layout."""
+    width, i = 0.0, 0
+    scale = 1.0
+    while i < len(tex):
+        ch = tex[i]
+        if ch == "\\":
+            m = _COMMAND.match(tex, i)
+            name = m.group(1)
+            i = m.end()
+            if name in ("frac", "tfrac", "dfrac"):
+                (num, den), i = (_groups(tex, i, 2)[0] + ["", ""])[:2], _groups(tex, i, 2)[1]
+                width += scale * max(tex_width(num), tex_width(den)) * (0.75 if name == "tfrac" else 1.0)
+            elif name in ("text", "mathrm", "operatorname"):
+                (body,), i = (_groups(tex, i, 1)[0] + [""])[:1], _groups(tex, i, 1)[1]
+                width += scale * len(body) * 0.6
+            elif name in ("begin", "end", "color"):
+                i = _groups(tex, i, 1)[1]
+            elif name in _SPACES:
+                width += _SPACES[name]
+            elif name not in _NO_WIDTH:
+                width += scale
+        elif ch in "_^":
+            i += 1
+            if i < len(tex) and tex[i] == "{":
+                (body,), i = (_groups(tex, i, 1)[0] + [""])[:1], _groups(tex, i, 1)[1]
+                width += 0.7 * tex_width(body)
+            elif i < len(tex):
+                width += 0.7
+                i += 1
+        elif ch in "{} &":
+            i += 1
+        elif ch in "+-=<>":
+            width += 1.6  # the operator and the space around it
+            i += 1
+        else:
+            width += 1.0
+            i += 1
+    return width
+
+
+def signed_terms(expr, q) -> list[tuple[str, str]]:
+    """The terms of the sum ``expr`` in the order the LaTeX printer writes them, each as (sign, LaTeX of
+    its magnitude), sign ``+`` or ``-``."""
+    expr = short_trig(sp.sympify(expr), q)  # ordered as ``latex`` orders them, after its c_ij, s_ij
+    terms = expr.as_ordered_terms() if isinstance(expr, sp.Add) else [expr]
+    out = []
+    for t in terms:
+        tex = latex(t, q)
+        out.append(("-", tex[1:].lstrip()) if tex.startswith("-") else ("+", tex))
+    return out
+
+
+def split_lines(lhs: str, terms, width: float = LINE_WIDTH) -> str:
+    """``lhs = t_1 ± t_2 ± ...`` in LaTeX, on as many lines as it takes to keep each line within about
+    ``width`` characters of printed width (``tex_width``), broken only between whole terms, as an
+    ``aligned`` block (lines after the first start with ``\\quad ±``); on one line when it fits.
+
+    ``terms``: LaTeX strings (all added), or ``(sign, tex)`` pairs as ``signed_terms`` gives them.
+    MathJax 3 has no automatic line breaking, and a formula wider than the text column is cut on paper
+    (and scaled down by the pages' fit-to-column script): this is the one place that breaks them."""
+    pairs = [("+", t) if isinstance(t, str) else tuple(t) for t in terms]
+    if not pairs:
+        raise ValueError(f"terms must hold at least one term of {lhs!r}, got none")
+    if any(sign not in "+-" or not isinstance(tex, str) or not tex.strip() for sign, tex in pairs):
+        raise ValueError(f"terms of {lhs!r} must be LaTeX strings or (sign, LaTeX) with sign + or -, got {terms!r}")
+    first_sign, first = pairs[0]
+    lines, line = [], ("-" if first_sign == "-" else "") + first
+    for sign, tex in pairs[1:]:
+        candidate = f"{line} {sign} {tex}"
+        if tex_width(candidate) > width and line:
+            lines.append(line)
+            line = rf"\quad {sign} {tex}"
+        else:
+            line = candidate
+    lines.append(line)
+    if len(lines) == 1:
+        return f"{lhs} = {lines[0]}"
+    return rf"\begin{{aligned}} {lhs} &= {lines[0]} " + "".join(rf"\\ &{l} " for l in lines[1:]) + r"\end{aligned}"
+
+
+def long_sum_latex(lhs: str, expr, q, width: float = LINE_WIDTH) -> str:
+    """``lhs = expr`` with the book's symbols (``latex``), broken between whole terms of the sum where it
+    is wider than ``width`` (``split_lines``)."""
+    return split_lines(lhs, signed_terms(expr, q), width)
+
+
+def displays(lhs: str, name: str, A, q, width: float = LINE_WIDTH) -> list[str]:
+    """The displayed formulas that give the vector or matrix ``A``: ``lhs = A`` as one formula when it fits
+    ``width``; otherwise entry by entry, ``name_i = ...`` (``name_{ik}``, ``i <= k`` for a symmetric
+    matrix), each broken between whole terms by ``long_sum_latex``."""
+    A = sp.Matrix(A)
+    whole = f"{lhs} = {latex(A, q)}"
+    if tex_width(whole) <= width:
+        return [whole]
+    if A.shape[1] == 1:
+        return [long_sum_latex(f"{name}_{{{i + 1}}}", A[i], q, width) for i in range(A.shape[0])]
+    symmetric = A.shape[0] == A.shape[1] and A == A.T
+    return [long_sum_latex(f"{name}_{{{i + 1}{k + 1}}}", A[i, k], q, width)
+            for i in range(A.shape[0]) for k in range(i if symmetric else 0, A.shape[1])]
+
+
+def vector_latex(lhs: str, v, q, width: float = LINE_WIDTH) -> tuple[str, bool]:
+    """``lhs = v`` for a column vector ``v``: as a transposed row, ``(a, b, c)^T``, and ``True`` when that fits
+    ``width`` (it may stay inline in a sentence); else as a column (``pmatrix``, as narrow as its widest
+    entry) and ``False``: a formula to display on its own line."""
+    row = f"{lhs} = {latex(sp.Matrix(v), q)}"
+    if tex_width(row) <= width:
+        return row, True
+    return f"{lhs} = {column_latex(v, q)}", False

@@ -1,0 +1,83 @@
+"""Long formulas broken into lines at whole terms (helpers.ui.latex: split_lines, long_sum_latex, displays,
+vector_latex), checked against sympy's own one-line printing of the same expression."""
+import re
+
+import pytest
+import sympy as sp
+
+from helpers.ui.latex import (LINE_WIDTH, displays, latex, long_sum_latex, signed_terms, split_lines, tex_width,
+                              vector_latex)
+
+q = sp.symbols("q1:5", real=True)
+qd = sp.symbols("qd1:5", real=True)
+m = sp.symbols("m1:5", positive=True)
+
+
+def one_line(block: str) -> str:
+    """An aligned block read back as one line: the line breaks and the alignment marks removed."""
+    body = block.replace(r"\begin{aligned}", "").replace(r"\end{aligned}", "")
+    body = re.sub(r"\\\\ &\\quad", "", body).replace("&=", "=")
+    return " ".join(body.split())
+
+
+def long_T():
+    """A kinetic energy of the size of exam 2025's T_4 (about 160 characters printed)."""
+    return sum(m[i] * qd[j] ** 2 * sp.cos(q[1]) ** 2 / 2 + m[i] * qd[i] * qd[j] * sp.sin(q[i] + q[j])
+               for i in range(3) for j in range(i + 1, 4))
+
+
+def test_printed_width_counts_glyphs_not_markup():
+    assert tex_width("x") == 1
+    assert tex_width(r"\rho") == 1
+    assert tex_width(r"\frac{a}{bcd}") == 3            # the wider of numerator and denominator
+    assert tex_width("x_{12}") == pytest.approx(1 + 0.7 * 2)
+    assert tex_width(r"\left(\boldsymbol{q}\right)") == 3
+    assert tex_width("a + b") == pytest.approx(3.6)
+
+
+def test_a_long_sum_reads_as_sympys_one_line_form_and_each_line_fits():
+    T = long_T()
+    block = long_sum_latex("T_4", T, q)
+    assert block.startswith(r"\begin{aligned}")
+    assert one_line(block) == " ".join(f"T_4 = {latex(T, q)}".split())   # same terms, same order, same signs
+    lines = block.split(r"\\")
+    assert len(lines) >= 3
+    for line in lines:
+        assert tex_width(line.replace(r"\begin{aligned}", "").replace(r"\end{aligned}", "")) <= LINE_WIDTH + 6
+
+
+def test_negative_terms_keep_their_sign_at_a_break():
+    x = sp.Symbol("x")
+    expr = sum((-1) ** k * sp.Symbol(f"a_{k}") * x ** k for k in range(12))
+    block = long_sum_latex("f", expr, q, width=20)
+    assert one_line(block) == " ".join(f"f = {latex(expr, q)}".split())
+    assert r"\\ &\quad - " in block and r"\\ &\quad + " in block
+
+
+def test_a_short_formula_stays_on_one_line():
+    assert long_sum_latex("M_{12}", m[1] * sp.cos(q[1]), q) == f"M_{{12}} = {latex(m[1] * sp.cos(q[1]), q)}"
+    assert split_lines("V", ["a", ("-", "b")]) == "V = a - b"
+    assert signed_terms(-m[0] + m[1], q) == [("-", "m_{1}"), ("+", "m_{2}")]
+
+
+def test_a_term_wider_than_a_line_gets_a_line_of_its_own():
+    block = split_lines("y", ["a", "b" * 80, "c"], width=10)
+    assert block.count(r"\\") == 2
+
+
+@pytest.mark.parametrize("terms", [[], ["a", ("*", "b")], ["a", ""]])
+def test_bad_terms_are_refused_with_the_formula_named(terms):
+    with pytest.raises(ValueError, match="of 'y'"):
+        split_lines("y", terms)
+
+
+def test_a_wide_vector_becomes_a_column_and_a_wide_matrix_its_entries():
+    short = sp.Matrix([qd[0], 0, qd[1]])
+    assert vector_latex("v", short, q) == (f"v = {latex(short, q)}", True)
+    wide = sp.Matrix([long_T(), qd[0], m[0] * qd[1]])
+    tex, inline = vector_latex("v", wide, q)
+    assert not inline and r"\begin{pmatrix}" in tex
+    A = sp.Matrix([[long_T(), m[0]], [m[0], m[1]]])
+    entries = displays(r"\boldsymbol M", "M", A, q)
+    assert [re.split(r" &?= ", e.replace(r"\begin{aligned} ", ""))[0] for e in entries] == ["M_{11}", "M_{12}", "M_{22}"]
+    assert displays("B", "B", sp.Matrix([[m[0], 0], [0, m[1]]]), q) == [f"B = {latex(sp.Matrix([[m[0], 0], [0, m[1]]]), q)}"]
