@@ -580,6 +580,28 @@ ASSUMPTIONS = {
 }
 
 
+def long_sum_latex(lhs: str, expr, q) -> str:
+    from helpers.ui.latex import long_sum_latex
+
+    return long_sum_latex(lhs, expr, q)
+
+
+def _vectors(named, q) -> str:
+    """``lhs = v`` for each (lhs, v), comma-separated, inline where it fits the text column, else displayed as a
+    column within the list item (``helpers.ui.latex.vector_latex``); a displayed one ends the text with a
+    blank line."""
+    from helpers.ui.latex import vector_latex
+
+    text = ""
+    for lhs, v in named:
+        tex, inline = vector_latex(lhs, v, q)
+        if inline:
+            text += (", " if text and not text.endswith("\n\n  ") else "") + f"${tex}$"
+        else:
+            text += ("" if text.endswith("\n\n  ") else "\n\n  ") + f"$$ {tex} $$\n\n  "
+    return text
+
+
 def _l(expr, q) -> str:
     from helpers.ui.latex import latex
 
@@ -646,16 +668,17 @@ def solution_text(params: Params, sol: Solution, checks=()) -> str:
            "T_i = \\tfrac12 m_i\\,\\|{}^i\\boldsymbol v_{ci}\\|^2 + \\tfrac12\\,{}^i\\boldsymbol\\omega_i^T\\,{}^i\\boldsymbol I_{ci}\\,{}^i\\boldsymbol\\omega_i $$\n"]
     for i, step in enumerate(sol.steps, start=1):
         vec = {k: sp.Matrix([display_form(e, q) for e in v]) for k, v in (("w", step.omega), ("v", step.v), ("vc", step.v_c))}
-        line = (f"- link {i}: ${{}}^{{{i}}}\\boldsymbol\\omega_{{{i}}} = {_l(vec['w'], q)}$, "
-                f"${{}}^{{{i}}}\\boldsymbol v_{{{i}}} = {_l(vec['v'], q)}$, "
-                f"${{}}^{{{i}}}\\boldsymbol v_{{c{i}}} = {_l(vec['vc'], q)}$")
+        line = f"- link {i}: " + _vectors(((f"{{}}^{{{i}}}\\boldsymbol\\omega_{{{i}}}", vec["w"]),
+                                           (f"{{}}^{{{i}}}\\boldsymbol v_{{{i}}}", vec["v"]),
+                                           (f"{{}}^{{{i}}}\\boldsymbol v_{{c{i}}}", vec["vc"])), q)
+        after = "" if line.endswith("\n\n  ") else ",\n\n  "  # a displayed vector already ends the paragraph
         if i in sol.asked_T:
-            line += f",\n\n  $$ T_{{{i}}} = {_l(display_form(step.T, q), q)} $$"
+            line += f"{after}$$ {long_sum_latex(f'T_{{{i}}}', display_form(step.T, q), q)} $$"
         else:
-            line += f" ($T_{{{i}}}$ from the formula above: too long to write out here)"
+            line += ("" if after else " ") + f"($T_{{{i}}}$ from the formula above: too long to write out here)"
         out.append(line)
     rho_defs = "\n".join(f"- $\\rho_{{{l + 1}}} = {_l(value, q)}$" for l, value in enumerate(sol.par.rho))
-    entries = "\n".join(f"$$ M_{{{i + 1}{k + 1}}} = {_l(sol.M_rho[i, k], q)} $$"
+    entries = "\n".join(f"$$ {long_sum_latex(f'M_{{{i + 1}{k + 1}}}', sol.M_rho[i, k], q)} $$"
                         for i in range(n) for k in range(i, n))
     out.append(f"\n**Inertia matrix.** $\\boldsymbol M(\\boldsymbol q)$ is the Hessian of $T = \\sum_i T_i$ in "
                f"$\\dot{{\\boldsymbol q}}$. Written with the dynamic coefficients below (symmetric, $M_{{ki}} = M_{{ik}}$):\n\n{entries}\n")
@@ -670,12 +693,12 @@ def solution_text(params: Params, sol: Solution, checks=()) -> str:
                f"**{sol.par.n_coefficients} coefficients** (one choice among many bases):\n\n{rho_defs}\n\n"
                f"and the nonzero entries of $\\boldsymbol Y$: {Y_entries}.\n")
     if sol.c_rho is not None:
-        cs = "\n".join(f"$$ c_{{{i + 1}}} = {_l(display_form(sol.c_rho[i], q), q)} $$" for i in range(n))
+        cs = "\n".join(f"$$ {long_sum_latex(f'c_{{{i + 1}}}', display_form(sol.c_rho[i], q), q)} $$" for i in range(n))
         out.append("**Coriolis and centrifugal terms.** $c_i = \\dot{\\boldsymbol q}^T C_i(\\boldsymbol q)\\dot{\\boldsymbol q}$, "
                    "$C_i = \\tfrac12\\left(\\partial M_i/\\partial\\boldsymbol q + (\\partial M_i/\\partial\\boldsymbol q)^T - "
                    "\\partial M/\\partial q_i\\right)$ ($M_i$ the $i$-th column of $M$):\n\n" + cs + "\n")
     if sol.g is not None:
-        gs = "\n".join(f"$$ g_{{{i + 1}}} = {_l(display_form(sol.g[i], q), q)} $$" for i in range(n))
+        gs = "\n".join(f"$$ {long_sum_latex(f'g_{{{i + 1}}}', display_form(sol.g[i], q), q)} $$" for i in range(n))
         out.append("**Gravity.** $U = -\\sum_i m_i\\,\\boldsymbol g_0^T\\boldsymbol p_{ci}(\\boldsymbol q)$ and "
                    "$\\boldsymbol g(\\boldsymbol q) = (\\partial U/\\partial\\boldsymbol q)^T$:\n\n" + gs + "\n")
     if checks:

@@ -35,6 +35,7 @@ from helpers.control.elastic_sim import (ElasticSimulator, gravity_compensated_r
 from helpers.practice.families._markdown import diag, num, pi_row, row, wrap_plain
 from helpers.practice.variant import Check, Variant, expression_answer, number_answer, plain, vector_answer
 from helpers.robots.elastic import planar_elastic
+from helpers.ui.latex import split_lines
 
 G0 = 9.81
 LAWS = ("PD", "PD+g")
@@ -530,13 +531,18 @@ def solution_text(params: Params, s: Solution) -> str:
     V_text = plain(s.V)
     lines += [
         "",
-        "**Lyapunov function.** $V = \\frac12\\dot{\\boldsymbol q}^T\\boldsymbol M(\\boldsymbol q)\\dot{\\boldsymbol q} + "
-        "\\frac12\\dot{\\boldsymbol\\theta}^T\\boldsymbol B_m\\dot{\\boldsymbol\\theta} + \\frac12(\\boldsymbol q - \\boldsymbol\\theta)^T"
-        "\\boldsymbol K(\\boldsymbol q - \\boldsymbol\\theta) + \\frac12(\\boldsymbol\\theta_d - \\boldsymbol\\theta)^T\\boldsymbol K_P"
-        "(\\boldsymbol\\theta_d - \\boldsymbol\\theta)"
-        + (" + U(\\boldsymbol q)" if g else "")
-        + (" - \\boldsymbol\\theta^T\\boldsymbol g(\\boldsymbol q_d)" if params.law == "PD+g" else "")
-        + (" + \\text{const}" if g else "") + "$; for these data",
+        "**Lyapunov function.**",
+        "",
+        "$$ " + split_lines("V", [
+            "\\frac12\\dot{\\boldsymbol q}^T\\boldsymbol M(\\boldsymbol q)\\dot{\\boldsymbol q}",
+            "\\frac12\\dot{\\boldsymbol\\theta}^T\\boldsymbol B_m\\dot{\\boldsymbol\\theta}",
+            "\\frac12(\\boldsymbol q - \\boldsymbol\\theta)^T\\boldsymbol K(\\boldsymbol q - \\boldsymbol\\theta)",
+            "\\frac12(\\boldsymbol\\theta_d - \\boldsymbol\\theta)^T\\boldsymbol K_P(\\boldsymbol\\theta_d - \\boldsymbol\\theta)"]
+            + (["U(\\boldsymbol q)"] if g else [])
+            + ([("-", "\\boldsymbol\\theta^T\\boldsymbol g(\\boldsymbol q_d)")] if params.law == "PD+g" else [])
+            + (["\\text{const}"] if g else [])) + " $$",
+        "",
+        "for these data",
         "",
         "```text",
         wrap_plain(f"V = {V_text}"),

@@ -512,6 +512,18 @@ def _l(expr) -> str:
     return latex(expr, (sp.Symbol("q1", real=True), sp.Symbol("q2", real=True)))
 
 
+def _displays(*quantities) -> str:
+    """Displayed formulas of (lhs, entry name, matrix) on one line when they fit the text column, else each
+    quantity (and, if need be, each entry) on its own (``helpers.ui.latex.displays``)."""
+    from helpers.ui.latex import LINE_WIDTH, displays, tex_width
+
+    q = (sp.Symbol("q1", real=True), sp.Symbol("q2", real=True))
+    whole = ",\\qquad ".join(f"{lhs} = {_l(A)}" for lhs, _, A in quantities)
+    if tex_width(whole) <= LINE_WIDTH:
+        return f"$$ {whole} $$\n"
+    return "".join(f"$$ {tex} $$\n\n" for lhs, name, A in quantities for tex in displays(lhs, name, A, q))
+
+
 def _fault_text(params: Params) -> str:
     j, unit = params.joint + 1, _unit(params.kinds[params.joint], "force")
     if params.shape == "step":
@@ -569,12 +581,12 @@ def solution_text(params: Params, sol: Solution, checks=()) -> str:
     shown = sol.response_symbolic[0][2].xreplace({k_symbol: sp.Symbol(f"k_{j}", positive=True)})
     lines = [f"**Model** (moving frames for $T$, $U = -\\sum_i m_i\\boldsymbol g_0^T\\boldsymbol p_{{ci}}$, "
              f"$\\boldsymbol c$ from the Christoffel symbols):\n\n"
-             f"$$ \\boldsymbol M(\\boldsymbol q) = {_l(M)},\\qquad \\boldsymbol c = {_l(c)},\\qquad \\boldsymbol g = {_l(g)} $$\n",
+             + _displays(("\\boldsymbol M(\\boldsymbol q)", "M", M), ("\\boldsymbol c", "c", c), ("\\boldsymbol g", "g", g)),
              f"**Momentum.** $\\dot{{\\boldsymbol p}} = \\boldsymbol M\\ddot{{\\boldsymbol q}} + \\dot{{\\boldsymbol M}}\\dot{{\\boldsymbol q}}$ "
              f"and $\\dot{{\\boldsymbol M}}\\dot{{\\boldsymbol q}} - \\boldsymbol c = \\left(\\tfrac12\\dot{{\\boldsymbol q}}^T"
              f"(\\partial\\boldsymbol M/\\partial q_i)\\dot{{\\boldsymbol q}}\\right)_i$, so that "
              f"$\\alpha_i = -\\tfrac12\\dot{{\\boldsymbol q}}^T(\\partial\\boldsymbol M/\\partial q_i)\\dot{{\\boldsymbol q}} + g_i$:\n\n"
-             f"$$ \\boldsymbol p = {_l(p)},\\qquad \\boldsymbol\\alpha = {_l(al)} $$\n",
+             + _displays(("\\boldsymbol p", "p", p), ("\\boldsymbol\\alpha", "\\alpha", al)),
              f"**Residual.** Differentiating, $\\dot{{\\boldsymbol r}} = K(\\boldsymbol u - \\boldsymbol\\alpha - \\boldsymbol r - "
              f"\\dot{{\\boldsymbol p}}) = K(\\boldsymbol u_f - \\boldsymbol r)$: each $r_i$ is $u_{{fi}}$ through a first-order filter "
              f"of time constant $1/k_i$. With the fault on joint {j} only, $r_{{{j}}}$ responds and $r_{{{3 - j}}}$ stays at zero "
