@@ -19,6 +19,7 @@ import os
 import re
 import shutil
 import time
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Sequence
 
@@ -56,10 +57,10 @@ def reproducible(pdf: bytes) -> bytes:
     return _PDF_DATE.sub(lambda m: b"/" + m.group(1) + b" (D:" + date + m.group(3) + b")", pdf)
 
 
-def _typeset(page, path: Path, problems: list[str]):
-    page.goto(path.resolve().as_uri(), wait_until="load")
+def _typeset(page, path: Path, problems: list[str], timeout_ms: int = TYPESET_TIMEOUT_MS):
+    page.goto(path.resolve().as_uri(), wait_until="load", timeout=timeout_ms)
     page.wait_for_function("() => window.MathJax && MathJax.startup && MathJax.startup.promise",
-                           timeout=TYPESET_TIMEOUT_MS)
+                           timeout=timeout_ms)
     page.evaluate("() => MathJax.startup.promise")
     state = page.evaluate("""() => ({
         errors: [...document.querySelectorAll('mjx-merror')].map(e => e.textContent).slice(0, 5),
@@ -74,32 +75,88 @@ def _typeset(page, path: Path, problems: list[str]):
         problems.append(f"images that did not load: {state['images']}")
 
 
-def print_pdfs(pages: Sequence[Path]) -> list[Path]:
-    """Print each HTML page to the PDF beside it; the PDFs' paths."""
+@contextmanager
+def browser():
+    """Debian's headless Chromium under Playwright, closed on exit."""
     from playwright.sync_api import sync_playwright
 
-    outputs = []
     with sync_playwright() as playwright:
-        browser = playwright.chromium.launch(executable_path=chromium_path(), args=CHROMIUM_FLAGS)
+        chromium = playwright.chromium.launch(executable_path=chromium_path(), args=CHROMIUM_FLAGS)
         try:
-            for path in map(Path, pages):
-                problems: list[str] = []
-                page = browser.new_page(viewport={"width": PRINT_WIDTH_PX, "height": 1000})
-                page.emulate_media(media="print")
-                page.route("**/*", lambda route: route.continue_() if route.request.url.startswith("file:")
-                           else (problems.append(f"refused {route.request.url}"), route.abort())[1])
-                page.on("requestfailed", lambda r: problems.append(f"failed request {r.url}"))
-                page.on("console", lambda m: m.type == "error" and problems.append(f"console error: {m.text}"))
-                page.on("pageerror", lambda e: problems.append(f"page error: {e}"))
-                _typeset(page, path, problems)
-                if problems:
-                    raise RuntimeError(f"{path}: " + "; ".join(problems))
-                target = path.with_suffix(".pdf")
-                pdf = page.pdf(format="A4", print_background=True, prefer_css_page_size=True,
-                               margin={"top": "18mm", "bottom": "18mm", "left": "16mm", "right": "16mm"})
-                target.write_bytes(reproducible(pdf))
-                page.close()
-                outputs.append(target)
+            yield chromium
         finally:
-            browser.close()
+            chromium.close()
+
+
+def open_offline(chromium, path: Path, problems: list[str], width: int = PRINT_WIDTH_PX,
+                 timeout_ms: int = TYPESET_TIMEOUT_MS):
+    """``path`` opened as a ``file://`` page at the A4 text width with print styles, every non-local request
+    refused and recorded in ``problems`` (with failed requests, console and page errors), once MathJax has
+    typeset it (``_typeset``), waiting up to ``timeout_ms`` for each step (the whole book takes ~2 min)."""
+    page = chromium.new_page(viewport={"width": width, "height": 1000})
+    page.emulate_media(media="print")
+    page.route("**/*", lambda route: route.continue_() if route.request.url.startswith("file:")
+               else (problems.append(f"refused {route.request.url}"), route.abort())[1])
+    page.on("requestfailed", lambda r: problems.append(f"failed request {r.url}"))
+    page.on("console", lambda m: m.type == "error" and problems.append(f"console error: {m.text}"))
+    page.on("pageerror", lambda e: problems.append(f"page error: {e}"))
+    page.set_default_timeout(timeout_ms)
+    _typeset(page, Path(path), problems, timeout_ms)
+    return page
+
+
+#: The page numbers that ``save_pdf(..., page_numbers=True)`` prints at the foot of every page.
+PAGE_NUMBER_FOOTER = ('<div style="font-size: 8pt; width: 100%; text-align: center; font-family: serif;">'
+                      '<span class="pageNumber"></span> / <span class="totalPages"></span></div>')
+
+
+def save_pdf(page, target: Path, page_numbers: bool = False) -> Path:
+    """Print ``page`` to ``target`` (A4, the pages' margins), with reproducible dates."""
+    options = dict(format="A4", print_background=True, prefer_css_page_size=True,
+                   margin={"top": "18mm", "bottom": "18mm", "left": "16mm", "right": "16mm"})
+    if page_numbers:
+        options.update(display_header_footer=True, header_template="<span></span>", footer_template=PAGE_NUMBER_FOOTER)
+    target = Path(target)
+    target.write_bytes(reproducible(page.pdf(**options)))
+    return target
+
+
+#: What ``formula_boxes`` reads from a typeset page: for every formula MathJax typeset, its TeX, whether
+#: it is displayed, its printed width and the text column's width (CSS px), how far it sticks out of the
+#: column on either side, and its size relative to the text around it (the font size of its
+#: ``mjx-container`` over its parent's). The column is the page's ``article`` (the book) or ``body``.
+FORMULA_BOXES_JS = """() => {
+  const column = document.querySelector('article') || document.body;
+  const style = getComputedStyle(column), rect = column.getBoundingClientRect();
+  const left = rect.left + parseFloat(style.paddingLeft), right = rect.right - parseFloat(style.paddingRight);
+  const out = [];
+  for (const item of MathJax.startup.document.math) {
+    const box = item.typesetRoot, math = box && box.querySelector('mjx-math');
+    if (!math || !box.isConnected) continue;
+    const r = math.getBoundingClientRect();
+    if (r.width === 0 && r.height === 0) continue;   // not shown (display: none)
+    const size = parseFloat(getComputedStyle(box).fontSize), text = parseFloat(getComputedStyle(box.parentElement).fontSize);
+    out.push({tex: item.math, display: !!item.display, width: r.width, column: right - left,
+              overflow: Math.max(0, r.right - right, left - r.left), scale: size / text});
+  }
+  return out;
+}"""
+
+
+def formula_boxes(page) -> list[dict]:
+    """Every typeset formula of ``page`` (opened by ``open_offline``), measured as printed (``FORMULA_BOXES_JS``)."""
+    return page.evaluate(FORMULA_BOXES_JS)
+
+
+def print_pdfs(pages: Sequence[Path]) -> list[Path]:
+    """Print each HTML page to the PDF beside it; the PDFs' paths."""
+    outputs = []
+    with browser() as chromium:
+        for path in map(Path, pages):
+            problems: list[str] = []
+            page = open_offline(chromium, path, problems)
+            if problems:
+                raise RuntimeError(f"{path}: " + "; ".join(problems))
+            outputs.append(save_pdf(page, path.with_suffix(".pdf")))
+            page.close()
     return outputs
