@@ -5,7 +5,7 @@ import re
 import pytest
 import sympy as sp
 
-from helpers.ui.latex import (LINE_WIDTH, displays, latex, long_sum_latex, signed_terms, split_lines, tex_width,
+from helpers.ui.latex import (LINE_WIDTH, displays, latex, long_sum_latex, signed_terms, split_lines, split_tex, tex_width,
                               vector_latex)
 
 q = sp.symbols("q1:5", real=True)
@@ -81,3 +81,24 @@ def test_a_wide_vector_becomes_a_column_and_a_wide_matrix_its_entries():
     entries = displays(r"\boldsymbol M", "M", A, q)
     assert [re.split(r" &?= ", e.replace(r"\begin{aligned} ", ""))[0] for e in entries] == ["M_{11}", "M_{12}", "M_{22}"]
     assert displays("B", "B", sp.Matrix([[m[0], 0], [0, m[1]]]), q) == [f"B = {latex(sp.Matrix([[m[0], 0], [0, m[1]]]), q)}"]
+
+
+def test_a_written_formula_is_split_between_its_top_level_terms_only():
+    tex = (r"T = \frac{m_{1} \dot{q}_{1}^{2}}{2} + m_{2} \left(a_{1} + b_{2} + c_{3}\right) q_{2} - d_{c2} m_{2} q_{2} \dot{q}_{1}"
+           r" + I_{c2} \dot{q}_{2}^{2} - (x_{1} - y_{2}) z_{3} + m_{3} q_{3}^{2} \dot{q}_{3}^{2} + m_{4} \dot{q}_{4}")
+    block = split_tex(tex, width=30)
+    assert one_line(block) == tex                      # nothing lost, nothing reordered
+    assert block.count(r"\\") >= 2
+    for kept in (r"\left(a_{1} + b_{2} + c_{3}\right)", "(x_{1} - y_{2})", r"\frac{m_{1} \dot{q}_{1}^{2}}{2}"):
+        assert kept in block                          # a sum inside a term is never cut
+    assert split_tex(tex) != tex and split_tex("a = b + c") == "a = b + c"
+
+
+def test_relations_side_by_side_go_on_lines_of_their_own_and_outputs_lose_their_wrapper():
+    a, b = "a = " + " + ".join(f"x_{{{k}}}" for k in range(12)), r"b = \left(\begin{matrix}1 & 0\\0 & 1\end{matrix}\right)"
+    block = split_tex(rf"\begin{{split}}\displaystyle {a},\quad {b}\end{{split}}")
+    assert block.startswith(r"\displaystyle \begin{gathered}") and block.endswith(r"\end{gathered}")
+    assert b in block and r"\begin{split}" not in block
+    lines = r"\begin{aligned} x &= " + " + ".join("y" * 5 for _ in range(20)) + r" \end{aligned}"
+    assert split_tex(lines) == lines                   # already on lines: left alone
+    assert split_tex("f(" + "+".join("x" * 8 for _ in range(20)) + ")") .startswith("f(")  # no top-level sum

@@ -291,3 +291,74 @@ def vector_latex(lhs: str, v, q, width: float = LINE_WIDTH) -> tuple[str, bool]:
     if tex_width(row) <= width:
         return row, True
     return f"{lhs} = {column_latex(v, q)}", False
+
+
+def _top_level(tex: str):
+    """The positions in ``tex`` outside every brace, parenthesis and bracket (``\\left( ... \\right)``
+    included), each with the character there."""
+    depth, i = 0, 0
+    while i < len(tex):
+        ch = tex[i]
+        if ch == "\\":
+            m = _COMMAND.match(tex, i)
+            if depth == 0:
+                yield i, m.group(0)
+            i = m.end()
+            if m.group(1) in ("{", "}", "begin", "end"):  # \{ \} and environments nest like braces
+                depth += 1 if m.group(1) in ("{", "begin") else -1
+            continue
+        if ch in "{([":
+            depth += 1
+        elif ch in "})]":
+            depth -= 1
+        elif depth == 0:
+            yield i, ch
+        i += 1
+
+
+def split_tex(tex: str, width: float = LINE_WIDTH) -> str:
+    """A TeX formula written elsewhere (a notebook's output, a page of the book), broken for print: when it
+    is wider than ``width`` (``tex_width``), each relation separated by a top-level ``\\quad`` or
+    ``\\qquad`` goes on a line of its own (``gathered``), and a relation ``lhs = a ± b ± ...`` is split
+    between its top-level terms (``split_lines``); "top level": outside every brace, parenthesis and
+    environment. myst-nb's ``\\begin{split}`` wrapper of an output is taken off. A formula that already
+    has lines (a top-level ``\\\\`` or ``&``) is left as it is, and so is one with no sum to split."""
+    tex = tex.strip()
+    body = tex
+    if body.startswith(r"\begin{split}") and body.endswith(r"\end{split}"):  # myst-nb's wrapper of an output
+        body = body[len(r"\begin{split}"):-len(r"\end{split}")].strip()
+    style = ""
+    if body.startswith(r"\displaystyle"):
+        style, body = r"\displaystyle ", body[len(r"\displaystyle"):].strip()
+    if tex_width(body) <= width or any(token in (r"\\", "&") for _, token in _top_level(body)):
+        return tex
+    broken = _split_relations(body, width)
+    return tex if broken == body else style + broken
+
+
+def _split_relations(tex: str, width: float) -> str:
+    cuts = [i for i, token in _top_level(tex) if token in (r"\qquad", r"\quad")]
+    if cuts:
+        ends = [c + len(r"\qquad" if tex.startswith(r"\qquad", c) else r"\quad") for c in cuts]
+        pieces = [p.strip().rstrip(",;").strip() for p in (tex[a:b] for a, b in zip([0] + ends, cuts + [len(tex)]))]
+        pieces = [p for p in pieces if p]
+        if len(pieces) > 1:
+            return r"\begin{gathered} " + r" \\ ".join(_split_relations(p, width) if tex_width(p) > width else p
+                                                        for p in pieces) + r" \end{gathered}"
+    relation = next((i for i, token in _top_level(tex) if token == "="), None)
+    if relation is None:
+        return tex
+    lhs, rhs = tex[:relation].strip(), tex[relation + 1:].strip()
+    terms, start, sign, previous = [], 0, "+", None
+    for i, token in _top_level(rhs):
+        if token in "+-" and previous is not None and previous not in "=(,&" and i > start:
+            terms.append((sign, rhs[start:i].strip()))
+            sign, start = token, i + 1
+        if not token.isspace():
+            previous = token[-1]
+    terms.append((sign, rhs[start:].strip()))
+    if terms[0][1].startswith("-"):
+        terms[0] = ("-", terms[0][1][1:].strip())
+    if len(terms) < 2 or not all(t for _, t in terms):
+        return tex
+    return split_lines(lhs, terms, width)
