@@ -7,7 +7,7 @@ STAMP := $(VENV)/.installed
 REPO_URL ?=
 BOOK_FLAGS := -W -n --keep-going
 
-.PHONY: lock practice-pages book book-practice test test-layers test-helpers test-notebooks test-book test-practice test-browser test-live vendor lab execute bench exam figures clean
+.PHONY: lock practice-pages book book-practice book-pdf test test-book-pdf test-layers test-helpers test-notebooks test-book test-practice test-browser test-live vendor lab execute bench exam figures clean
 
 # The virtual environment, made from the lock requirements.txt (every transitive version pinned; remade
 # when it changes), then the project's own package on top, without dependencies of its own.
@@ -75,9 +75,25 @@ book-practice: $(STAMP) figures vendor
 	  --path-output $(PRACTICE_DIR)
 	@echo; echo "Practice edition built. Open: file://$(abspath $(PRACTICE_DIR))/_build/html/index.html"
 
+# The whole book as one PDF, printed by the exams' headless Chromium (helpers.practice.pdf), offline: the
+# one-page build (--builder singlehtml; scripts/book_config.py --pdf), then scripts/book_pdf.py (panels
+# as their stored pictures, print styles, page numbers). EDITION=practice: the practice edition, without
+# solutions. PDF_DIR: where to (the build goes in PDF_DIR/EDITION/, the PDF and its formula report beside it).
+EDITION ?= full
+PDF_DIR ?= _build/pdf
+PDF_NAME = robotics2-book$(if $(filter practice,$(EDITION)),-practice)
+book-pdf: $(STAMP) figures vendor $(CHROMIUM)
+	@case "$(EDITION)" in full|practice) ;; *) echo "EDITION must be full or practice, got '$(EDITION)'"; exit 2;; esac
+	cfg=$$($(BIN)/python scripts/book_config.py --pdf $(if $(filter practice,$(EDITION)),--practice) \
+	  --out $(PDF_DIR)/$(EDITION)/config/_config.yml); \
+	$(BIN)/jupyter-book build . $(BOOK_FLAGS) --builder singlehtml --config $$cfg \
+	  $(if $(filter practice,$(EDITION)),--toc $$(dirname $$cfg)/_toc.yml) --path-output $(PDF_DIR)/$(EDITION) >/dev/null
+	$(BIN)/python scripts/book_pdf.py --build $(PDF_DIR)/$(EDITION)/_build/singlehtml --out $(PDF_DIR)/$(PDF_NAME).pdf \
+	  --report $(PDF_DIR)/$(PDF_NAME).formulas.json
+
 # In this order: the layer contract, helpers, notebooks (nbval), the book build, the practice edition, the
 # built book in Chromium, the live panels.
-test: test-layers test-helpers test-notebooks test-book test-practice test-browser test-live
+test: test-layers test-helpers test-notebooks test-book test-practice test-book-pdf test-browser test-live
 
 # A lower layer of src/helpers never imports a higher one (.importlinter).
 test-layers: $(STAMP)
@@ -85,7 +101,7 @@ test-layers: $(STAMP)
 
 # (Chromium, pdftotext and the vendored MathJax: tests/test_practice_exam.py prints an exam to PDF.)
 test-helpers: $(STAMP) $(CHROMIUM) $(PDFTOTEXT) vendor
-	$(BIN)/python -m pytest -q tests --ignore=tests/browser --ignore=tests/live --ignore=tests/book
+	$(BIN)/python -m pytest -q tests --ignore=tests/browser --ignore=tests/live --ignore=tests/book --ignore=tests/pdf
 
 test-notebooks: $(STAMP)
 	$(BIN)/python scripts/test_notebooks.py
@@ -96,6 +112,10 @@ test-book: $(STAMP) figures vendor
 # `make book-practice` into a temporary folder: no worked-solution page, link or solution text (tests/book).
 test-practice: $(STAMP) figures vendor
 	$(BIN)/python -m pytest -q -p no:cacheprovider tests/book
+
+# `make book-pdf`, both editions, into a temporary folder, read back with pdftotext (tests/pdf).
+test-book-pdf: $(STAMP) figures vendor $(CHROMIUM) $(PDFTOTEXT)
+	$(BIN)/python -m pytest -q -p no:cacheprovider tests/pdf
 
 # Every page of _build/html in Chromium, offline (tests/browser); failing pages: _build/browser-failures/.
 test-browser: $(STAMP) $(CHROMIUM) test-book

@@ -55,22 +55,25 @@ def markdown_html(text: str) -> str:
 #: print test fails. ``MathJax.startup.promise`` resolves after that, so a printer that waits for it
 #: prints the fitted page.
 MIN_MATH_SCALE = 0.85
+#: The fit-to-column step, as a JavaScript function of the smallest font size allowed (in % of the text's):
+#: each displayed formula wider than its box is scaled down to fit, but not below that size. The pages
+#: run it once MathJax has typeset them; the book's printer (scripts/book_pdf.py) runs it on the book.
+FIT_DISPLAYS_JS = """function (minPercent) {
+  document.querySelectorAll('mjx-container[display="true"]').forEach(function (box) {
+    var math = box.querySelector('mjx-math');
+    if (!math || math.offsetWidth <= box.clientWidth) return;
+    var base = parseFloat(box.style.fontSize) || 100;
+    box.style.fontSize = Math.max(minPercent, base * 0.98 * box.clientWidth / math.offsetWidth).toFixed(1) + '%';
+  });
+}"""
 MATHJAX_CONFIG = r"""window.MathJax = {
   tex: {inlineMath: [['\\(', '\\)']], displayMath: [['\\[', '\\]']], processEscapes: false,
         macros: {bm: ['\\boldsymbol{#1}', 1]}},
   options: {enableMenu: false, renderActions: {assistiveMml: []}},
   startup: {pageReady: function () {
-    var MIN_PERCENT = MIN_SCALE_PERCENT;
-    return MathJax.startup.defaultPageReady().then(function () {
-      document.querySelectorAll('mjx-container[display="true"]').forEach(function (box) {
-        var math = box.querySelector('mjx-math');
-        if (!math || math.offsetWidth <= box.clientWidth) return;
-        var base = parseFloat(box.style.fontSize) || 100;
-        box.style.fontSize = Math.max(MIN_PERCENT, base * 0.98 * box.clientWidth / math.offsetWidth).toFixed(1) + '%';
-      });
-    });
+    return MathJax.startup.defaultPageReady().then(function () { (FIT)(MIN_SCALE_PERCENT); });
   }}
-};""".replace("MIN_SCALE_PERCENT", str(round(100 * MIN_MATH_SCALE)))
+};""".replace("FIT", FIT_DISPLAYS_JS).replace("MIN_SCALE_PERCENT", str(round(100 * MIN_MATH_SCALE)))
 
 PAGE_CSS = """body { font-family: "DejaVu Serif", Georgia, serif; max-width: 48rem; margin: 1.5rem auto;
   padding: 0 1rem; line-height: 1.45; color: #111; }
