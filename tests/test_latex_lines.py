@@ -102,3 +102,23 @@ def test_relations_side_by_side_go_on_lines_of_their_own_and_outputs_lose_their_
     lines = r"\begin{aligned} x &= " + " + ".join("y" * 5 for _ in range(20)) + r" \end{aligned}"
     assert split_tex(lines) == lines                   # already on lines: left alone
     assert split_tex("f(" + "+".join("x" * 8 for _ in range(20)) + ")") .startswith("f(")  # no top-level sum
+
+
+def test_a_long_cell_of_the_printed_against_computed_table_is_broken_into_lines():
+    from helpers.ui.latex import TABLE_CELL_WIDTH, table_cell
+
+    T = long_T()
+    cell = table_cell(T, q)
+    assert cell.startswith(r"\begin{aligned} &") and one_line(cell.replace(r"\begin{aligned} &", "")) == \
+        " ".join(latex(T, q).split())
+    assert table_cell(m[0] * qd[0], q) == latex(m[0] * qd[0], q)
+    assert r"\begin{pmatrix}" in table_cell(sp.Matrix([T, 0, 1]), q)
+    assert TABLE_CELL_WIDTH < LINE_WIDTH
+
+
+def test_a_long_tuple_is_written_as_the_column_it_is():
+    a, b = "I_{1} + I_{2} + d_{1}^{2} m_{1} + m_{2} \\left(d_{2}^{2} + l_{1}^{2}\\right)", "I_{2} + d_{2}^{2} m_{2} + x_{1} y_{2} z_{3} w_{4}"
+    assert split_tex(rf"\rho = \left({a},\ {b},\ d_{{2}} l_{{1}} m_{{2}}\right)") == \
+        rf"\rho = \begin{{pmatrix}}{a} \\ {b} \\ d_{{2}} l_{{1}} m_{{2}}\end{{pmatrix}}"
+    two = r"a = \left(b + c_{1}x_{2}y_{3}z_{4}w_{5}v_{6}u_{7}t_{8}\right) + \left(d_{1}x_{2}y_{3}z_{4}w_{5}v_{6}u_{7}t_{8}, e\right)"
+    assert r"\begin{pmatrix}" not in split_tex(two)  # two groups side by side are not one tuple

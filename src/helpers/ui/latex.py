@@ -109,15 +109,33 @@ def compare(name: str, printed, computed, note: str = "", shown=None) -> Compari
     return Comparison(name, printed, computed, same(printed, computed), note, shown)
 
 
+#: The printed width (``tex_width``) of the expression column of ``latex_table``: the line width less the
+#: quantity's name and the words "printed" / "computed".
+TABLE_CELL_WIDTH = 30
+
+
+def table_cell(expr, q, width: float = TABLE_CELL_WIDTH) -> str:
+    """One expression of ``latex_table``: as ``latex`` writes it when that fits ``width``; else a column
+    vector as a column, and a sum broken between whole terms into left-aligned lines."""
+    tex = latex(expr, q)
+    if tex_width(tex) <= width:
+        return tex
+    if isinstance(expr, sp.MatrixBase):
+        return column_latex(expr, q) if expr.shape[1] == 1 else tex
+    block = split_lines("", signed_terms(expr, q), width)
+    return block.replace(r"\begin{aligned}  &= ", r"\begin{aligned} &") if block.startswith(r"\begin{aligned}") else tex
+
+
 def latex_table(rows: list[Comparison], q) -> str:
-    """A LaTeX array, two lines a quantity (printed, then computed) so that it fits a page width."""
+    """A LaTeX array, two lines a quantity (printed, then computed), each expression broken into lines of
+    whole terms where it is long (``table_cell``), so that it fits a page width."""
     lines = [r"\begin{array}{lll}"]
     for row in rows:
         verdict = r"\color{green}{=}" if row.agree else r"\color{red}{\neq}"
         note = rf"\ \text{{({row.note})}}" if row.note else ""
         shown = row.computed if row.shown is None else row.shown
-        lines.append(rf"{row.name} & \text{{printed}} & {latex(row.printed, q)} \\")
-        lines.append(rf"{verdict}{note} & \text{{computed}} & {latex(shown, q)} \\[2pt] \hline")
+        lines.append(rf"{row.name} & \text{{printed}} & {table_cell(row.printed, q)} \\")
+        lines.append(rf"{verdict}{note} & \text{{computed}} & {table_cell(shown, q)} \\[2pt] \hline")
     lines.append(r"\end{array}")
     return "\n".join(lines)
 
@@ -336,6 +354,25 @@ def split_tex(tex: str, width: float = LINE_WIDTH) -> str:
     return tex if broken == body else style + broken
 
 
+def _tuple_as_column(tex: str) -> str | None:
+    """``\\left(a,\\ b,\\ c\\right)`` (or ``^T`` of it) written as the column it is, ``None`` for anything else."""
+    body = tex.removesuffix("^T").strip()
+    if not (body.startswith(r"\left(") and body.endswith(r"\right)")):
+        return None
+    inner = body[len(r"\left("):-len(r"\right)")]
+    depth = 0
+    for ch in inner.replace(r"\{", "").replace(r"\}", ""):
+        depth += (ch in "({[") - (ch in ")}]")
+        if depth < 0:
+            return None  # the outer pair is not one group: "\left(a\right) + \left(b\right)"
+    commas = [i for i, token in _top_level(inner) if token == ","]
+    if not commas:
+        return None
+    entries = [e.strip().removesuffix(r"\ ").removeprefix(r"\ ").strip()
+               for e in (inner[a:b] for a, b in zip([0] + [c + 1 for c in commas], commas + [len(inner)]))]
+    return r"\begin{pmatrix}" + r" \\ ".join(entries) + r"\end{pmatrix}"
+
+
 def _split_relations(tex: str, width: float) -> str:
     cuts = [i for i, token in _top_level(tex) if token in (r"\qquad", r"\quad")]
     if cuts:
@@ -349,6 +386,9 @@ def _split_relations(tex: str, width: float) -> str:
     if relation is None:
         return tex
     lhs, rhs = tex[:relation].strip(), tex[relation + 1:].strip()
+    column = _tuple_as_column(rhs)
+    if column:
+        return f"{lhs} = {column}"
     terms, start, sign, previous = [], 0, "+", None
     for i, token in _top_level(rhs):
         if token in "+-" and previous is not None and previous not in "=(,&" and i > start:
