@@ -40,6 +40,19 @@ TIMEOUT_MS = 600_000
 PRINT_CSS = Path(__file__).with_name("book_print.css")
 #: A displayed formula of the one-page build: MyST's ``$$`` and a notebook's text/latex output.
 DISPLAY_MATH = re.compile(r'(<div class="(?:output text_latex )?math notranslate nohighlight">\s*)\\\[(.*?)\\\](\s*</div>)', re.S)
+#: A table wider than the text column (its cells hold formulas, which cannot wrap) is printed in a smaller
+#: font, just small enough to fit and never below ``minPercent`` of the text size (the formula report then
+#: counts its formulas at that size); one that still does not fit is left for the report to show.
+FIT_TABLES_JS = """function (minPercent) {
+  const column = (document.querySelector('article') || document.body).clientWidth;
+  document.querySelectorAll('article table').forEach(function (table) {
+    for (let k = 0; k < 4 && table.scrollWidth > column; k++) {
+      const size = parseFloat(table.style.fontSize) || 100;
+      if (size <= minPercent) break;
+      table.style.fontSize = Math.max(minPercent, size * 0.98 * column / table.scrollWidth).toFixed(1) + '%';
+    }
+  });
+}"""
 WIDGET_VIEW = re.compile(r'<script type="application/vnd\.jupyter\.widget-view\+json">(\{.*?\})</script>', re.S)
 PRINTABLE = "robotics2-book.html"
 STATE_KEY = "application/vnd.jupyter.widget-state+json"
@@ -144,6 +157,7 @@ def print_book(build: Path, out: Path, notebooks, check_formulas: bool = True) -
         page = open_offline(chromium, target, problems, timeout_ms=TIMEOUT_MS)
         if problems:
             raise SystemExit(f"{target}: " + "; ".join(problems[:10]))
+        page.evaluate(f"({FIT_TABLES_JS})({round(100 * MIN_MATH_SCALE)})")
         page.evaluate(f"({FIT_DISPLAYS_JS})({round(100 * MIN_MATH_SCALE)})")  # as the exam pages do, down to 85 %
         boxes = formula_boxes(page) if check_formulas else []
         save_pdf(page, out, page_numbers=True)

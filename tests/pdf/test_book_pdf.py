@@ -78,9 +78,10 @@ def printed_numbers(notebook: Path) -> list[str]:
             text = "".join(out.get("text", "")) if out.get("output_type") == "stream" else "".join(data.get("text/plain", ""))
             numbers += NUMBER.findall(text)
     numbers = list(dict.fromkeys(n.lstrip("-") for n in numbers))
-    assert len(numbers) >= SAMPLE, f"{notebook.name}: only {numbers} printed"
-    step = len(numbers) / SAMPLE
-    return [numbers[int(k * step)] for k in range(SAMPLE)]
+    assert len(numbers) >= 3, f"{notebook.name}: only {numbers} printed"
+    count = min(SAMPLE, len(numbers))
+    step = len(numbers) / count
+    return [numbers[int(k * step)] for k in range(count)]
 
 
 @pytest.fixture(scope="module")

@@ -123,19 +123,21 @@ def save_pdf(page, target: Path, page_numbers: bool = False) -> Path:
 
 #: What ``formula_boxes`` reads from a typeset page: for every formula MathJax typeset, its TeX, whether
 #: it is displayed, its printed width and the text column's width (CSS px), how far it sticks out of the
-#: column on either side, and its size relative to the text around it (the font size of its
-#: ``mjx-container`` over its parent's). The column is the page's ``article`` (the book) or ``body``.
+#: column on either side, and its size relative to the text: the font size of its ``mjx-container`` over
+#: the larger of its parent's and the page's body text (a formula in a table printed smaller counts as
+#: smaller). The column is the page's ``article`` (the book) or ``body``.
 FORMULA_BOXES_JS = """() => {
   const column = document.querySelector('article') || document.body;
   const style = getComputedStyle(column), rect = column.getBoundingClientRect();
   const left = rect.left + parseFloat(style.paddingLeft), right = rect.right - parseFloat(style.paddingRight);
-  const out = [];
+  const bodyText = parseFloat(getComputedStyle(document.body).fontSize), out = [];
   for (const item of MathJax.startup.document.math) {
     const box = item.typesetRoot, math = box && box.querySelector('mjx-math');
     if (!math || !box.isConnected) continue;
     const r = math.getBoundingClientRect();
     if (r.width === 0 && r.height === 0) continue;   // not shown (display: none)
-    const size = parseFloat(getComputedStyle(box).fontSize), text = parseFloat(getComputedStyle(box.parentElement).fontSize);
+    const size = parseFloat(getComputedStyle(box).fontSize);
+    const text = Math.max(parseFloat(getComputedStyle(box.parentElement).fontSize), bodyText);
     out.push({tex: item.math, display: !!item.display, width: r.width, column: right - left,
               overflow: Math.max(0, r.right - right, left - r.left), scale: size / text});
   }

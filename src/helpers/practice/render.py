@@ -60,10 +60,10 @@ MIN_MATH_SCALE = 0.85
 #: run it once MathJax has typeset them; the book's printer (scripts/book_pdf.py) runs it on the book.
 FIT_DISPLAYS_JS = """function (minPercent) {
   document.querySelectorAll('mjx-container[display="true"]').forEach(function (box) {
-    var math = box.querySelector('mjx-math');
-    if (!math || math.offsetWidth <= box.clientWidth) return;
+    var math = box.querySelector('mjx-math'), room = Math.min(box.clientWidth, box.parentElement.clientWidth);
+    if (!math || math.offsetWidth <= room) return;
     var base = parseFloat(box.style.fontSize) || 100;
-    box.style.fontSize = Math.max(minPercent, base * 0.98 * box.clientWidth / math.offsetWidth).toFixed(1) + '%';
+    box.style.fontSize = Math.max(minPercent, base * 0.98 * room / math.offsetWidth).toFixed(1) + '%';
   });
 }"""
 MATHJAX_CONFIG = r"""window.MathJax = {
