@@ -82,6 +82,7 @@ table { border-collapse: collapse; margin: 0.6rem 0; } th, td { border: 1px soli
 figure { margin: 1rem 0; text-align: center; } figure img { max-width: 100%; max-height: 16rem; }
 figcaption { font-size: 0.9rem; color: #333; } .math.display { display: block; overflow-x: auto; }
 table.answers { width: 100%; } table.answers td.value code { overflow-wrap: anywhere; }
+tr { break-inside: avoid; }
 .exercise { break-inside: auto; } .exercise + .exercise { break-before: page; }
 @page { size: A4; margin: 18mm 16mm; }
 @media print { body { max-width: none; margin: 0; padding: 0; }
