@@ -109,15 +109,33 @@ def compare(name: str, printed, computed, note: str = "", shown=None) -> Compari
     return Comparison(name, printed, computed, same(printed, computed), note, shown)
 
 
+#: The printed width (``tex_width``) of the expression column of ``latex_table``: the line width less the
+#: quantity's name and the words "printed" / "computed".
+TABLE_CELL_WIDTH = 30
+
+
+def table_cell(expr, q, width: float = TABLE_CELL_WIDTH) -> str:
+    """One expression of ``latex_table``: as ``latex`` writes it when that fits ``width``; else a column
+    vector as a column, and a sum broken between whole terms into left-aligned lines."""
+    tex = latex(expr, q)
+    if tex_width(tex) <= width:
+        return tex
+    if isinstance(expr, sp.MatrixBase):
+        return column_latex(expr, q) if expr.shape[1] == 1 else tex
+    block = split_lines("", signed_terms(expr, q), width)
+    return block.replace(r"\begin{aligned}  &= ", r"\begin{aligned} &") if block.startswith(r"\begin{aligned}") else tex
+
+
 def latex_table(rows: list[Comparison], q) -> str:
-    """A LaTeX array, two lines a quantity (printed, then computed) so that it fits a page width."""
+    """A LaTeX array, two lines a quantity (printed, then computed), each expression broken into lines of
+    whole terms where it is long (``table_cell``), so that it fits a page width."""
     lines = [r"\begin{array}{lll}"]
     for row in rows:
         verdict = r"\color{green}{=}" if row.agree else r"\color{red}{\neq}"
         note = rf"\ \text{{({row.note})}}" if row.note else ""
         shown = row.computed if row.shown is None else row.shown
-        lines.append(rf"{row.name} & \text{{printed}} & {latex(row.printed, q)} \\")
-        lines.append(rf"{verdict}{note} & \text{{computed}} & {latex(shown, q)} \\[2pt] \hline")
+        lines.append(rf"{row.name} & \text{{printed}} & {table_cell(row.printed, q)} \\")
+        lines.append(rf"{verdict}{note} & \text{{computed}} & {table_cell(shown, q)} \\[2pt] \hline")
     lines.append(r"\end{array}")
     return "\n".join(lines)
 
@@ -140,3 +158,247 @@ def multiline_latex(lhs: str, expr, q, per_line: int = 2) -> str:
     lines = [" + ".join(terms[k:k + per_line]) for k in range(0, len(terms), per_line)]
     body = r" \\ &\quad + ".join(lines).replace("+ -", "-")
     return rf"\begin{{aligned}} {lhs} &= {body} \end{{aligned}}"
+
+
+# ---------------------------------------------------------------------------------------------------
+# Long formulas on paper: MathJax 3 does not break lines, so a long sum is split here, at whole terms.
+# ---------------------------------------------------------------------------------------------------
+#: The printed width, in characters of ``tex_width``, that one line of a displayed formula may take.
+#: Measured in Chromium: one character is about 11.6 px of MathJax's output next to 16 px text (T_3, T_4
+#: and M_11 of exam 2025 agree within 3 %), so an A4 text column (178 mm, 673 px) holds about 58; 44
+#: leaves room for the ``lhs &=`` column and for a narrower column.
+LINE_WIDTH = 44
+
+_COMMAND = re.compile(r"\\([A-Za-z]+|.)")
+_NO_WIDTH = {"left", "right", "big", "Big", "bigl", "bigr", "Bigl", "Bigr", "boldsymbol", "mathbf", "mathrm",
+             "text", "operatorname", "displaystyle", "tfrac", "dfrac", "frac", "dot", "ddot", "hat", "bar",
+             "tilde", "vec", "mathcal", "limits", "nolimits", "color", "begin", "end"}
+_SPACES = {"quad": 2.0, "qquad": 4.0, ",": 0.3, ";": 0.5, ":": 0.4, " ": 0.5, "!": 0.0}
+
+
+def _groups(tex: str, start: int, count: int) -> tuple[list[str], int]:
+    """The ``count`` brace groups of ``tex`` from ``start`` (each without its braces), and where they end."""
+    groups, i = [], start
+    for _ in range(count):
+        while i < len(tex) and tex[i] == " ":
+            i += 1
+        if i >= len(tex) or tex[i] != "{":
+            return groups, i
+        depth, j = 0, i
+        while j < len(tex):
+            depth += tex[j] == "{"
+            depth -= tex[j] == "}"
+            if depth == 0:
+                break
+            j += 1
+        groups.append(tex[i + 1:j])
+        i = j + 1
+    return groups, i
+
+
+def tex_width(tex: str) -> float:
+    """A rough printed width of ``tex``, in characters: a command that prints a glyph (``\\rho``,
+    ``\\cdot``) counts 1, layout commands (``\\left``, ``\\boldsymbol``) nothing, a fraction the wider of
+    its numerator and denominator, sub- and superscripts 0.7 of their length, spaces their em width.
+    For choosing where to break a line, not for layout."""
+    width, i = 0.0, 0
+    scale = 1.0
+    while i < len(tex):
+        ch = tex[i]
+        if ch == "\\":
+            m = _COMMAND.match(tex, i)
+            name = m.group(1)
+            i = m.end()
+            if name in ("frac", "tfrac", "dfrac"):
+                (num, den), i = (_groups(tex, i, 2)[0] + ["", ""])[:2], _groups(tex, i, 2)[1]
+                width += scale * max(tex_width(num), tex_width(den)) * (0.75 if name == "tfrac" else 1.0)
+            elif name in ("text", "mathrm", "operatorname"):
+                (body,), i = (_groups(tex, i, 1)[0] + [""])[:1], _groups(tex, i, 1)[1]
+                width += scale * len(body) * 0.6
+            elif name in ("begin", "end", "color"):
+                i = _groups(tex, i, 1)[1]
+            elif name in _SPACES:
+                width += _SPACES[name]
+            elif name not in _NO_WIDTH:
+                width += scale
+        elif ch in "_^":
+            i += 1
+            if i < len(tex) and tex[i] == "{":
+                (body,), i = (_groups(tex, i, 1)[0] + [""])[:1], _groups(tex, i, 1)[1]
+                width += 0.7 * tex_width(body)
+            elif i < len(tex):
+                width += 0.7
+                i += 1
+        elif ch in "{} &":
+            i += 1
+        elif ch in "+-=<>":
+            width += 1.6  # the operator and the space around it
+            i += 1
+        else:
+            width += 1.0
+            i += 1
+    return width
+
+
+def signed_terms(expr, q) -> list[tuple[str, str]]:
+    """The terms of the sum ``expr`` in the order the LaTeX printer writes them, each as (sign, LaTeX of
+    its magnitude), sign ``+`` or ``-``."""
+    expr = short_trig(sp.sympify(expr), q)  # ordered as ``latex`` orders them, after its c_ij, s_ij
+    terms = expr.as_ordered_terms() if isinstance(expr, sp.Add) else [expr]
+    out = []
+    for t in terms:
+        tex = latex(t, q)
+        out.append(("-", tex[1:].lstrip()) if tex.startswith("-") else ("+", tex))
+    return out
+
+
+def split_lines(lhs: str, terms, width: float = LINE_WIDTH) -> str:
+    """``lhs = t_1 ± t_2 ± ...`` in LaTeX, on as many lines as it takes to keep each line within about
+    ``width`` characters of printed width (``tex_width``), broken only between whole terms, as an
+    ``aligned`` block (lines after the first start with ``\\quad ±``); on one line when it fits.
+
+    ``terms``: LaTeX strings (all added), or ``(sign, tex)`` pairs as ``signed_terms`` gives them.
+    MathJax 3 has no automatic line breaking, and a formula wider than the text column is cut on paper
+    (and scaled down by the pages' fit-to-column script): this is the one place that breaks them."""
+    pairs = [("+", t) if isinstance(t, str) else tuple(t) for t in terms]
+    if not pairs:
+        raise ValueError(f"terms must hold at least one term of {lhs!r}, got none")
+    if any(sign not in "+-" or not isinstance(tex, str) or not tex.strip() for sign, tex in pairs):
+        raise ValueError(f"terms of {lhs!r} must be LaTeX strings or (sign, LaTeX) with sign + or -, got {terms!r}")
+    first_sign, first = pairs[0]
+    lines, line = [], ("-" if first_sign == "-" else "") + first
+    for sign, tex in pairs[1:]:
+        candidate = f"{line} {sign} {tex}"
+        if tex_width(candidate) > width and line:
+            lines.append(line)
+            line = rf"\quad {sign} {tex}"
+        else:
+            line = candidate
+    lines.append(line)
+    if len(lines) == 1:
+        return f"{lhs} = {lines[0]}"
+    return rf"\begin{{aligned}} {lhs} &= {lines[0]} " + "".join(rf"\\ &{l} " for l in lines[1:]) + r"\end{aligned}"
+
+
+def long_sum_latex(lhs: str, expr, q, width: float = LINE_WIDTH) -> str:
+    """``lhs = expr`` with the book's symbols (``latex``), broken between whole terms of the sum where it
+    is wider than ``width`` (``split_lines``)."""
+    return split_lines(lhs, signed_terms(expr, q), width)
+
+
+def displays(lhs: str, name: str, A, q, width: float = LINE_WIDTH) -> list[str]:
+    """The displayed formulas that give the vector or matrix ``A``: ``lhs = A`` as one formula when it fits
+    ``width``; otherwise entry by entry, ``name_i = ...`` (``name_{ik}``, ``i <= k`` for a symmetric
+    matrix), each broken between whole terms by ``long_sum_latex``."""
+    A = sp.Matrix(A)
+    whole = f"{lhs} = {latex(A, q)}"
+    if tex_width(whole) <= width:
+        return [whole]
+    if A.shape[1] == 1:
+        return [long_sum_latex(f"{name}_{{{i + 1}}}", A[i], q, width) for i in range(A.shape[0])]
+    symmetric = A.shape[0] == A.shape[1] and A == A.T
+    return [long_sum_latex(f"{name}_{{{i + 1}{k + 1}}}", A[i, k], q, width)
+            for i in range(A.shape[0]) for k in range(i if symmetric else 0, A.shape[1])]
+
+
+def vector_latex(lhs: str, v, q, width: float = LINE_WIDTH) -> tuple[str, bool]:
+    """``lhs = v`` for a column vector ``v``: as a transposed row, ``(a, b, c)^T``, and ``True`` when that fits
+    ``width`` (it may stay inline in a sentence); else as a column (``pmatrix``, as narrow as its widest
+    entry) and ``False``: a formula to display on its own line."""
+    row = f"{lhs} = {latex(sp.Matrix(v), q)}"
+    if tex_width(row) <= width:
+        return row, True
+    return f"{lhs} = {column_latex(v, q)}", False
+
+
+def _top_level(tex: str):
+    """The positions in ``tex`` outside every brace, parenthesis and bracket (``\\left( ... \\right)``
+    included), each with the character there."""
+    depth, i = 0, 0
+    while i < len(tex):
+        ch = tex[i]
+        if ch == "\\":
+            m = _COMMAND.match(tex, i)
+            if depth == 0:
+                yield i, m.group(0)
+            i = m.end()
+            if m.group(1) in ("{", "}", "begin", "end"):  # \{ \} and environments nest like braces
+                depth += 1 if m.group(1) in ("{", "begin") else -1
+            continue
+        if ch in "{([":
+            depth += 1
+        elif ch in "})]":
+            depth -= 1
+        elif depth == 0:
+            yield i, ch
+        i += 1
+
+
+def split_tex(tex: str, width: float = LINE_WIDTH) -> str:
+    """A TeX formula written elsewhere (a notebook's output, a page of the book), broken for print: when it
+    is wider than ``width`` (``tex_width``), each relation separated by a top-level ``\\quad`` or
+    ``\\qquad`` goes on a line of its own (``gathered``), and a relation ``lhs = a ± b ± ...`` is split
+    between its top-level terms (``split_lines``); "top level": outside every brace, parenthesis and
+    environment. myst-nb's ``\\begin{split}`` wrapper of an output is taken off. A formula that already
+    has lines (a top-level ``\\\\`` or ``&``) is left as it is, and so is one with no sum to split."""
+    tex = tex.strip()
+    body = tex
+    if body.startswith(r"\begin{split}") and body.endswith(r"\end{split}"):  # myst-nb's wrapper of an output
+        body = body[len(r"\begin{split}"):-len(r"\end{split}")].strip()
+    style = ""
+    if body.startswith(r"\displaystyle"):
+        style, body = r"\displaystyle ", body[len(r"\displaystyle"):].strip()
+    if tex_width(body) <= width or any(token in (r"\\", "&") for _, token in _top_level(body)):
+        return tex
+    broken = _split_relations(body, width)
+    return tex if broken == body else style + broken
+
+
+def _tuple_as_column(tex: str) -> str | None:
+    """``\\left(a,\\ b,\\ c\\right)`` (or ``^T`` of it) written as the column it is, ``None`` for anything else."""
+    body = tex.removesuffix("^T").strip()
+    if not (body.startswith(r"\left(") and body.endswith(r"\right)")):
+        return None
+    inner = body[len(r"\left("):-len(r"\right)")]
+    depth = 0
+    for ch in inner.replace(r"\{", "").replace(r"\}", ""):
+        depth += (ch in "({[") - (ch in ")}]")
+        if depth < 0:
+            return None  # the outer pair is not one group: "\left(a\right) + \left(b\right)"
+    commas = [i for i, token in _top_level(inner) if token == ","]
+    if not commas:
+        return None
+    entries = [e.strip().removesuffix(r"\ ").removeprefix(r"\ ").strip()
+               for e in (inner[a:b] for a, b in zip([0] + [c + 1 for c in commas], commas + [len(inner)]))]
+    return r"\begin{pmatrix}" + r" \\ ".join(entries) + r"\end{pmatrix}"
+
+
+def _split_relations(tex: str, width: float) -> str:
+    cuts = [i for i, token in _top_level(tex) if token in (r"\qquad", r"\quad")]
+    if cuts:
+        ends = [c + len(r"\qquad" if tex.startswith(r"\qquad", c) else r"\quad") for c in cuts]
+        pieces = [p.strip().rstrip(",;").strip() for p in (tex[a:b] for a, b in zip([0] + ends, cuts + [len(tex)]))]
+        pieces = [p for p in pieces if p]
+        if len(pieces) > 1:
+            return r"\begin{gathered} " + r" \\ ".join(_split_relations(p, width) if tex_width(p) > width else p
+                                                        for p in pieces) + r" \end{gathered}"
+    relation = next((i for i, token in _top_level(tex) if token == "="), None)
+    if relation is None:
+        return tex
+    lhs, rhs = tex[:relation].strip(), tex[relation + 1:].strip()
+    column = _tuple_as_column(rhs)
+    if column:
+        return f"{lhs} = {column}"
+    terms, start, sign, previous = [], 0, "+", None
+    for i, token in _top_level(rhs):
+        if token in "+-" and previous is not None and previous not in "=(,&" and i > start:
+            terms.append((sign, rhs[start:i].strip()))
+            sign, start = token, i + 1
+        if not token.isspace():
+            previous = token[-1]
+    terms.append((sign, rhs[start:].strip()))
+    if terms[0][1].startswith("-"):
+        terms[0] = ("-", terms[0][1][1:].strip())
+    if len(terms) < 2 or not all(t for _, t in terms):
+        return tex
+    return split_lines(lhs, terms, width)
