@@ -289,7 +289,7 @@ def test_grading_right_wrong_malformed_and_hostile_rows(class_set, tmp_path):
     assert len(eve) == len(HOSTILE) and all(g.verdict in ("cannot read", "unknown symbol") for g in eve)
     for g in graded:                                                       # exactly the practice pages' rule
         answer = key.exams[int(g.fields["exam_seed"])][int(g.fields["exercise"])][1][g.fields["answer"]]
-        assert (g.verdict, g.message) == tuple(vars(check(answer, g.fields["text"])).values())
+        assert (g.verdict, g.message) == (lambda f: (f.verdict, f.message))(check(answer, g.fields["text"]))
     summary = result.summary()
     numbers = [int(n) for n in re.findall(r"(\d+) (?:correct|not correct|cannot read|unknown symbol)\b", summary.splitlines()[1])]
     assert sum(numbers) == len(graded)

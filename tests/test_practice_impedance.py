@@ -77,7 +77,8 @@ def test_at_least_three_typical_mistakes_and_each_one_is_named_by_the_checker(va
         for a in v.answers:
             assert check(a, ", ".join(f"{x:.8g}" for x in np.ravel(a.value))).correct
             for m in a.mistakes:
-                typed = ", ".join(f"{x:.8g}" for x in np.ravel(m.value))
+                # at full precision: a mistake within a unit of the last of 3 digits typed is read as right
+                typed = ", ".join(f"{x:.10e}" for x in np.ravel(m.value))
                 assert not check(a, typed).correct, (v.seed, a.name, m.name)
     names = Counter(m.name for v in variants.values() for a in v.answers for m in a.mistakes)
     for expected in ("reference", "K_d_alone", "free_stiffness", "no_mass", "transpose", "simple", "sign"):

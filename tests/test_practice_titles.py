@@ -25,10 +25,11 @@ def test_the_committed_titles_name_what_differs_and_repeat_little():
     for name, title in headings.items():
         assert title.endswith(f"seed {name.split('-')[1]}")
         key = name.split("-")[0]
-        pattern = {"ex1": r"(an?) ([RP]{2,4}|\dR) robot", "ex2": r"planar \dR arm (pointing|on a moving target)",
-                   "ex3": r"planar \dR arm (under gravity|in a horizontal plane), PD",
-                   "ex4": r"(RR|RP|PR|PP) robot in a (vertical|horizontal) plane, a (step|ramp) fault on joint [12]"}[key]
-        assert re.search(pattern, title), (name, title)
+        patterns = {"ex1": r"(an?) ([RP]{2,4}|\dR) robot", "ex2": r"planar \dR arm (pointing|on a moving target)",
+                    "ex3": r"planar \dR arm (under gravity|in a horizontal plane), PD",
+                    "ex4": r"(RR|RP|PR|PP) robot in a (vertical|horizontal) plane, a (step|ramp) fault on joint [12]"}
+        if key in patterns:  # the families of issue 17 test their own titles
+            assert re.search(patterns[key], title), (name, title)
 
 
 @pytest.mark.parametrize("key, seed", [("ex1", 101), ("ex2", 201), ("ex3", 303), ("ex4", 404)])

@@ -69,6 +69,8 @@ def joints(v: Variant) -> int | None:
     if isinstance(data.get("n"), int):
         return data["n"]
     robot = data.get("robot")
+    if isinstance(robot, str) and (m := re.fullmatch(r"(\d)R", robot)):  # "2R"
+        return int(m.group(1))
     return len(robot) if isinstance(robot, str) and robot and set(robot) <= set("RP") else None
 
 
