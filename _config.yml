@@ -48,6 +48,9 @@ sphinx:
     # Jupyter Book would load on every page). Relative script paths are relative to _static/.
     html_extra_path: [assets/dist]
     mathjax_path: ../vendor/mathjax/tex-mml-chtml.js
+    # A notebook's Markdown output (a generated statement shown with display(Markdown(...))) is read
+    # as MyST, like the pages, so that its $...$ math is typeset (CommonMark would leave it raw)
+    nb_render_markdown_format: myst
     nb_ipywidgets_js:
       ../vendor/requirejs/require.js: {}
       r2-widgets-setup.js: {}
