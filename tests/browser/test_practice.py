@@ -187,7 +187,8 @@ def form_cases(a: Answer) -> list[tuple[str, str | None, str | None]]:
         entries = [repr(x) for x in value]
         scale = max(abs(x) for x in value)
         cases.append(("[" + " ".join(entries) + "]", "correct", ""))
-        cases.append(("; ".join(entries) + (f" {a.unit}" if a.unit else ""), "correct", ""))
+        if len(a.shape) != 2:  # for a matrix ";" ends a row: its forms are below
+            cases.append(("; ".join(entries) + (f" {a.unit}" if a.unit else ""), "correct", ""))
         cases.append((", ".join(three_digits(x, scale) for x in value), "correct", ""))
         if any(re.search(r"\d\.\d", e) for e in entries):
             cases.append((", ".join(comma(e) for e in entries), "cannot read", "decimal_comma"))
