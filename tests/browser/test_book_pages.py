@@ -164,7 +164,9 @@ def open_page(browser, url: str, allowed_origin: str | None):
     problems: list[str] = []
     page.on("console", lambda m: m.type == "error" and problems.append(f"console error: {m.text}"))
     page.on("pageerror", lambda e: problems.append(f"uncaught exception: {e}"))
-    page.on("requestfailed", lambda r: guard.is_own(r.url) and problems.append(
+    # A request the browser aborts itself (a reload or a navigation while MathJax's fonts still load:
+    # net::ERR_ABORTED) is not a missing file; a missing one is an HTTP 404, or ERR_FILE_NOT_FOUND on file://.
+    page.on("requestfailed", lambda r: guard.is_own(r.url) and "ERR_ABORTED" not in str(r.failure) and problems.append(
         f"local request failed: {r.url} ({r.failure})"))
     page.on("response", lambda r: r.status >= 400 and problems.append(f"HTTP {r.status}: {r.url}"))
     target = redirect_target(url)
