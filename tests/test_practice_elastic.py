@@ -19,7 +19,7 @@ from matplotlib.figure import Figure
 from helpers.control.elastic_pd import PDGains, damping_power, equilibria, lyapunov
 from helpers.exams.june2024.ex3_panel import ELASTIC, GAINS, LINKS
 from helpers.practice.families.elastic import FAMILY, Params, june2024_params
-from practice_variants import generate_timed
+from practice_variants import cannot_be_told_apart, generate_timed
 from helpers.practice.variant import generate, run
 from helpers.robots.elastic import planar_2r_elastic
 
@@ -199,7 +199,7 @@ def _check(answer, expected: dict, seen: dict, seed, rtol=1e-7):
             assert np.allclose(value, wrong, rtol=rtol, atol=1e-6), (seed, answer.name, name, value, wrong)
             seen[name] = seen.get(name, 0) + 1
         else:
-            assert np.all(np.abs(wrong - right) <= answer.atol + answer.rtol * np.abs(right)), (seed, answer.name, name)
+            assert cannot_be_told_apart(wrong, right, answer.rtol, answer.atol), (seed, answer.name, name)
 
 
 def test_declared_mistakes_are_stored_or_coincide_and_have_the_wrong_formulas_value(variants):

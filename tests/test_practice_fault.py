@@ -17,6 +17,7 @@ from helpers.practice.families import fault as F
 from helpers.practice.variant import UnverifiedVariant, generate, run
 from helpers.robots import pr_robot
 from helpers.ui.latex import same
+from practice_variants import cannot_be_told_apart
 
 SEEDS = range(50)
 
@@ -195,7 +196,7 @@ def _check_mistakes(answer, expected: dict, seen: dict, seed):
             assert m.message
             seen[name] = seen.get(name, 0) + 1
         else:
-            assert np.all(np.abs(wrong - right) <= answer.atol + answer.rtol * np.abs(right)), (seed, answer.name, name)
+            assert cannot_be_told_apart(wrong, right, answer.rtol, answer.atol), (seed, answer.name, name)
 
 
 def test_declared_mistakes_are_stored_or_coincide_and_have_the_wrong_formulas_value(variants):

@@ -106,9 +106,11 @@ def test_same_seed_gives_identical_bytes_in_this_and_another_process(variants):
 
 def test_rejected_draws_are_counted_and_explained():
     """Over the 50 seeds' draw sequences every rejection has one of the documented reasons; the counts
-    (5 when this was written: contact points drawn out to 95 % of the reach) are printed."""
+    (5 when this was written: contact points drawn out to 95 % of the reach; then 22 more for walls too
+    stiff to show at 3 digits) are printed."""
     kinds = {"workspace": "outside the comfortable workspace", "singularity": "too close to the singularity",
-             "no contact": "not in contact", "base": "the base is inside the wall"}
+             "no contact": "not in contact", "base": "the base is inside the wall",
+             "stiff wall": "reads as x_ss"}
     counts = Counter()
     for seed in SEEDS:
         rng = np.random.default_rng(seed)

@@ -15,7 +15,7 @@ from matplotlib.figure import Figure
 
 from helpers.exams.june2024 import ex2
 from helpers.practice.families.redundancy import FAMILY, Params, june2024_params
-from practice_variants import generate_timed
+from practice_variants import cannot_be_told_apart, generate_timed
 from helpers.practice.variant import generate, run
 
 SEEDS = range(50)
@@ -187,7 +187,7 @@ def test_declared_mistakes_are_stored_or_coincide_and_have_the_wrong_formulas_va
                 assert np.allclose(value, wrong, rtol=0, atol=1e-5), (seed, answer, name, value, wrong)
                 assert stored[name].message
             else:  # dropped only when it cannot be told from the right answer
-                assert np.all(np.abs(wrong - right) <= a.atol + a.rtol * np.abs(right)), (seed, answer, name)
+                assert cannot_be_told_apart(wrong, right, a.rtol, a.atol), (seed, answer, name)
         assert set(m.name for a in v.answers for m in a.mistakes) <= {n for _, n in expected}
     # every model is shown in many variants: none is dropped everywhere
     assert {"qd_H", "sign_feedforward", "sign_e_feedback", "qd_with_feedback", "no_null_space", "sign_e",

@@ -44,7 +44,7 @@ from __future__ import annotations
 
 import math
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from decimal import ROUND_HALF_UP, Decimal
 from typing import Mapping, Sequence
 
@@ -886,6 +886,24 @@ def _check_expression(answer: Answer, text: str) -> Feedback:
     else:
         said = f"has no finite value and the correct value is {fmt(v)}"
     return Feedback("not correct", f"not correct: at {describe_point(point)} your answer {said}")
+
+
+def typed_forms(answer: Answer, entries: Sequence[float]) -> list[str]:
+    """The texts a student would type for the number or vector ``entries``: each in full (``repr``),
+    and each rounded to the place of the third significant digit (a vector's entries counted against its
+    largest, as the tolerance counts them)."""
+    scale = max((abs(x) for x in entries), default=0.0)
+    place = math.floor(math.log10(scale)) - (MIN_DIGITS - 1) if scale > 0 else -(MIN_DIGITS - 1)
+    full = ", ".join(repr(float(x)) for x in entries)
+    short = ", ".join(f"{x:.{max(1, -place)}f}" for x in entries)
+    return [full, short]
+
+
+def reads_as_right(answer: Answer, entries: Sequence[float]) -> bool:
+    """``entries`` (a number or vector answer's, e.g. a typical mistake's) typed in full or to 3 digits
+    gets "correct": then a student who made that mistake cannot be told from one who did not."""
+    bare = replace(answer, mistakes=())
+    return any(check(bare, text).verdict == "correct" for text in typed_forms(answer, entries))
 
 
 def check(answer: Answer, text: str) -> Feedback:

@@ -282,7 +282,10 @@ def with_mistakes(answer: Answer, *mistakes: tuple[str, str, Any]) -> Answer:
     in its own shape), a sympy expression in the answer's variables for an expression answer (it is
     evaluated at the answer's sample points). A mistake whose values coincide with the right answer's,
     or with those of a mistake kept before it, under the answer's tolerance, is dropped for this
-    variant: it could never be told apart, so its message would be shown for a right answer.
+    variant: it could never be told apart, so its message would be shown for a right answer. So is a
+    number or vector mistake that the checker would read as right when typed in full or to 3 significant
+    digits (``check.reads_as_right``): the digit rule accepts the right value rounded to its last digit,
+    within one unit, so a mistake that close is one no student can be caught making.
     """
     right = (answer.values if answer.kind == "expression"
              else answer.value if isinstance(answer.value, tuple) else (answer.value,))
@@ -314,6 +317,10 @@ def with_mistakes(answer: Answer, *mistakes: tuple[str, str, Any]) -> Answer:
             raise ValueError(f"answer {answer.name!r}: mistake {name!r} is not finite")
         if _close(entries, right, answer) or any(_close(entries, s, answer) for s in seen):
             continue
+        if answer.kind != "expression":
+            from helpers.practice.check import reads_as_right  # check reads Answer: imported here, not above
+            if reads_as_right(answer, entries):
+                continue
         kept.append(mistake)
         seen.append(entries)
     return replace(answer, mistakes=tuple(kept))

@@ -26,7 +26,10 @@ Verified, independently of the library's laws and of its lambdified model:
   fitted from the run (``fitted_double_root``) is the double root -w_n.
 
 Rejected: a configuration near the singularity (|sin q2| < ``MIN_SIN_Q2``) at any of the three
-configurations used, or a contact point out of the comfortable workspace.
+configurations used, or a contact point out of the comfortable workspace, or a wall so stiff that
+the rest position x_ss and the surface read alike to 3 significant digits (then "the end effector
+rests on the surface" would be marked right, and the elastic wall that the exercise is about would
+not show in its answer).
 """
 from __future__ import annotations
 
@@ -38,6 +41,7 @@ import pinocchio as pin
 
 from helpers.control import impedance as imp
 from helpers.control.impedance_sim import Gains, fitted_double_root, simulate_contact
+from helpers.practice.check import reads_as_right
 from helpers.practice.families._markdown import column, matrix, num, row
 from helpers.practice.variant import Check, Variant, number_answer, vector_answer, with_mistakes
 from helpers.robots import two_link
@@ -165,6 +169,11 @@ def _reject(params: Params) -> str | None:
             return f"{name} has |sin q2| = {abs(math.sin(q[1])):.2f} < {MIN_SIN_Q2}: too close to the singularity"
     if wall.penetration(two_link.position(params.q, params.lengths)) <= 1e-3:
         return "the instant asked is not in contact (penetration below 1 mm)"
+    surface = np.array(params.p_d)
+    surface[params.axis] = params.x_e
+    if reads_as_right(vector_answer("x_ss", "", x_ss, "m"), surface):
+        return (f"the wall is too stiff to show: the rest position sinks {wall.penetration(x_ss) * 1e3:.2f} mm into it, "
+                "and the surface typed to 3 significant digits reads as x_ss")
     return None
 
 
