@@ -121,9 +121,24 @@ def perturbed_texts(a: Answer) -> list[str]:
     candidates = [sp.Rational(3, 2) * terms[0] + sp.Add(*terms[1:]),   # a coefficient changed
                   sp.Add(*terms[1:]),                                 # a term dropped
                   expr + 1, 2 * expr + 1]                             # (for 0 or a constant)
-    # wrong by sympy, independently of the checkers under test
-    wrong = [plain(c) for c in candidates if sp.simplify(c - expr) != 0]
+    # wrong by sympy, independently of the checkers under test: far from the stored value at a point
+    # (a value that differs proves the formulas differ; sympy's simplify took a third of this test's time)
+    symbols = sorted(expr.free_symbols | set().union(*(c.free_symbols for c in candidates)), key=str)
+    wrong = [plain(c) for c in candidates if far_at_a_point(c, symbols, a)]
     return wrong[:2]
+
+
+def far_at_a_point(candidate: sp.Expr, symbols, a: Answer) -> bool:
+    """``candidate`` evaluated by sympy at one of the answer's points is 10 tolerances from its value."""
+    f = sp.lambdify(symbols, candidate, modules="math")
+    for point, value in zip(a.points, a.values):
+        try:
+            x = float(f(*(point[str(s)] for s in symbols)))
+        except (KeyError, ValueError, ZeroDivisionError):
+            continue
+        if math.isfinite(x) and abs(x - value) > 10 * (a.atol + a.rtol * abs(value)):
+            return True
+    return False
 
 
 def three_digits(x: float, scale: float) -> str:
