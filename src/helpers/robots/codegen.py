@@ -191,28 +191,6 @@ class CompiledMatrix:
 
         return evaluate
 
-    def bind_last(self, *rest):
-        """(x, y) -> f(x, y, *rest): the first two argument groups free (e.g. q and qd), the later
-        ones fixed in buffers of its own; a fresh flat array out."""
-        if len(rest) != len(self.sizes) - 2:
-            raise ValueError(f"expected {len(self.sizes) - 2} fixed argument groups, got {len(rest)}")
-        f = self.copy()
-        for k, values in enumerate(rest, start=2):
-            f.load(k, values)
-        x, y, out, call, pointers = f._inputs[0], f._inputs[1], f._out.reshape(-1), f._f, f._pointers
-
-        def evaluate(first, second) -> np.ndarray:
-            try:
-                x[:] = first
-                y[:] = second
-            except (ValueError, TypeError) as exc:
-                raise ValueError(f"arguments must be {f.sizes[0]} and {f.sizes[1]} numbers, got {first!r}, {second!r}") from exc
-            if call(*pointers):
-                raise ValueError(f"inputs must be finite, got {list(x)}, {list(y)} and {[list(a) for a in f._inputs[2:]]}")
-            return out.copy()
-
-        return evaluate
-
 
 class FlatMathMatrix:
     """f(*groups) -> matrix, by flat Python with ``math`` after cse (no compiler needed)."""

@@ -296,7 +296,7 @@ class CompiledDynamics:
         if compiler() is None:
             raise RuntimeError("no C compiler found (set $CC)")
         self.n, self.table, self.links, self.g0 = table.n, table, list(links), g0
-        self.qd, self.params, self._bound = tuple(qd), tuple(params), {}
+        self.qd, self.params, self._calls = tuple(qd), tuple(params), {}
         q, qd, params, n = tuple(table.q), tuple(qd), tuple(params), table.n
         data = lambda e, x: _c_data(table, links, e, x)  # noqa: E731
         sources = {
@@ -325,27 +325,44 @@ class CompiledDynamics:
         p = checks.finite_vector(p, len(self.params), "values") if self.params else []
         return (q, p) if qd is None else (q, checks.finite_vector(qd, self.n, "qd"), p)
 
-    def _with(self, name: str, p) -> Callable:
-        """The compiled function of q (of q and qd for c) for these parameter values, kept while they stay the same."""
-        key = tuple(p)
-        cached = self._bound.get(name)
-        if cached is None or cached[0] != key:
+    def _direct(self, name: str) -> Callable:
+        """The compiled function ``name`` called straight on its buffers: each argument copied in by
+        numpy (a wrong length or a non-number raises), the C code checks every entry finite. The
+        parameter values are copied only when they change: a tuple that is the one copied last time
+        (``RobotModel.param_values`` hands the same tuple back for the same values) is already there."""
+        if name not in self._calls:
             f = self._function(name)
-            cached = (key, f.bind_last(p) if name == "c" else f.bind_rest(p))
-            self._bound[name] = cached
-        return cached[1]
+            buffers, out, call, pointers = f._inputs, f._out, f._f, f._pointers
+            sizes, last = f.sizes, [None]  # the parameter tuple in the last buffer
+
+            def evaluate(*groups) -> np.ndarray:
+                *state, p = groups
+                for buffer, n, values in zip(buffers, sizes, state):
+                    buffer[:n] = values
+                if not (type(p) is tuple and p is last[0]):  # a tuple cannot have changed since
+                    last[0] = None
+                    buffers[-1][:sizes[-1]] = p
+                    last[0] = p
+                if call(*pointers):
+                    raise ValueError("inputs must be finite")
+                return out.copy()
+
+            self._calls[name] = evaluate
+        return self._calls[name]
 
     def M(self, q, p) -> np.ndarray:
+        """M(q) for parameter values ``p`` (a sequence in the order of ``params``); a ValueError that
+        names q or the values when either is of the wrong length or not finite."""
         try:
-            return self._with("M", p)(q)
-        except ValueError:
+            return self._direct("M")(q, p)
+        except (ValueError, TypeError):
             self._checked(q, p)
             raise
 
     def c(self, q, qd, p) -> np.ndarray:
         try:
-            return self._with("c", p)(q, qd)
-        except ValueError:
+            return self._direct("c")(q, qd, p).reshape(-1)
+        except (ValueError, TypeError):
             self._checked(q, p, qd)
             raise
 
@@ -354,7 +371,7 @@ class CompiledDynamics:
             self._checked(q, p)
             return np.zeros(self.n)
         try:
-            return self._with("g", p)(q).reshape(-1)
-        except ValueError:
+            return self._direct("g")(q, p).reshape(-1)
+        except (ValueError, TypeError):
             self._checked(q, p)
             raise

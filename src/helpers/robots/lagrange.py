@@ -89,6 +89,11 @@ def potential_energy_dh(table: DHTable, links: list[LinkInertia], g0: sp.Matrix)
     return sp.expand(U)
 
 
+def _entries(values):
+    """A copy of a sequence's entries to compare later (an array's bytes, a list's items)."""
+    return (values.dtype.str, values.shape, values.tobytes()) if isinstance(values, np.ndarray) else tuple(values)
+
+
 @dataclass
 class RobotModel:
     """The terms of M(q) qdd + c(q, qd) + g(q) = u, symbolic and lambdified.
@@ -181,11 +186,20 @@ class RobotModel:
             self._numeric[name] = sp.lambdify(args, expr, modules="numpy", cse=True)
         return self._numeric[name]
 
-    def param_values(self, values) -> list[float]:
-        """The parameter values in the order of ``params``, from a dict or a sequence; ValueError if any is missing or not finite."""
+    def param_values(self, values) -> tuple[float, ...]:
+        """The parameter values in the order of ``params``, from a dict or a sequence; ValueError if any
+        is missing or not finite. The same list, tuple or array with the same entries as on the last
+        call gives the same tuple back without checking again (the check of a 6R's 32 values took
+        three times as long as its compiled M)."""
         if not self.params:
-            return []
-        return checks.parameter_values(self.params, values)
+            return ()
+        last = self._numeric.get("param_values")
+        if last is not None and values is last[0] and _entries(values) == last[1]:
+            return last[2]
+        out = tuple(checks.parameter_values(self.params, values))
+        if isinstance(values, (list, tuple, np.ndarray)):
+            self._numeric["param_values"] = (values, _entries(values), out)
+        return out
 
     def checked_vector(self, x, name: str) -> np.ndarray:
         """``x`` as a float vector of n finite entries, or a ValueError that names it."""
