@@ -33,7 +33,7 @@ sys.path.insert(0, str(ROOT / "src"))
 
 from helpers.practice.pdf import browser, formula_boxes, open_offline, save_pdf  # noqa: E402
 from helpers.practice.render import FIT_DISPLAYS_JS, MIN_MATH_SCALE  # noqa: E402
-from helpers.ui.latex import split_tex  # noqa: E402
+from helpers.ui.latex import split_inline, split_tex  # noqa: E402
 
 #: The whole book typesets in about 100 s on the 2-core machine; this leaves room for a busy one.
 TIMEOUT_MS = 600_000
@@ -53,6 +53,8 @@ FIT_TABLES_JS = """function (minPercent) {
     }
   });
 }"""
+#: An inline formula of the one-page build (MyST's ``$...$``).
+INLINE_MATH = re.compile(r'<span class="math notranslate nohighlight">\\\((.*?)\\\)</span>', re.S)
 WIDGET_VIEW = re.compile(r'<script type="application/vnd\.jupyter\.widget-view\+json">(\{.*?\})</script>', re.S)
 PRINTABLE = "robotics2-book.html"
 STATE_KEY = "application/vnd.jupyter.widget-state+json"
@@ -125,13 +127,26 @@ def _broken(escaped_tex: str) -> str:
     return html.escape(split_tex(html.unescape(escaped_tex)), quote=False)
 
 
+def _inline_pieces(escaped_tex: str) -> str:
+    """An inline formula of the page (HTML-escaped TeX) as consecutive inline formulas, cut between its
+    top-level relations where it is too wide for a line of paper (``split_inline``), so the sentence can
+    wrap there."""
+    pieces = split_inline(html.unescape(escaped_tex))
+    if len(pieces) == 1:
+        return f'<span class="math notranslate nohighlight">\\({escaped_tex}\\)</span>'
+    return " ".join(f'<span class="math notranslate nohighlight">\\({html.escape(p, quote=False)}\\)</span>'
+                    for p in pieces)
+
+
 def printable(page: str, models: dict) -> str:
     """The one-page book for print: every displayed formula too wide for the A4 column broken into lines
     (``helpers.ui.latex.split_tex``: the book's pages and the notebooks' stored outputs are written for a
-    screen, where a long formula scrolls in its box), every stored widget view replaced by ``panel_figure``,
+    screen, where a long formula scrolls in its box), every long inline formula cut between its relations
+    into consecutive ones (``split_inline``), every stored widget view replaced by ``panel_figure``,
     and no search script (the one-page build has no index for it, and paper cannot be searched)."""
     page = page.replace('<script src="searchindex.js"></script>', "")  # the one-page build writes no search index
     page = DISPLAY_MATH.sub(lambda m: m.group(1) + r"\[" + _broken(m.group(2)) + r"\]" + m.group(3), page)
+    page = INLINE_MATH.sub(lambda m: _inline_pieces(m.group(1)), page)
     return WIDGET_VIEW.sub(lambda m: panel_figure(json.loads(m.group(1))["model_id"], models), page)
 
 

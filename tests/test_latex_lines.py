@@ -5,8 +5,8 @@ import re
 import pytest
 import sympy as sp
 
-from helpers.ui.latex import (LINE_WIDTH, displays, latex, long_sum_latex, signed_terms, split_lines, split_tex, tex_width,
-                              vector_latex)
+from helpers.ui.latex import (LINE_WIDTH, displays, entries_latex, latex, long_sum_latex, signed_terms, split_inline,
+                              split_lines, split_tex, tex_width, vector_latex)
 
 q = sp.symbols("q1:5", real=True)
 qd = sp.symbols("qd1:5", real=True)
@@ -122,3 +122,33 @@ def test_a_long_tuple_is_written_as_the_column_it_is():
         rf"\rho = \begin{{pmatrix}}{a} \\ {b} \\ d_{{2}} l_{{1}} m_{{2}}\end{{pmatrix}}"
     two = r"a = \left(b + c_{1}x_{2}y_{3}z_{4}w_{5}v_{6}u_{7}t_{8}\right) + \left(d_{1}x_{2}y_{3}z_{4}w_{5}v_{6}u_{7}t_{8}, e\right)"
     assert r"\begin{pmatrix}" not in split_tex(two)  # two groups side by side are not one tuple
+
+
+def test_a_wide_matrix_is_one_block_of_its_entries_each_broken_at_whole_terms():
+    short = sp.Matrix([qd[0], 0, qd[1]])
+    assert entries_latex("v", "v", short, q) == r"v = \left(\dot{q}_{1},\ 0,\ \dot{q}_{2}\right)^T"
+    A = sp.Matrix([[long_T(), -m[0] * sp.sin(q[1])], [-m[0] * sp.sin(q[1]), m[1]]])
+    block = entries_latex(r"\boldsymbol M", "M", A, q)
+    assert block.startswith(r"\begin{aligned} M_{11} &= ") and block.endswith(r"\end{aligned}")
+    rows = block.removeprefix(r"\begin{aligned} ").removesuffix(r" \end{aligned}").split(r" \\ ")
+    names = [r.split(" &= ")[0] for r in rows if " &= " in r]
+    assert names == ["M_{11}", "M_{12}", "M_{22}"]  # symmetric: the upper triangle only
+    assert r"M_{12} &= -m_{1} s_{2}" in block and r"M_{22} &= m_{2}" in block
+    continued = [r for r in rows if r.startswith(r"&\quad")]
+    assert continued and all(r[len(r"&\quad "):][0] in "+-" for r in continued)  # T's sum goes on over lines
+    assert all(tex_width(r.split("&= ")[-1].removeprefix("&")) <= LINE_WIDTH for r in rows)
+    m11 = " ".join([rows[0].split(" &= ")[1]] + [r.removeprefix(r"&\quad ") for r in continued])
+    assert m11 == one_line(long_sum_latex("M_{11}", long_T(), q)).split(" = ", 1)[1]
+    ac = entries_latex(r"\boldsymbol a", "a_{c2,%s}", sp.Matrix([long_T(), qd[0], 0]), q)
+    assert r"a_{c2,1} &= " in ac and r"a_{c2,2} &= \dot{q}_{1}" in ac and r"a_{c2,3} &= 0" in ac
+
+
+def test_a_long_inline_formula_is_cut_between_its_top_level_relations_only():
+    tex = (r"\nabla H(\boldsymbol q) = \frac1n\left(\frac{q_i - \bar q_i}{(q_{M,i} - q_{m,i})^2}\right)_i"
+           r" = (0.0265,\ -0.0239,\ 0.0212,\ -0.0358,\ -0.0212)")
+    assert split_inline(tex) == [r"\nabla H(\boldsymbol q)",
+                                 r"= \frac1n\left(\frac{q_i - \bar q_i}{(q_{M,i} - q_{m,i})^2}\right)_i",
+                                 r"= (0.0265,\ -0.0239,\ 0.0212,\ -0.0358,\ -0.0212)"]
+    assert split_inline("a = b") == ["a = b"]  # short: left whole
+    nested = r"\left(" + " + ".join(f"x_{{{i}}} = y_{{{i}}}" for i in range(12)) + r"\right)"
+    assert split_inline(nested) == [nested]  # every = inside the parentheses: nothing to cut

@@ -252,6 +252,22 @@ def signed_terms(expr, q) -> list[tuple[str, str]]:
     return out
 
 
+def _term_lines(pairs, width: float) -> list[str]:
+    """The (sign, tex) terms of a sum on lines of about ``width`` (``tex_width``), broken only between whole
+    terms; lines after the first start with ``\\quad ±``."""
+    first_sign, first = pairs[0]
+    lines, line = [], ("-" if first_sign == "-" else "") + first
+    for sign, tex in pairs[1:]:
+        candidate = f"{line} {sign} {tex}"
+        if tex_width(candidate) > width and line:
+            lines.append(line)
+            line = rf"\quad {sign} {tex}"
+        else:
+            line = candidate
+    lines.append(line)
+    return lines
+
+
 def split_lines(lhs: str, terms, width: float = LINE_WIDTH) -> str:
     """``lhs = t_1 ± t_2 ± ...`` in LaTeX, on as many lines as it takes to keep each line within about
     ``width`` characters of printed width (``tex_width``), broken only between whole terms, as an
@@ -265,16 +281,7 @@ def split_lines(lhs: str, terms, width: float = LINE_WIDTH) -> str:
         raise ValueError(f"terms must hold at least one term of {lhs!r}, got none")
     if any(sign not in "+-" or not isinstance(tex, str) or not tex.strip() for sign, tex in pairs):
         raise ValueError(f"terms of {lhs!r} must be LaTeX strings or (sign, LaTeX) with sign + or -, got {terms!r}")
-    first_sign, first = pairs[0]
-    lines, line = [], ("-" if first_sign == "-" else "") + first
-    for sign, tex in pairs[1:]:
-        candidate = f"{line} {sign} {tex}"
-        if tex_width(candidate) > width and line:
-            lines.append(line)
-            line = rf"\quad {sign} {tex}"
-        else:
-            line = candidate
-    lines.append(line)
+    lines = _term_lines(pairs, width)
     if len(lines) == 1:
         return f"{lhs} = {lines[0]}"
     return rf"\begin{{aligned}} {lhs} &= {lines[0]} " + "".join(rf"\\ &{l} " for l in lines[1:]) + r"\end{aligned}"
@@ -299,6 +306,31 @@ def displays(lhs: str, name: str, A, q, width: float = LINE_WIDTH) -> list[str]:
     symmetric = A.shape[0] == A.shape[1] and A == A.T
     return [long_sum_latex(f"{name}_{{{i + 1}{k + 1}}}", A[i, k], q, width)
             for i in range(A.shape[0]) for k in range(i if symmetric else 0, A.shape[1])]
+
+
+def entries_latex(lhs: str, name: str, A, q, width: float = LINE_WIDTH) -> str:
+    """The vector or matrix ``A`` as one displayed formula: ``lhs = A`` when it fits ``width``; otherwise its
+    entries one under the other in a single ``aligned`` block (``name_i`` or ``name_{ik}``, ``i <= k`` for a
+    symmetric matrix, as ``displays`` names them), an entry wider than ``width`` continued on lines of its
+    own, broken between whole terms. ``name`` may hold ``%s`` where the index goes (``a_{c2,%s}``), for a
+    name that has a subscript already. For a notebook's output: one formula, narrow enough for paper and a
+    phone, and the same on both."""
+    A = sp.Matrix(A)
+    whole = f"{lhs} = {latex(A, q)}"
+    if tex_width(whole) <= width:
+        return whole
+    label = (lambda index: name % index) if "%s" in name else (lambda index: f"{name}_{{{index}}}")
+    if A.shape[1] == 1 or A.shape[0] == 1:
+        cells = [(label(str(i + 1)), e) for i, e in enumerate(A)]
+    else:
+        symmetric = A.shape[0] == A.shape[1] and A == A.T
+        cells = [(label(f"{i + 1}{k + 1}"), A[i, k]) for i in range(A.shape[0])
+                 for k in range(i if symmetric else 0, A.shape[1])]
+    rows = []
+    for entry_name, entry in cells:
+        lines = _term_lines(signed_terms(entry, q), width)
+        rows.append(rf"{entry_name} &= {lines[0]}" + "".join(rf" \\ &{line}" for line in lines[1:]))
+    return r"\begin{aligned} " + r" \\ ".join(rows) + r" \end{aligned}"
 
 
 def vector_latex(lhs: str, v, q, width: float = LINE_WIDTH) -> tuple[str, bool]:
@@ -402,3 +434,20 @@ def _split_relations(tex: str, width: float) -> str:
     if len(terms) < 2 or not all(t for _, t in terms):
         return tex
     return split_lines(lhs, terms, width)
+
+
+def split_inline(tex: str, width: float = LINE_WIDTH) -> list[str]:
+    """An inline formula (in a sentence) wider than ``width`` (``tex_width``) as the pieces it can be cut
+    into between its top-level relations: ``a = b = c`` -> ``["a", "= b", "= c"]``, for a printer to set
+    as consecutive inline formulas, with a line break allowed between them (MathJax 3 never breaks inside
+    one, and a sentence cannot wrap a formula wider than the column). One piece, ``[tex]``, when it fits or
+    has no top-level relation; "top level": outside every brace, parenthesis and environment."""
+    tex = tex.strip()
+    if tex_width(tex) <= width:
+        return [tex]
+    cuts = [i for i, token in _top_level(tex) if token in ("=", r"\approx", r"\neq", r"\ne", r"\le", r"\ge")]
+    cuts = [i for i in cuts if tex[:i].strip()]
+    if not cuts:
+        return [tex]
+    pieces = [tex[a:b].strip() for a, b in zip([0] + cuts, cuts + [len(tex)])]
+    return [p for p in pieces if p]
