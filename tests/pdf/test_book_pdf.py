@@ -150,14 +150,7 @@ def test_every_formula_of_the_book_is_printed_at_85_percent_or_more(pdfs, editio
     assert not small, f"formulas below 85 % of the text size: {small[:10]}"
 
 
-# Known and not yet mended (issue 19, left open): in the worked notebooks, bare sympy matrices of Ex2 and
-# tables of Ex2 and Ex3 whose cells hold inline math that cannot break, a few single formulas
-# (r_1(t), the inline grad H), and long outputs of the further notebooks. Strict: once they fit, the
-# mark must go.
-KNOWN_WIDE = pytest.mark.xfail(strict=True, reason="worked notebooks still print some formulas wider than the column")
-
-
-@pytest.mark.parametrize("edition", [pytest.param("full", marks=KNOWN_WIDE), "practice"])
+@pytest.mark.parametrize("edition", ["full", "practice"])
 def test_every_formula_of_the_book_is_printed_whole(pdfs, edition):
     report = pdfs[edition][2]
     wide = [(round(b["width"]), b["tex"][:80]) for b in report if b["overflow"] > 0.5]
