@@ -5,7 +5,7 @@ import re
 import pytest
 import sympy as sp
 
-from helpers.ui.latex import (LINE_WIDTH, displays, entries_latex, latex, long_sum_latex, signed_terms, split_inline,
+from helpers.ui.latex import (LINE_WIDTH, displays, entries_display, entries_latex, latex, long_sum_latex, signed_terms, split_inline,
                               split_lines, split_tex, tex_width, vector_latex)
 
 q = sp.symbols("q1:5", real=True)
@@ -152,3 +152,12 @@ def test_a_long_inline_formula_is_cut_between_its_top_level_relations_only():
     assert split_inline("a = b") == ["a = b"]  # short: left whole
     nested = r"\left(" + " + ".join(f"x_{{{i}}} = y_{{{i}}}" for i in range(12)) + r"\right)"
     assert split_inline(nested) == [nested]  # every = inside the parentheses: nothing to cut
+
+
+def test_a_displayed_formula_keeps_its_mathematics_as_text():
+    """nbval compares a notebook's text outputs: the text of entries_display is the matrix itself."""
+    q1, q2 = sp.symbols("q1 q2")
+    shown = entries_display("p", "p", sp.Matrix([sp.cos(q1) + q2, 2 * q2]), (q1, q2))
+    assert repr(shown) == "Matrix([[q2 + cos(q1)], [2*q2]])"
+    assert shown._repr_latex_().startswith(r"$\displaystyle p = ")
+    assert sp.sympify(repr(shown).removeprefix("Matrix(").removesuffix(")")) == [[sp.cos(q1) + q2], [2 * q2]]

@@ -333,6 +333,25 @@ def entries_latex(lhs: str, name: str, A, q, width: float = LINE_WIDTH) -> str:
     return r"\begin{aligned} " + r" \\ ".join(rows) + r" \end{aligned}"
 
 
+@dataclass(frozen=True)
+class Shown:
+    """A formula for a notebook's output: typeset from ``tex`` (what IPython's ``Math`` shows), and as
+    text the expression itself, so that nbval compares the mathematics and not a placeholder."""
+    tex: str
+    text: str
+
+    def _repr_latex_(self) -> str:
+        return f"$\\displaystyle {self.tex}$"
+
+    def __repr__(self) -> str:
+        return self.text
+
+
+def entries_display(lhs: str, name: str, A, q, width: float = LINE_WIDTH) -> Shown:
+    """``entries_latex`` as a notebook output whose text form is the matrix ``A`` as sympy prints it."""
+    return Shown(entries_latex(lhs, name, A, q, width), f"Matrix({sp.sstr(sp.Matrix(A).tolist())})")
+
+
 def vector_latex(lhs: str, v, q, width: float = LINE_WIDTH) -> tuple[str, bool]:
     """``lhs = v`` for a column vector ``v``: as a transposed row, ``(a, b, c)^T``, and ``True`` when that fits
     ``width`` (it may stay inline in a sentence); else as a column (``pmatrix``, as narrow as its widest
