@@ -8,7 +8,8 @@ Puma 560 as published (``robots.published``: every parameter a number). For each
 
 * ``RobotModel.M_num``, ``c_num``, ``g_num``: what a user gets; for a ``from_dh`` model the
   straight-line C of ``robots.dynamics_code`` (the Jacobian form of Newton-Euler), checked inputs;
-* ``RobotModel.M_function``: the same M with the parameter values bound, for loops;
+* ``RobotModel.M_function``, ``c_function``, ``g_function``: the same with the parameter values
+  bound, for loops;
 * the lambdified expanded M (``lambdify(..., cse=True)``, the former M_num), no checks;
 * Pinocchio ``pin.crba`` (M), ``pin.rnea(q, qd, 0)`` on the model without gravity (c) and
   ``pin.computeGeneralizedGravity`` (g), called from Python;
@@ -60,15 +61,17 @@ def _case(name, table, links, g0, values: dict, q, qd, with_rtb: bool) -> dict:
     no_gravity.gravity = pin.Motion(np.zeros(3), np.zeros(3))
     data, data0, zero = pin_model.createData(), no_gravity.createData(), np.zeros(len(q))
     raw = sp.lambdify((model.q, model.params), model.M, modules="numpy", cse=True)
-    bound = model.M_function(p)
+    bound, bound_c, bound_g = model.M_function(p), model.c_function(p), model.g_function(p)
     paths = {
         "M_num (compiled, checked)": lambda: model.M_num(q, p),
         "M_function (compiled, values bound)": lambda: bound(q),
         "lambdified expanded M, bare function": lambda: raw(q, p),
         "Pinocchio pin.crba": lambda: pin.crba(pin_model, data, q),
         "c_num (compiled, checked)": lambda: model.c_num(q, qd, p),
+        "c_function (compiled, values bound)": lambda: bound_c(q, qd),
         "Pinocchio pin.rnea(q, qd, 0), no gravity": lambda: pin.rnea(no_gravity, data0, q, qd, zero),
         "g_num (compiled, checked)": lambda: model.g_num(q, p),
+        "g_function (compiled, values bound)": lambda: bound_g(q),
         "Pinocchio pin.computeGeneralizedGravity": lambda: pin.computeGeneralizedGravity(pin_model, data, q),
     }
     if with_rtb:
@@ -83,7 +86,9 @@ def _case(name, table, links, g0, values: dict, q, qd, with_rtb: bool) -> dict:
     for what, mine, theirs in (("M", "M_num (compiled, checked)", "Pinocchio pin.crba"),
                                ("M bound", "M_function (compiled, values bound)", "Pinocchio pin.crba"),
                                ("c", "c_num (compiled, checked)", "Pinocchio pin.rnea(q, qd, 0), no gravity"),
-                               ("g", "g_num (compiled, checked)", "Pinocchio pin.computeGeneralizedGravity")):
+                               ("c bound", "c_function (compiled, values bound)", "Pinocchio pin.rnea(q, qd, 0), no gravity"),
+                               ("g", "g_num (compiled, checked)", "Pinocchio pin.computeGeneralizedGravity"),
+                               ("g bound", "g_function (compiled, values bound)", "Pinocchio pin.computeGeneralizedGravity")):
         figures[f"{name}: {what} / Pinocchio"] = (figures[f"{name}: {mine}"][0] / figures[f"{name}: {theirs}"][0], "x")
     return figures
 

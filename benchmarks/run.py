@@ -42,6 +42,7 @@ SECTIONS = {
     "numeric": "bench_numeric",
     "generate": "bench_generate",
     "classset": "bench_classset",
+    "lab": "bench_lab",
 }
 
 
@@ -108,7 +109,9 @@ def targets(results: dict) -> list[dict]:
             for what, label, theirs in (("M(q) by M_num", "M_num (compiled, checked)", "Pinocchio pin.crba"),
                                         ("M(q) by M_function", "M_function (compiled, values bound)", "Pinocchio pin.crba"),
                                         ("c(q, qd) by c_num", "c_num (compiled, checked)", "Pinocchio pin.rnea(q, qd, 0), no gravity"),
-                                        ("g(q) by g_num", "g_num (compiled, checked)", "Pinocchio pin.computeGeneralizedGravity")):
+                                        ("c(q, qd) by c_function", "c_function (compiled, values bound)", "Pinocchio pin.rnea(q, qd, 0), no gravity"),
+                                        ("g(q) by g_num", "g_num (compiled, checked)", "Pinocchio pin.computeGeneralizedGravity"),
+                                        ("g(q) by g_function", "g_function (compiled, values bound)", "Pinocchio pin.computeGeneralizedGravity")):
                 add(f"issue 20: {robot}: {what}, within {limit}x of {theirs}", _value(n, f"{robot}: {label}"),
                     limit * _value(n, f"{robot}: {theirs}"), "us")
         for name in ("M_num", "c_num", "g_num"):
@@ -120,6 +123,9 @@ def targets(results: dict) -> list[dict]:
             add(f"one whole {name}", _value(g, name), 10.0, "s")
         for name in [k for k in g if k.endswith("median of 5")]:
             add(name, _value(g, name), 2.0, "s")
+    if "lab" in results:                           # issue 20, part 3
+        add("issue 20: JupyterLab keydown to the panel's first painted change, p95",
+            _value(results["lab"], "JupyterLab keydown to painted change: p95"), 50.0, "ms")
     if "classset" in results:                      # issue 19, on the 2-core machine
         c = results["classset"]
         add("issue 19: class set of 30 exams, no PDFs", _value(c, "class set of 30 exams, no PDFs"), 60.0, "s")

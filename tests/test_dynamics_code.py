@@ -117,6 +117,10 @@ def test_from_dh_models_use_the_compiled_code_and_agree_with_lambdify():
     (lambda m, p: m.M_num([0.1, 0.2], p), "q"),
     (lambda m, p: m.c_num(np.zeros(6), [0, 0, np.inf, 0, 0, 0], p), "qd"),
     (lambda m, p: m.g_num(np.zeros(6), [np.nan] * len(p)), "values"),
+    (lambda m, p: m.M_function(p)([0.1, 0.2]), "q"),
+    (lambda m, p: m.c_function(p)(np.zeros(6), [0, np.nan, 0, 0, 0, 0]), "qd"),
+    (lambda m, p: m.g_function(p)([np.inf] + [0] * 5), "q"),
+    (lambda m, p: m.c_function([np.nan] * len(p)), "values"),
 ])
 def test_bad_input_is_named(call, match):
     robot = puma_like_6r("simple")
@@ -134,3 +138,28 @@ def test_gravity_may_be_a_parameter():
     q = [0.4, 0.3, -0.8]
     np.testing.assert_allclose(model.g_num(q, [9.81]), fixed.g_num(q), rtol=0, atol=1e-12)
     np.testing.assert_allclose(model.g_num(q, [0.0]), np.zeros(3), rtol=0, atol=1e-15)
+
+
+def test_the_bound_functions_equal_pinocchio_and_follow_their_values():
+    """M_function, c_function, g_function of a from_dh model against CRBA, RNEA(q, qd, 0) without
+    gravity and Pinocchio's gravity, for two sets of values used in turn (each keeps its own)."""
+    table, links, values = puma_generic()
+    model = RobotModel.from_dh(table, links, G0)
+    rng = np.random.default_rng(11)
+    every = sorted(values, key=lambda s: s.name)  # Pinocchio takes every symbol, the model those that matter
+    sets = [{s: values[s] * scale for s in every} for scale in (1.0, 1.3)]
+    bound = [(model.M_function(v), model.c_function(v), model.g_function(v)) for v in sets]
+    builder = PinocchioBuilder(table, links, every)
+    worst = 0.0
+    for _ in range(10):
+        q, qd = rng.uniform(-2, 2, 6), rng.uniform(-2, 2, 6)
+        for v, (M, c, g) in zip(sets, bound):
+            p = [v[s] for s in model.params]
+            pin_model = builder.model([v[s] for s in every])
+            pin_model.gravity = pin.Motion(np.array(G0), np.zeros(3))
+            data = pin_model.createData()
+            g_ref = pin.computeGeneralizedGravity(pin_model, data, q)
+            c_ref = pin.rnea(pin_model, data, q, qd, np.zeros(6)) - g_ref
+            worst = max(worst, np.abs(M(q) - pin.crba(pin_model, data, q)).max(), np.abs(c(q, qd) - c_ref).max(),
+                        np.abs(g(q) - g_ref).max(), np.abs(model.M_num(q, p) - M(q)).max())
+    assert worst < 1e-10, worst

@@ -140,8 +140,32 @@ def lab_browser():
         yield chromium
 
 
+def keydown_timing(timings) -> dict:
+    """Median, p95 and max of the keydown-to-painted-change times, and the slowest moves."""
+    import statistics
+
+    ms = [t[-1] for t in timings]
+    return {"n": len(ms), "median": statistics.median(ms), "p95": statistics.quantiles(ms, n=20)[-1] if len(ms) > 1 else ms[0],
+            "max": max(ms), "target_p95_ms": 50.0,
+            "slowest": [f"{t[-1]:.1f} ms {t[0]} panel {t[1]} {t[2]}" for t in sorted(timings, key=lambda t: -t[-1])[:5]]}
+
+
 def pytest_terminal_summary(terminalreporter):
-    from test_live_panels import MOVES
+    import json
+
+    from test_live_panels import MOVES, TIMINGS
+    from webtest import ROOT
+
+    if TIMINGS:  # recorded, not asserted: benchmarks/bench_lab.py reads the file
+        out = keydown_timing(TIMINGS)
+        path = ROOT / "_build" / "live-timing.json"
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps(out, indent=1))
+        terminalreporter.section("keydown to the panel's first painted change (JupyterLab)")
+        terminalreporter.write_line(f"{out['n']} moves: median {out['median']:.1f} ms, p95 {out['p95']:.1f} ms, "
+                                    f"max {out['max']:.1f} ms (written to {path})")
+        for line in out["slowest"]:
+            terminalreporter.write_line("  " + line)
 
     if MOVES:
         terminalreporter.section("sliders moved live")

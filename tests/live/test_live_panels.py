@@ -104,6 +104,28 @@ READ_PANEL = """([i, k, expected]) => {
 }"""
 
 
+# Times one key press to the first visible change of the panel's output: the press (a capturing keydown
+# listener), the first mutation of the readout or the figure, then the next animation frame (painted).
+WATCH = """([i]) => {
+  const panel = window.jupyterapp.shell.currentWidget.content.node.querySelectorAll('.r2-panel')[i];
+  const watched = [panel.querySelector('.r2-readout'), panel.querySelector('img.widget-image')].filter(Boolean);
+  const t = window.__r2KeyToChange = {key: null, change: null, painted: null};
+  document.addEventListener('keydown', () => { if (t.key === null) t.key = performance.now(); }, {capture: true, once: true});
+  const observer = new MutationObserver(() => {
+    if (t.key === null || t.change !== null) return;
+    t.change = performance.now();
+    observer.disconnect();
+    requestAnimationFrame(() => { t.painted = performance.now(); });
+  });
+  watched.forEach(e => observer.observe(e, {subtree: true, childList: true, characterData: true, attributes: true}));
+  return watched.length;
+}"""
+KEY_TO_CHANGE = """() => { const t = window.__r2KeyToChange;
+  return t && t.key !== null && t.painted !== null ? t.painted - t.key : null; }"""
+#: (notebook, panel, slider, ms from keydown to the painted change), written to _build/live-timing.json
+TIMINGS: list[tuple[str, int, str, float]] = []
+
+
 def fmt(value) -> str:
     return f"{value:.6g}" if isinstance(value, (int, float)) else repr(value)
 
@@ -148,6 +170,7 @@ def move_and_check(page, index: int, move) -> list[str]:
     if before["readout"] != before["expected"]:
         return problems + [f"panel {index}: before any move, JupyterLab shows {text_of(before['readout'])!r} but "
                            f"the helpers in the test process compute {text_of(before['expected'])!r}"]
+    page.evaluate(WATCH, [index])
     page.locator('[data-r2-live="handle"]').press(move.key)
     deadline = time.monotonic() + ANSWER_TIMEOUT_MS / 1000
     after = before
@@ -160,6 +183,12 @@ def move_and_check(page, index: int, move) -> list[str]:
         return problems + [f"{where} ({move.key}): the readout did not change within {ANSWER_TIMEOUT_MS} ms "
                            f"(still {text_of(before['readout'])!r})"]
     MOVES.append(f"{where} ({move.key}): {text_of(before['readout'])[:70]!r} -> {text_of(after['readout'])[:70]!r}")
+    for _ in range(20):  # the frame after the change (it comes within a frame of the readout)
+        ms = page.evaluate(KEY_TO_CHANGE)
+        if ms is not None:
+            TIMINGS.append((page_name(page), index, move.name, ms))
+            break
+        page.wait_for_timeout(20)
     shown_text = (after["sliderText"] or "").replace("\u2212", "-")  # d3-format writes a minus sign U+2212
     if move.slider_text is not None and shown_text != move.slider_text:
         problems.append(f"{where}: the slider shows {after['sliderText']!r}, one step should give {move.slider_text!r}")

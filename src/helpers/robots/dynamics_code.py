@@ -350,6 +350,29 @@ class CompiledDynamics:
             self._calls[name] = evaluate
         return self._calls[name]
 
+    def bound(self, name: str, p) -> Callable:
+        """``name`` (M, c or g) with the parameter values ``p`` fixed, in buffers of its own: q -> M(q),
+        (q, qd) -> c(q, qd), q -> g(q), for loops. Wrong or non-finite inputs raise the ``ValueError``
+        of ``M``, ``c`` and ``g``, naming q or qd."""
+        f = self._function(name).copy()
+        f.load(len(f.sizes) - 1, p)
+        *free, _ = f._inputs
+        out, call, pointers = (f._out if name == "M" else f._out.reshape(-1)), f._f, f._pointers
+
+        def evaluate(*state) -> np.ndarray:
+            try:
+                for buffer, values in zip(free, state, strict=True):
+                    buffer[:] = values
+                if call(*pointers):
+                    raise ValueError("inputs must be finite")
+            except (ValueError, TypeError):
+                self._checked(state[0], p, *state[1:])
+                raise
+            return out.copy()
+
+        evaluate.function = f  # the C code reads every buffer of f, the bound values' too: keep them alive
+        return evaluate
+
     def M(self, q, p) -> np.ndarray:
         """M(q) for parameter values ``p`` (a sequence in the order of ``params``); a ValueError that
         names q or the values when either is of the wrong length or not finite."""

@@ -247,7 +247,7 @@ class RobotModel:
 
         fast = self.compiled() if prefer == "C" else None
         if fast is not None:  # the from_dh program
-            return fast._function("M").bind_rest(self.param_values(values))
+            return fast.bound("M", self.param_values(values))
         key = f"M_fast_{prefer}"
         if key not in self._numeric:
             self._numeric[key] = fast_matrix_function(self.M, (self.q, self.params), prefer)
@@ -263,12 +263,28 @@ class RobotModel:
         f = self._function("c", self.c, (self.q, self.qd, self.params))
         return np.array(f(self.checked_vector(q, "q"), self.checked_vector(qd, "qd"), p), dtype=float).reshape(-1)
 
+    def c_function(self, values=None) -> Callable[[np.ndarray, np.ndarray], np.ndarray]:
+        """(q, qd) -> c(q, qd) with the parameter values bound, for loops: the compiled code of a
+        ``from_dh`` model, else ``c_num``."""
+        p = self.param_values(values)
+        fast = self.compiled()
+        return fast.bound("c", p) if fast is not None else (lambda q, qd: self.c_num(q, qd, p))
+
     def g_num(self, q, values=None) -> np.ndarray:
         p = self.param_values(values)
         if (fast := self.compiled()) is not None:
             return fast.g(q, p)
         f = self._function("g", self.g, (self.q, self.params))
         return np.array(f(self.checked_vector(q, "q"), p), dtype=float).reshape(-1)
+
+    def g_function(self, values=None) -> Callable[[np.ndarray], np.ndarray]:
+        """q -> g(q) with the parameter values bound, for loops: the compiled code of a ``from_dh``
+        model (without gravity, zeros), else ``g_num``."""
+        p = self.param_values(values)
+        fast = self.compiled()
+        if fast is not None and fast._has_g:
+            return fast.bound("g", p)
+        return lambda q: self.g_num(q, p)
 
     def S_num(self, q, qd, values=None) -> np.ndarray:
         f = self._function("S", self.S, (self.q, self.qd, self.params))

@@ -1,0 +1,42 @@
+"""Issue 20: in JupyterLab, the time from a key press on a slider to the panel's first painted change.
+
+    python benchmarks/bench_lab.py
+
+It runs the classroom test (``tests/live/test_live_panels.py``: JupyterLab on 127.0.0.1, every
+exercise notebook run, each slider moved one step with the keyboard) in a process of its own. That
+test records, for every move, the time from the keydown (a capturing listener in the page) to the
+first animation frame after the readout or the figure changed (a MutationObserver), and writes them
+to ``_build/live-timing.json``; this module reads the file. The whole round trip is in it: the
+widget's message to the kernel, the panel's update in Python, the new PNG and readout back, and the
+browser's layout and paint. The target is a p95 under 50 ms.
+"""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+TIMING = ROOT / "_build" / "live-timing.json"
+
+
+def run() -> dict:
+    TIMING.unlink(missing_ok=True)
+    subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "tests/live/test_live_panels.py"],
+                   cwd=ROOT, check=True, capture_output=True, text=True)
+    t = json.loads(TIMING.read_text())
+    return {"JupyterLab keydown to painted change: moves": (t["n"], ""),
+            "JupyterLab keydown to painted change: median": (t["median"], "ms"),
+            "JupyterLab keydown to painted change: p95": (t["p95"], "ms"),
+            "JupyterLab keydown to painted change: max": (t["max"], "ms")}
+
+
+def main():
+    for name, (value, unit) in run().items():
+        print(f"{name:55s} {value:10.4g} {unit}")
+    print("slowest:", *json.loads(TIMING.read_text())["slowest"], sep="\n  ")
+
+
+if __name__ == "__main__":
+    main()
