@@ -122,10 +122,18 @@ def test_rejected_draws_are_counted_and_explained():
     assert 0 < sum(counts.values()) < 50
 
 
+def accepted_draw(seed: int):
+    """The first draw of ``seed``'s sequence that the family accepts (as ``run`` takes it)."""
+    rng = np.random.default_rng(seed)
+    for _ in range(200):
+        params = F.FAMILY.draw(rng)
+        if F.FAMILY.reject(params) is None:
+            return params
+    raise AssertionError(f"no accepted draw for seed {seed}")
+
+
 def test_degenerate_draws_are_rejected_with_a_reason():
-    base = F.FAMILY.draw(np.random.default_rng(0))
-    while F.FAMILY.reject(base) is not None:
-        base = F.FAMILY.draw(np.random.default_rng(0))
+    base = accepted_draw(0)
     stretched = dataclasses.replace(base, q=(0.3, 0.05))
     assert "singularity" in F.FAMILY.reject(stretched)
     far = dataclasses.replace(base, p_d=(5.0, 5.0))
@@ -135,8 +143,7 @@ def test_degenerate_draws_are_rejected_with_a_reason():
 
 
 def test_a_wrong_solution_fails_its_checks():
-    params = F.FAMILY.draw(np.random.default_rng(0))
-    assert F.FAMILY.reject(params) is None
+    params = accepted_draw(0)
     sol = F.FAMILY.solve(params)
     # the free-motion damping in place of the critical one in contact: the run is underdamped
     wrong = dataclasses.replace(sol, d_crit=2 * math.sqrt(params.normal[0] * params.normal[2]))
