@@ -18,10 +18,12 @@ from helpers.practice.check import Feedback, check
 from helpers.practice.families import MODULES
 from helpers.practice.pages import FIGURE_DPI, answer_hint, figure_alt
 from helpers.practice.render import markdown_html
+from helpers.practice.pages import SEEDS
 from helpers.practice.variant import Answer, Variant, generate, run
 
 DEMO = "demo"
-FIRST_SEEDS = {"ex1": 101, "ex2": 201, "ex3": 301, "ex4": 401, DEMO: 1}
+#: The seed a family opens with: its first practice page's (every family, ex5-ex8 too), 1 for the demo.
+FIRST_SEEDS = {**{key: seeds[0] for key, seeds in SEEDS.items()}, DEMO: 1}
 
 
 def available_families() -> list[str]:
