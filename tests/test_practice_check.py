@@ -263,6 +263,8 @@ def test_digits_count_against_the_largest_entry():
     ("4.5", "not correct: the sign is flipped"),
     ("-4.5 m", "not correct: this is in m; the answer is in N"),
     ("-4.5 N m", "not correct: this is in N m; the answer is in N"),
+    ("\u22124.5 N", "correct"), ("\u22129 \u00d7 0.5", "correct"), ("\u22129\u00b70.5", "correct"),  # − × ·
+    ("\u22124,5", "cannot read this: use a decimal point (0.5, not 0,5) at character 3"),  # positions kept
 ])
 def test_number_forms_and_units(typed, message):
     assert check(number_answer("f", "f", -4.5, "N"), typed).message == message
@@ -436,7 +438,9 @@ def test_the_page_gives_the_same_feedback():
     cases += [(answers[0], "m3(d_c3 - q3)^2 + (m_2 + m3)q2^2 + q2 dq1"), (answers[3], "4.5 N"),
               (answers[0], "m3(d_c3 - q3) + (m2 + m3)q2^2 + q2 qd1"), (answers[0], "-(m3(dc3 - q3)^2 + (m2 + m3)q2^2 + q2 qd1)"),
               (answers[1], "[0.166 0.337 -1.10 0.425] rad/s"), (answers[2], "1.5 1 0.2; 2 -0.5 1.1"),
-              (answers[2], "1.5, 2, 1, -0.5, 0.2, 1.1"), (answers[3], "-4.50 N"), (answers[4], "30")]
+              (answers[2], "1.5, 2, 1, -0.5, 0.2, 1.1"), (answers[3], "-4.50 N"), (answers[4], "30"),
+              (answers[3], "\u22124.50 N"), (answers[1], "[0.166 0.337 \u22121.10 0.425]"),
+              (answers[0], "m3\u00b7(d_c3 \u2212 q3)^2 + (m2 + m3)\u00d7q2^2 + q2\u22c5qd1"), (answers[4], "\u03c0/6")]
     request = [{"answer": page_answer_json(a), "text": t} for a, t in cases]
     out = subprocess.run([NODE, str(ROOT / "tests" / "practice_check_node.js"), str(ROOT / "assets" / "static" / "r2-practice.js"),
                           str(MATHJS)], input=json.dumps(request), capture_output=True, text=True, timeout=120, check=True)

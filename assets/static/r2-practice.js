@@ -613,6 +613,8 @@
     try {
       if (typeof text !== "string") throw cannotRead("expected text, got " + typeof text);
       if (text.length > MAX_LENGTH) throw cannotRead("the answer is longer than " + MAX_LENGTH + " characters");
+      // a typographic minus and multiplication signs (a phone's keyboard, a copy from the page), one for one
+      text = text.replace(/\u2212/g, "-").replace(/[\u00d7\u22c5\u00b7]/g, "*");
       if (answer.kind === "number") return checkNumber(answer, text);
       if (answer.kind === "vector") return checkVector(answer, text);
       return checkExpression(answer, text);

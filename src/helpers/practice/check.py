@@ -906,6 +906,16 @@ def reads_as_right(answer: Answer, entries: Sequence[float]) -> bool:
     return any(check(bare, text).verdict == "correct" for text in typed_forms(answer, entries))
 
 
+#: Characters a phone's keyboard or a copy from the page gives, read as what they mean (one for one, so
+#: that every position in a message stays the typed one): the minus sign, the multiplication signs.
+TYPOGRAPHIC = str.maketrans({"\u2212": "-", "\u00d7": "*", "\u22c5": "*", "\u00b7": "*"})
+
+
+def typographic(text: str) -> str:
+    """``text`` with a typographic minus (−) and multiplication signs (× ⋅ ·) as ``-`` and ``*``."""
+    return text.translate(TYPOGRAPHIC)
+
+
 def check(answer: Answer, text: str) -> Feedback:
     """The feedback on ``text`` typed as ``answer`` (never raises on what a student types)."""
     try:
@@ -913,6 +923,7 @@ def check(answer: Answer, text: str) -> Feedback:
             raise cannot_read(f"expected text, got {type(text).__name__}")
         if len(text) > MAX_LENGTH:
             raise cannot_read(f"the answer is longer than {MAX_LENGTH} characters")
+        text = typographic(text)
         if answer.kind == "number":
             return _check_number(answer, text)
         if answer.kind == "vector":
