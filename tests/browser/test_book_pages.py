@@ -1,7 +1,7 @@
 """Every page of the built book, in Chromium, served on 127.0.0.1 with every other host blocked.
 
 For each page (and once more opened as a file, as a student opens the book on a train: every page
-but the generated practice pages, of which one per family, see ``file_pages``):
+but the generated practice pages, of which one per family: ``webtest.one_practice_page_per_family``):
   - no request goes to another host, and no local request fails;
   - no console errors, no uncaught exceptions;
   - math is typeset (each math element holds a MathJax container, no MathJax error) and no raw TeX
@@ -24,7 +24,7 @@ from urllib.parse import unquote, urljoin
 
 import pytest
 
-from webtest import BOOK_HTML, OwnHostOnly, axe_source
+from webtest import BOOK_HTML, OwnHostOnly, axe_source, one_practice_page_per_family
 
 SKIP_DIRS = {"_static", "_sources", "_images", "_downloads", "vendor"}
 LOAD_TIMEOUT_MS = 30_000
@@ -44,21 +44,6 @@ def book_pages(folder: Path) -> list[str]:
 
 
 PAGES = book_pages(BOOK_HTML)
-
-
-def file_pages(pages: list[str]) -> list[str]:
-    """The pages opened as files: all but the generated practice pages, of which the first of each
-    family. Those are one template filled from data, each served page gets every check above, and
-    test_practice.py opens one per family from file:// to type, reload and restore answers; a page per
-    family here keeps each family's figure, math and script checked from disk (72 fewer page loads,
-    3.5 minutes of CI)."""
-    practice = re.compile(r"book/practice/(ex\d+)-\d+\.html")
-    first: dict[str, str] = {}
-    for page in pages:
-        m = practice.fullmatch(page)
-        if m:
-            first.setdefault(m.group(1), page)
-    return [page for page in pages if not practice.fullmatch(page) or page in first.values()]
 
 # Raw TeX that a reader would see: delimiters, environments and common commands outside typeset math.
 RAW_TEX = [
@@ -346,6 +331,6 @@ def test_page_served_on_localhost(page_path, book_server, browser, failures_dir)
                failures_dir / screenshot_name(page_path, "http"), axe=True)
 
 
-@pytest.mark.parametrize("page_path", file_pages(PAGES))
+@pytest.mark.parametrize("page_path", one_practice_page_per_family(PAGES))
 def test_page_opened_as_a_file(page_path, book_html, browser, failures_dir):
     check_page(browser, (book_html / page_path).as_uri(), None, failures_dir / screenshot_name(page_path, "file"))

@@ -1,4 +1,5 @@
-"""Every page fits its column, in a 1300 px window and on a 390 px phone.
+"""Every page fits its column on a 390 px phone, and in a 1300 px window (there, of the generated
+practice pages one per family).
 
 On each page of the built book, after MathJax and the widgets have rendered:
   - the page itself never scrolls sideways (document scrollWidth <= window width);
@@ -16,7 +17,7 @@ from pathlib import Path
 
 import pytest
 
-from webtest import BOOK_HTML, OwnHostOnly
+from webtest import BOOK_HTML, OwnHostOnly, one_practice_page_per_family
 
 SKIP_DIRS = {"_static", "_sources", "_images", "_downloads", "vendor"}
 WIDTHS = {"window-1300": (1300, 900), "phone-390": (390, 844)}
@@ -105,9 +106,15 @@ MEASURE = """(strict) => {
 }"""
 
 
+def cases(pages: list[str]) -> list[tuple[str, str]]:
+    """Every page on the phone; at 1300 px, every page but the generated practice pages, of which one
+    per family (``webtest.one_practice_page_per_family``: the wider column of one template)."""
+    wide = set(one_practice_page_per_family(pages))
+    return [(p, w) for p in pages for w in WIDTHS if w == "phone-390" or p in wide]
+
+
 @pytest.mark.skipif(not PAGES, reason=f"no built book at {BOOK_HTML}")
-@pytest.mark.parametrize("width", list(WIDTHS))
-@pytest.mark.parametrize("page_path", PAGES)
+@pytest.mark.parametrize("page_path, width", cases(PAGES))
 def test_page_fits_its_column(browser, book_server, failures_dir, page_path, width):
     w, h = WIDTHS[width]
     context = browser.new_context(viewport={"width": w, "height": h})
