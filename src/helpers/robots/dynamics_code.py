@@ -332,20 +332,35 @@ class CompiledDynamics:
         (``RobotModel.param_values`` hands the same tuple back for the same values) is already there."""
         if name not in self._calls:
             f = self._function(name)
-            buffers, out, call, pointers = f._inputs, f._out, f._f, f._pointers
-            sizes, last = f.sizes, [None]  # the parameter tuple in the last buffer
+            x, params, n_p = f._inputs[0], f._inputs[-1], f.sizes[-1]
+            out, call, pointers = f._out, f._f, f._pointers
+            last = None  # the parameter tuple in the buffer
 
-            def evaluate(*groups) -> np.ndarray:
-                *state, p = groups
-                for buffer, n, values in zip(buffers, sizes, state):
-                    buffer[:n] = values
-                if not (type(p) is tuple and p is last[0]):  # a tuple cannot have changed since
-                    last[0] = None
-                    buffers[-1][:sizes[-1]] = p
-                    last[0] = p
-                if call(*pointers):
-                    raise ValueError("inputs must be finite")
-                return out.copy()
+            if name == "c":
+                y = f._inputs[1]
+
+                def evaluate(q, qd, p) -> np.ndarray:
+                    nonlocal last
+                    x[:] = q
+                    y[:] = qd
+                    if not (type(p) is tuple and p is last):  # a tuple cannot have changed since
+                        last = None
+                        params[:n_p] = p
+                        last = p
+                    if call(*pointers):
+                        raise ValueError("inputs must be finite")
+                    return out.copy()
+            else:
+                def evaluate(q, p) -> np.ndarray:
+                    nonlocal last
+                    x[:] = q
+                    if not (type(p) is tuple and p is last):
+                        last = None
+                        params[:n_p] = p
+                        last = p
+                    if call(*pointers):
+                        raise ValueError("inputs must be finite")
+                    return out.copy()
 
             self._calls[name] = evaluate
         return self._calls[name]
@@ -356,19 +371,36 @@ class CompiledDynamics:
         of ``M``, ``c`` and ``g``, naming q or qd."""
         f = self._function(name).copy()
         f.load(len(f.sizes) - 1, p)
-        *free, _ = f._inputs
-        out, call, pointers = (f._out if name == "M" else f._out.reshape(-1)), f._f, f._pointers
+        x, out, call, pointers = f._inputs[0], (f._out if name == "M" else f._out.reshape(-1)), f._f, f._pointers
 
-        def evaluate(*state) -> np.ndarray:
-            try:
-                for buffer, values in zip(free, state, strict=True):
-                    buffer[:] = values
+        def failed(*state) -> None:
+            self._checked(state[0], p, *state[1:])  # raises the ValueError that names the input
+
+        if name == "c":
+            y = f._inputs[1]
+
+            def evaluate(q, qd) -> np.ndarray:
+                try:
+                    x[:] = q
+                    y[:] = qd
+                except (ValueError, TypeError):
+                    failed(q, qd)
+                    raise
                 if call(*pointers):
+                    failed(q, qd)
                     raise ValueError("inputs must be finite")
-            except (ValueError, TypeError):
-                self._checked(state[0], p, *state[1:])
-                raise
-            return out.copy()
+                return out.copy()
+        else:
+            def evaluate(q) -> np.ndarray:
+                try:
+                    x[:] = q
+                except (ValueError, TypeError):
+                    failed(q)
+                    raise
+                if call(*pointers):
+                    failed(q)
+                    raise ValueError("inputs must be finite")
+                return out.copy()
 
         evaluate.function = f  # the C code reads every buffer of f, the bound values' too: keep them alive
         return evaluate
