@@ -98,12 +98,19 @@ def _build(fig, result: PanelResult) -> dict:
     ax_V.yaxis.set_major_locator(LogLocator(numticks=5))
     ax_V.yaxis.set_minor_locator(NullLocator())
     ax.set_ylabel("rad")
-    ax.legend(ncol=4, fontsize=8, loc="lower right", bbox_to_anchor=(1.0, 1.0), frameon=False, borderaxespad=0.2)
+    legend = dict(ncol=4, fontsize=8, loc="lower right", frameon=False, borderaxespad=0.2)
+    ax.legend(bbox_to_anchor=(1.0, 1.0), **legend)  # in the axes for the layout
     ax_V.set_ylabel("$V(t)$")
     ax_V.set_xlabel("t [s]")
     ax.set_ylim(-1.0, 1.0)
     ax_V.set_ylim(*V_RANGE)
     fig.tight_layout()
+    # then the same legend in the figure, at the same place: it is drawn once with the figure's kept
+    # background, not again (7 ms of its mathtext) whenever the rad axis gets new limits
+    handles, labels = ax.get_legend_handles_labels()
+    ax.get_legend().remove()
+    top_right = ax.get_position()
+    fig.legend(handles, labels, bbox_to_anchor=(top_right.x1, top_right.y1), bbox_transform=fig.transFigure, **legend)
     return dict(axes=(ax, ax_V), V=V, settling=settling, **lines)
 
 
