@@ -336,6 +336,8 @@ class CompiledDynamics:
             out, call, pointers = f._out, f._f, f._pointers
             last = None  # the parameter tuple in the buffer
 
+            # one closure per signature, written out: a loop over the argument groups cost 0.6 us of a
+            # 2-3 us call (benchmarks/bench_numeric.py), so the two bodies repeat their last lines
             if name == "c":
                 y = f._inputs[1]
 
