@@ -1,4 +1,4 @@
-"""The generated fast M(q) (C through ctypes, or flat math Python) against independent references."""
+"""The generated fast M(q) (C as a CPython builtin, or flat math Python) against independent references."""
 import numpy as np
 import pytest
 import sympy as sp

@@ -163,3 +163,86 @@ def test_the_bound_functions_equal_pinocchio_and_follow_their_values():
             worst = max(worst, np.abs(M(q) - pin.crba(pin_model, data, q)).max(), np.abs(c(q, qd) - c_ref).max(),
                         np.abs(g(q) - g_ref).max(), np.abs(model.M_num(q, p) - M(q)).max())
     assert worst < 1e-10, worst
+
+
+def test_every_form_of_input_gives_pinocchio_s_numbers():
+    """The compiled builtins read a float array or a list in place and convert anything else; each
+    form of the same q, qd and values gives CRBA's M, RNEA's c and Pinocchio's g."""
+    table, links, values = rpr_robot()
+    model = RobotModel.from_dh(table, links, G0)
+    pin_model = PinocchioBuilder(table, links, ()).model([])
+    pin_model.gravity = pin.Motion(np.array(G0), np.zeros(3))
+    data = pin_model.createData()
+    q, qd = np.array([0.4, 0.25, -1.1]), np.array([0.7, -0.3, 1.2])
+    g_ref = pin.computeGeneralizedGravity(pin_model, data, q)
+    M_ref, c_ref = pin.crba(pin_model, data, q), pin.rnea(pin_model, data, q, qd, np.zeros(3)) - g_ref
+    M_ref = np.triu(M_ref) + np.triu(M_ref, 1).T  # crba fills the upper triangle
+    strided = np.zeros(6)
+    strided[::2] = q
+    forms = {"array": q, "list": q.tolist(), "tuple": tuple(q), "strided view": strided[::2],
+             "column": q.reshape(3, 1), "float32": q.astype(np.float32), "numpy scalars": list(q),
+             "read-only": np.frombuffer(q.tobytes())}
+    M_bound, c_bound, g_bound = model.M_function(), model.c_function(), model.g_function()
+    for name, x in forms.items():
+        tol = 1e-6 if name == "float32" else 1e-12
+        for M in (model.M_num(x), M_bound(x)):
+            np.testing.assert_allclose(M, M_ref, rtol=0, atol=tol, err_msg=name)
+        for c in (model.c_num(x, qd), c_bound(x, qd), model.c_num(q, x if name != "column" else qd)):
+            assert c.shape == (3,)
+        np.testing.assert_allclose(model.c_num(x, qd), c_ref, rtol=0, atol=tol * 10, err_msg=name)
+        np.testing.assert_allclose(g_bound(x), g_ref, rtol=0, atol=tol * 10, err_msg=name)
+    np.testing.assert_allclose(model.M_num([0, 0, 0]), model.M_num(np.zeros(3)), rtol=0, atol=0)  # integers
+
+
+@pytest.mark.parametrize("bad, named", [([0.1] * 5, "q must have 6 entries"), ([0.1, np.nan] * 3, "q must be finite"),
+                                        ([0.1, -np.inf] * 3, "q must be finite"), ("abcdef", "q must be numbers"),
+                                        ([0.1, None] * 3, "q must be"), ([[0.1] * 6] * 2, "q must have 6 entries")])
+def test_a_wrong_q_is_a_value_error_that_names_it_on_every_path(bad, named):
+    table, links, values = puma_generic()
+    model = RobotModel.from_dh(table, links, G0)
+    p = [values[s] for s in model.params]
+    qd = np.zeros(6)
+    cases = [lambda: model.M_num(bad, p), lambda: model.c_num(bad, qd, p), lambda: model.g_num(bad, p),
+             lambda: model.M_function(p)(bad), lambda: model.c_function(p)(bad, qd), lambda: model.g_function(p)(bad)]
+    for call in cases:
+        with pytest.raises(ValueError, match=named):
+            call()
+    with pytest.raises(ValueError, match="qd must"):
+        model.c_num(np.zeros(6), [np.nan] * 6, p)
+    with pytest.raises(ValueError, match="values"):
+        model.M_num(np.zeros(6), p[:-1])
+    with pytest.raises(ValueError, match="values"):
+        model.M_num(np.zeros(6), [True] + p[1:])
+    with pytest.raises(ValueError, match="values"):
+        model.g_num(np.zeros(6), [np.nan] + p[1:])
+
+
+def test_the_compiled_calls_keep_no_memory():
+    """A million calls of the C wrapper (new arrays, lists read in place, errors) hold no memory after."""
+    import gc
+    import tracemalloc
+
+    table, links, values = rpr_robot()
+    model = RobotModel.from_dh(table, links, G0)
+    q, qd = np.array([0.4, 0.25, -1.1]), [0.7, -0.3, 1.2]
+    M = model.M_function()
+
+    def calls(k):
+        for _ in range(k):
+            model.M_num(q)
+            M(q.tolist())
+            model.c_num(q, qd)
+            try:
+                M([0.0, np.nan, 0.0])
+            except ValueError:
+                pass
+
+    calls(1000)
+    gc.collect()
+    tracemalloc.start()
+    before = tracemalloc.get_traced_memory()[0]
+    calls(20000)
+    gc.collect()
+    grown = tracemalloc.get_traced_memory()[0] - before
+    tracemalloc.stop()
+    assert grown < 20000, grown  # 80,000 calls: a leak of one array a call would be megabytes

@@ -183,17 +183,20 @@ def test_fault_value_at_equals_value(fault):
 
 
 @needs_cc
-def test_codegen_bind_rest_without_copy_returns_its_buffer():
+def test_codegen_bind_rest_flat_gives_odeint_its_vector():
     import sympy as sp
 
     from helpers.robots.codegen import CompiledMatrix
 
     x, y, a = sp.symbols("x y a")
     f = CompiledMatrix(sp.Matrix([a * x + y, x * y]), ((x, y), (a,)))
-    copied, buffered = f.bind_rest([2.0]), f.bind_rest([2.0], copy=False)
-    first = buffered([1.0, 3.0])
-    np.testing.assert_array_equal(first, [5.0, 3.0])
-    np.testing.assert_array_equal(copied([1.0, 3.0]).ravel(), first)
-    assert buffered([2.0, 1.0]) is first and list(first) == [5.0, 2.0]  # overwritten by the next call
-    with pytest.raises(ValueError):
-        buffered([1.0, np.nan])
+    column, flat = f.bind_rest([2.0]), f.bind_rest([2.0], flat=True)
+    first = flat([1.0, 3.0])
+    assert first.shape == (2,) and column([1.0, 3.0]).shape == (2, 1)
+    np.testing.assert_array_equal(first, [2.0 * 1.0 + 3.0, 1.0 * 3.0])
+    np.testing.assert_array_equal(flat(np.array([2.0, 1.0])), [5.0, 2.0])
+    np.testing.assert_array_equal(first, [5.0, 3.0])  # a new array each call: the first is kept
+    with pytest.raises(ValueError, match="finite"):
+        flat([1.0, np.nan])
+    with pytest.raises(ValueError, match="argument 0 must be 2 numbers"):
+        flat([1.0])

@@ -122,12 +122,12 @@ class NumericClosedLoop:
         return np.array(self.sim._f(x.tolist(), self._p, self._gp, self._u))
 
     def compiled_rhs(self):
-        """(f(x), df/dx(x)) for these numbers, by the compiled C (output buffers reused: copy before the next call); None without a compiler."""
+        """(f(x), df/dx(x)) for these numbers, by the compiled C (vectors flat, for odeint); None without a compiler."""
         compiled = self.sim.compiled_field()
         if compiled is None:
             return None
         rest = (self.p, np.array(self._gp), self.u_0)
-        return tuple(g.bind_rest(*rest, copy=False) for g in compiled)
+        return tuple(g.bind_rest(*rest, flat=True) for g in compiled)
 
     def V(self, x) -> np.ndarray:
         """V(x) of the proof, plus U(q) - theta^T u_0 when there is gravity or a constant torque (V_g); x: (..., 4n)."""

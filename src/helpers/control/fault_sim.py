@@ -250,7 +250,7 @@ def simulate_lsoda(model: RobotModel, values, control: PDGravity, fault: Fault, 
     n = model.n
     q0, qd0, t = _checked_run(model, control, fault, q0, qd0, t_final, rate, rtol, atol)
     fixed = [*model.param_values(values), *control.Kp, *control.Kd, *control.q_d]
-    f, df = (m.bind_rest(fixed, copy=False) for m in compiled)
+    f, df = (m.bind_rest(fixed, flat=True) for m in compiled)
     moving = np.zeros(3 * n)  # (q, qd, u_f) at the time of the call
     fault_index, value_at = 2 * n + fault.joint, fault.value_at
 

@@ -4,10 +4,10 @@ sympy derives once; ``lambdify`` gives a numpy function that costs about 10 us a
 M(q), mostly numpy's array building. The same entries, after common-subexpression elimination
 (``sympy.cse``), can be written as
 
-* C (``sympy.ccode``), compiled once with the system C compiler into a shared library and called
-  through ``ctypes``: ``int f(const double *x_0, ..., double *out)``, one flat input array per
+* C (``sympy.ccode``): ``int f(const double *x_0, ..., double *out)``, one flat input array per
   argument group (e.g. q, then the parameters), the entries row by row into ``out``; it returns 1
-  when an input is not finite;
+  when an input is not finite. ``compile_function`` compiles it once with the system C compiler,
+  wrapped as a CPython extension: a builtin ``f(*groups) -> array``;
 * flat Python with ``math`` (``lambdify(modules="math")``), the fallback when no compiler is found.
 
 Both are exposed by ``fast_matrix_function`` with the same call: ``f(*groups) -> np.ndarray``.
@@ -15,7 +15,6 @@ Both are exposed by ``fast_matrix_function`` with the same call: ``f(*groups) ->
 """
 from __future__ import annotations
 
-import ctypes
 import hashlib
 import math
 import os
@@ -75,20 +74,22 @@ def _cache_dir() -> Path:
     return folder
 
 
-def compile_shared_library(source: str) -> Path:
-    """Compile C source to a shared library once (cached by the hash of the source); its path."""
+def compile_shared_library(source: str, flags: Sequence[str] = (), stem: str | None = None) -> Path:
+    """Compile C source to a shared library once (cached by the hash of the source); its path.
+    ``flags`` go to the compiler (e.g. include folders); ``stem`` names the file (an extension
+    module's file must carry the module's name)."""
     cc = compiler()
     if cc is None:
         raise RuntimeError("no C compiler found (set $CC)")
-    digest = hashlib.sha256(source.encode()).hexdigest()[:20]
+    digest = stem or "m_" + hashlib.sha256(source.encode()).hexdigest()[:20]
     folder = _cache_dir()
-    library = folder / f"m_{digest}.so"
+    library = folder / f"{digest}.so"
     if library.exists():
         return library
-    c_file = folder / f"m_{digest}_{os.getpid()}.c"
+    c_file = folder / f"{digest}_{os.getpid()}.c"
     c_file.write_text(source)
-    partial = folder / f"m_{digest}_{os.getpid()}.so"
-    result = subprocess.run([cc, "-O2", "-shared", "-fPIC", "-o", str(partial), str(c_file), "-lm"],
+    partial = folder / f"{digest}_{os.getpid()}.so"
+    result = subprocess.run([cc, "-O2", "-shared", "-fPIC", *flags, "-o", str(partial), str(c_file), "-lm"],
                             capture_output=True, text=True)
     c_file.unlink(missing_ok=True)
     if result.returncode != 0:
@@ -97,8 +98,103 @@ def compile_shared_library(source: str) -> Path:
     return library
 
 
+# A compiled function as a Python function of its own: the C above wrapped in a CPython extension.
+# ctypes costs about 1.2 us a call with its copies in and out (more than the 3R's whole M); a builtin
+# reads its arguments in place and writes its result straight into a new array, for about 0.1 us.
+_EXTENSION = r"""
+#define PY_SSIZE_T_CLEAN
+#define NPY_NO_DEPRECATED_API NPY_1_7_API_VERSION
+#include <Python.h>
+#include <numpy/arrayobject.h>
+
+/* x's n numbers: a float64 array of shape (n,) in place, else a list or tuple of Python numbers
+   copied into buffer. 0 when read; -1 (no exception set) for any other form or length. */
+static int read_numbers(PyObject *x, Py_ssize_t n, double *buffer, const double **numbers) {
+  if (PyArray_CheckExact(x)) {
+    PyArrayObject *a = (PyArrayObject *)x;
+    if (PyArray_TYPE(a) != NPY_DOUBLE || PyArray_NDIM(a) != 1 || PyArray_DIM(a, 0) != n || !PyArray_ISCARRAY_RO(a))
+      return -1;
+    *numbers = (const double *)PyArray_DATA(a);
+    return 0;
+  }
+  if (!PyList_CheckExact(x) && !PyTuple_CheckExact(x)) return -1;
+  if (PySequence_Fast_GET_SIZE(x) != n) return -1;
+  PyObject **items = PySequence_Fast_ITEMS(x);
+  for (Py_ssize_t i = 0; i < n; ++i) {
+    PyObject *item = items[i];
+    if (PyFloat_Check(item)) buffer[i] = PyFloat_AS_DOUBLE(item);
+    else if (PyLong_Check(item) && !PyBool_Check(item)) {
+      buffer[i] = PyLong_AsDouble(item);
+      if (buffer[i] == -1.0 && PyErr_Occurred()) { PyErr_Clear(); return -1; }
+    } else return -1;
+  }
+  *numbers = buffer;
+  return 0;
+}
+
+static PyObject *call(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+  static const Py_ssize_t sizes[] = {@SIZES@};
+  double buffer[@TOTAL@ + 1];
+  const double *x[@GROUPS@];
+  npy_intp dims[] = {@DIMS@};
+  if (nargs != @GROUPS@) return PyErr_Format(PyExc_TypeError, "@NAME@ takes %d arguments, got %zd", @GROUPS@, nargs);
+  for (Py_ssize_t k = 0, offset = 0; k < @GROUPS@; offset += sizes[k], ++k)
+    if (read_numbers(args[k], sizes[k], buffer + offset, &x[k]))
+      return PyErr_Format(PyExc_TypeError, "argument %zd of @NAME@ must be %zd numbers (a float array or a list)", k, sizes[k]);
+  PyObject *out = PyArray_SimpleNew(@NDIM@, dims, NPY_DOUBLE);
+  if (out == NULL) return NULL;
+  if (@NAME@(@ARGUMENTS@, (double *)PyArray_DATA((PyArrayObject *)out))) {
+    Py_DECREF(out);
+    PyErr_SetString(PyExc_ValueError, "inputs of @NAME@ must be finite");
+    return NULL;
+  }
+  return out;
+}
+
+static PyMethodDef methods[] = {{"@NAME@", (PyCFunction)(void (*)(void))call, METH_FASTCALL, "@NAME@(*groups) -> array"}, {NULL, NULL, 0, NULL}};
+static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "@MODULE@", NULL, -1, methods};
+PyMODINIT_FUNC PyInit_@MODULE@(void) { import_array(); return PyModule_Create(&module); }
+"""
+
+
+def _python_headers() -> list[str]:
+    """-I flags for Python's and numpy's C headers."""
+    import sysconfig
+
+    return [f"-I{sysconfig.get_paths()['include']}", f"-I{np.get_include()}"]
+
+
+def compile_function(source: str, name: str, sizes: Sequence[int], shape: tuple[int, ...]):
+    """``name(*groups) -> array of shape``: the C function ``int name(const double *x_0, ..., double
+    *out)`` of ``source`` (one group of ``sizes[k]`` numbers per argument, 1 returned for a non-finite
+    input) compiled with a CPython wrapper into an extension module, once (cached by the hash of the
+    source, Python's and numpy's versions). An argument is a float64 array of its size, read in place,
+    or a list or tuple of numbers; any other form or length raises TypeError, a non-finite entry
+    ValueError: the callers check and name their inputs on that path (``helpers.robots.checks``).
+    RuntimeError without a C compiler or the Python headers."""
+    import importlib.machinery
+    import importlib.util
+    import sys
+
+    fill = {"SIZES": ", ".join(str(n) for n in sizes), "TOTAL": str(sum(sizes)), "GROUPS": str(len(sizes)),
+            "DIMS": ", ".join(str(n) for n in shape), "NDIM": str(len(shape)), "NAME": name,
+            "ARGUMENTS": ", ".join(f"x[{k}]" for k in range(len(sizes)))}
+    wrapper = _EXTENSION
+    for key, value in fill.items():
+        wrapper = wrapper.replace(f"@{key}@", value)
+    versions = f"/* Python {sys.version.split()[0]}, numpy {np.__version__} */\n"
+    module = "r2_" + hashlib.sha256((versions + source + wrapper).encode()).hexdigest()[:20]
+    path = compile_shared_library(versions + source + wrapper.replace("@MODULE@", module), _python_headers(), module)
+    if module not in sys.modules:
+        loader = importlib.machinery.ExtensionFileLoader(module, str(path))
+        spec = importlib.util.spec_from_file_location(module, str(path), loader=loader)
+        sys.modules[module] = importlib.util.module_from_spec(spec)
+        loader.exec_module(sys.modules[module])
+    return getattr(sys.modules[module], name)
+
+
 class CompiledMatrix:
-    """f(*groups) -> matrix, by the compiled C function; inputs copied into fixed buffers."""
+    """f(*groups) -> matrix, by the compiled C function (a builtin of its own: ``compile_function``)."""
 
     kind = "C"
 
@@ -106,89 +202,48 @@ class CompiledMatrix:
         expr = sp.Matrix(expr)
         self.shape = expr.shape
         self.sizes = [len(g) for g in _groups(args)]
-        self.library_path = compile_shared_library(c_source(expr, args))
-        self._library = ctypes.CDLL(str(self.library_path))
-        self._f = self._library.f
-        self._f.restype = ctypes.c_int  # arguments: prebuilt c_void_p objects (faster than argtypes)
-        self._buffers()
+        self._f = compile_function(c_source(expr, args), "f", self.sizes, self.shape)
 
-    @classmethod
-    def from_library(cls, library: Path, name: str, shape: tuple[int, int], sizes: Sequence[int]) -> "CompiledMatrix":
-        """Function ``name`` of a compiled ``library`` with the same C signature (``int name(const
-        double *x_0, ..., double *out)``), its output of ``shape``, its argument groups of ``sizes``."""
-        f = object.__new__(cls)
-        f.shape, f.sizes, f.library_path = tuple(shape), list(sizes), library
-        f._library = ctypes.CDLL(str(library))
-        f._f = getattr(f._library, name)
-        f._f.restype = ctypes.c_int
-        f._buffers()
-        return f
-
-    def _buffers(self):
-        self._inputs = [np.zeros(max(n, 1)) for n in self.sizes]
-        self._out = np.zeros(self.shape)
-        self._pointers = [ctypes.c_void_p(a.ctypes.data) for a in (*self._inputs, self._out)]
-
-    def copy(self) -> "CompiledMatrix":
-        """The same compiled function with buffers of its own (for bound arguments)."""
-        other = object.__new__(CompiledMatrix)
-        other.__dict__.update(self.__dict__)
-        other._buffers()
-        return other
-
-    def load(self, k: int, values) -> None:
-        """Copy the argument group k into its buffer (checked: length)."""
-        n = self.sizes[k]
-        try:
-            self._inputs[k][:n] = values
-        except (ValueError, TypeError) as exc:
-            raise ValueError(f"argument {k} must be {n} numbers, got {values!r}") from exc
-
-    def evaluate_loaded(self) -> np.ndarray:
-        """Run the C function on the buffers (a fresh copy of the result)."""
-        if self._f(*self._pointers):
-            raise ValueError(f"inputs must be finite, got {[list(a) for a in self._inputs]}")
-        return self._out.copy()
-
-    def __call__(self, *groups) -> np.ndarray:
+    def checked(self, groups) -> list[np.ndarray]:
+        """Each argument group as a float array of its size, finite; else a ValueError that names it."""
         if len(groups) != len(self.sizes):
             raise ValueError(f"expected {len(self.sizes)} argument groups, got {len(groups)}")
-        for k, values in enumerate(groups):
-            self.load(k, values)
-        return self.evaluate_loaded()
-
-    def bind_rest(self, *rest, copy: bool = True):
-        """x -> f(x, *rest): the later argument groups fixed (in buffers of its own); the fast call.
-
-        With ``copy=False`` the call returns its own output buffer (a row or column as a flat array),
-        which the next call overwrites: for a caller that copies the result at once (scipy's ``odeint``).
-        """
-        if len(rest) != len(self.sizes) - 1:
-            raise ValueError(f"expected {len(self.sizes) - 1} fixed argument groups, got {len(rest)}")
-        f = self.copy()
-        for k, values in enumerate(rest, start=1):
-            f.load(k, values)
-        x, n, out, call, pointers = f._inputs[0], f.sizes[0], f._out, f._f, f._pointers
-        if not copy:
-            flat = out.reshape(-1) if 1 in out.shape else out  # a view of the buffer
-
-            def evaluate_into_buffer(values) -> np.ndarray:
-                x[:] = values
-                if call(*pointers):
-                    raise ValueError(f"inputs must be finite, got {list(x)} and {[list(a) for a in f._inputs[1:]]}")
-                return flat
-
-            return evaluate_into_buffer
-
-        def evaluate(values) -> np.ndarray:
+        arrays = []
+        for k, (values, n) in enumerate(zip(groups, self.sizes)):
             try:
-                x[:] = values
-            except (ValueError, TypeError) as exc:
-                raise ValueError(f"argument 0 must be {n} numbers, got {values!r}") from exc
-            if call(*pointers):
-                raise ValueError(f"inputs must be finite, got {list(x)} and {[list(a) for a in f._inputs[1:]]}")
-            return out.copy()
+                x = np.ascontiguousarray(np.asarray(values, dtype=float).reshape(-1))
+            except (ValueError, TypeError):
+                x = None
+            if x is None or x.shape != (n,):
+                raise ValueError(f"argument {k} must be {n} numbers, got {values!r}")
+            if not np.isfinite(x).all():
+                raise ValueError(f"inputs must be finite, got {list(x)} in argument {k}")
+            arrays.append(x)
+        return arrays
 
+    def __call__(self, *groups) -> np.ndarray:
+        try:
+            return self._f(*groups)
+        except (TypeError, ValueError):  # another form of input, or a wrong one: checked, converted
+            return self._f(*self.checked(groups))
+
+    def bind_rest(self, *rest, flat: bool = False):
+        """x -> f(x, *rest): the later argument groups fixed (checked once); the fast call. With
+        ``flat=True`` a vector comes back of shape (n,), as scipy's ``odeint`` wants it."""
+        rest = self.checked([np.zeros(self.sizes[0]), *rest])[1:]
+        f = self._f
+        if flat and 1 in self.shape:
+            def evaluate(x) -> np.ndarray:
+                try:
+                    return f(x, *rest).reshape(-1)
+                except (TypeError, ValueError):
+                    return f(*self.checked([x, *rest])).reshape(-1)
+        else:
+            def evaluate(x) -> np.ndarray:
+                try:
+                    return f(x, *rest)
+                except (TypeError, ValueError):
+                    return f(*self.checked([x, *rest]))
         return evaluate
 
 

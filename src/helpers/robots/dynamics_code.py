@@ -281,12 +281,14 @@ def c_function(name: str, groups: Sequence[Sequence[sp.Symbol]], compute: Callab
 
 
 class CompiledDynamics:
-    """M(q), c(q, qd) and g(q) of one DH robot by the algorithms above, as C compiled into one library.
+    """M(q), c(q, qd) and g(q) of one DH robot by the algorithms above, as compiled C functions.
 
     ``M(q, p)``, ``c(q, qd, p)``, ``g(q, p)`` take the parameter values ``p`` in the order of
-    ``params``; the inputs are checked in the compiled code (a wrong length or a non-finite entry
-    raises ``ValueError`` naming q, qd or the parameter values). It needs a C compiler
-    (``codegen.compiler``): without one, building it raises ``RuntimeError``.
+    ``params``; each is a Python builtin of its own (``codegen.compile_function``) that reads float
+    arrays and lists in place, so that a call costs about what Pinocchio's does. Inputs of another
+    form are converted and checked (a wrong length or a non-finite entry raises ``ValueError`` naming
+    q, qd or the parameter values). It needs a C compiler and Python's headers (``codegen``):
+    without them, building it raises ``RuntimeError``.
     """
 
     def __init__(self, table: DHTable, links: Sequence[LinkInertia], g0, qd: Sequence[sp.Symbol],
@@ -296,139 +298,78 @@ class CompiledDynamics:
         if compiler() is None:
             raise RuntimeError("no C compiler found (set $CC)")
         self.n, self.table, self.links, self.g0 = table.n, table, list(links), g0
-        self.qd, self.params, self._calls = tuple(qd), tuple(params), {}
+        self.qd, self.params = tuple(qd), tuple(params)
         q, qd, params, n = tuple(table.q), tuple(qd), tuple(params), table.n
         data = lambda e, x: _c_data(table, links, e, x)  # noqa: E731
         sources = {
             "M": ((q, params), (n, n), lambda e, x: [v for row in inertia_matrix(data(e, x)) for v in row]),
-            "c": ((q, qd, params), (n, 1), lambda e, x: velocity_terms(data(e, x), [x[s] for s in qd])),
+            "c": ((q, qd, params), (n,), lambda e, x: velocity_terms(data(e, x), [x[s] for s in qd])),
         }
         if g0 is not None:  # numbers, or expressions of the parameters (a symbol g0)
             g0 = list(sp.Matrix(g0))
-            sources["g"] = ((q, params), (n, 1),
+            sources["g"] = ((q, params), (n,),
                             lambda e, x: gravity_vector(data(e, x), [_c_value(v, e, x) for v in g0]))
         self._sources, self._f = sources, {}
         self._has_g = g0 is not None
 
-    def _function(self, name: str):
-        """The compiled function ``name`` (M, c or g), written and compiled on its first use."""
+    def _function(self, name: str) -> Callable:
+        """The compiled function ``name``: M(q, p), c(q, qd, p) or g(q, p) -> array, written and
+        compiled on its first use (so a call pays only for what it needs)."""
         if name not in self._f:
-            from helpers.robots.codegen import CompiledMatrix, compile_shared_library
+            from helpers.robots.codegen import compile_function
 
             groups, shape, compute = self._sources[name]
-            library = compile_shared_library(c_function(name, groups, compute))
-            self._f[name] = CompiledMatrix.from_library(library, name, shape, [len(g) for g in groups])
+            self._f[name] = compile_function(c_function(name, groups, compute), name, [len(g) for g in groups], shape)
         return self._f[name]
 
     def _checked(self, q, p, qd=None):
-        q = checks.finite_vector(q, self.n, "q")
-        p = checks.finite_vector(p, len(self.params), "values") if self.params else []
-        return (q, p) if qd is None else (q, checks.finite_vector(qd, self.n, "qd"), p)
-
-    def _direct(self, name: str) -> Callable:
-        """The compiled function ``name`` called straight on its buffers: each argument copied in by
-        numpy (a wrong length or a non-number raises), the C code checks every entry finite. The
-        parameter values are copied only when they change: a tuple that is the one copied last time
-        (``RobotModel.param_values`` hands the same tuple back for the same values) is already there."""
-        if name not in self._calls:
-            f = self._function(name)
-            x, params, n_p = f._inputs[0], f._inputs[-1], f.sizes[-1]
-            out, call, pointers = f._out, f._f, f._pointers
-            last = None  # the parameter tuple in the buffer
-
-            # one closure per signature, written out: a loop over the argument groups cost 0.6 us of a
-            # 2-3 us call (benchmarks/bench_numeric.py), so the two bodies repeat their last lines
-            if name == "c":
-                y = f._inputs[1]
-
-                def evaluate(q, qd, p) -> np.ndarray:
-                    nonlocal last
-                    x[:] = q
-                    y[:] = qd
-                    if not (type(p) is tuple and p is last):  # a tuple cannot have changed since
-                        last = None
-                        params[:n_p] = p
-                        last = p
-                    if call(*pointers):
-                        raise ValueError("inputs must be finite")
-                    return out.copy()
-            else:
-                def evaluate(q, p) -> np.ndarray:
-                    nonlocal last
-                    x[:] = q
-                    if not (type(p) is tuple and p is last):
-                        last = None
-                        params[:n_p] = p
-                        last = p
-                    if call(*pointers):
-                        raise ValueError("inputs must be finite")
-                    return out.copy()
-
-            self._calls[name] = evaluate
-        return self._calls[name]
-
-    def bound(self, name: str, p) -> Callable:
-        """``name`` (M, c or g) with the parameter values ``p`` fixed, in buffers of its own: q -> M(q),
-        (q, qd) -> c(q, qd), q -> g(q), for loops. Wrong or non-finite inputs raise the ``ValueError``
-        of ``M``, ``c`` and ``g``, naming q or qd."""
-        f = self._function(name).copy()
-        f.load(len(f.sizes) - 1, p)
-        x, out, call, pointers = f._inputs[0], (f._out if name == "M" else f._out.reshape(-1)), f._f, f._pointers
-
-        def failed(*state) -> None:
-            self._checked(state[0], p, *state[1:])  # raises the ValueError that names the input
-
-        if name == "c":
-            y = f._inputs[1]
-
-            def evaluate(q, qd) -> np.ndarray:
-                try:
-                    x[:] = q
-                    y[:] = qd
-                except (ValueError, TypeError):
-                    failed(q, qd)
-                    raise
-                if call(*pointers):
-                    failed(q, qd)
-                    raise ValueError("inputs must be finite")
-                return out.copy()
-        else:
-            def evaluate(q) -> np.ndarray:
-                try:
-                    x[:] = q
-                except (ValueError, TypeError):
-                    failed(q)
-                    raise
-                if call(*pointers):
-                    failed(q)
-                    raise ValueError("inputs must be finite")
-                return out.copy()
-
-        evaluate.function = f  # the C code reads every buffer of f, the bound values' too: keep them alive
-        return evaluate
+        """(q, p) or (q, qd, p) as contiguous float arrays (the form the compiled code reads in
+        place), or the ValueError that names the wrong input."""
+        q = np.ascontiguousarray(checks.finite_vector(q, self.n, "q"))
+        p = np.array(checks.parameter_values(self.params, p), dtype=float)
+        return (q, p) if qd is None else (q, np.ascontiguousarray(checks.finite_vector(qd, self.n, "qd")), p)
 
     def M(self, q, p) -> np.ndarray:
         """M(q) for parameter values ``p`` (a sequence in the order of ``params``); a ValueError that
         names q or the values when either is of the wrong length or not finite."""
+        f = self._function("M")
         try:
-            return self._direct("M")(q, p)
-        except (ValueError, TypeError):
-            self._checked(q, p)
-            raise
+            return f(q, p)
+        except (TypeError, ValueError):  # another form of input, or a wrong one: checked, converted
+            return f(*self._checked(q, p))
 
     def c(self, q, qd, p) -> np.ndarray:
+        f = self._function("c")
         try:
-            return self._direct("c")(q, qd, p).reshape(-1)
-        except (ValueError, TypeError):
-            self._checked(q, p, qd)
-            raise
+            return f(q, qd, p)
+        except (TypeError, ValueError):
+            return f(*self._checked(q, p, qd))
 
     def g(self, q, p) -> np.ndarray:
         if not self._has_g:
             self._checked(q, p)
             return np.zeros(self.n)
+        f = self._function("g")
         try:
-            return self._direct("g")(q, p).reshape(-1)
-        except (ValueError, TypeError):
-            self._checked(q, p)
-            raise
+            return f(q, p)
+        except (TypeError, ValueError):
+            return f(*self._checked(q, p))
+
+    def bound(self, name: str, p) -> Callable:
+        """``name`` (M, c or g) with the parameter values ``p`` fixed: q -> M(q), (q, qd) -> c(q, qd),
+        q -> g(q), for loops. Wrong or non-finite inputs raise the ``ValueError`` of ``M``, ``c``
+        and ``g``, naming q or qd."""
+        f, p = self._function(name), self._checked(np.zeros(self.n), p)[1]
+        if name == "c":
+            def evaluate(q, qd) -> np.ndarray:
+                try:
+                    return f(q, qd, p)
+                except (TypeError, ValueError):
+                    return f(*self._checked(q, p, qd))
+        else:
+            def evaluate(q) -> np.ndarray:
+                try:
+                    return f(q, p)
+                except (TypeError, ValueError):
+                    return f(*self._checked(q, p))
+        return evaluate

@@ -89,9 +89,7 @@ def potential_energy_dh(table: DHTable, links: list[LinkInertia], g0: sp.Matrix)
     return sp.expand(U)
 
 
-def _entries(values):
-    """A copy of a sequence's entries to compare later (an array's bytes, a list's items)."""
-    return (values.dtype.str, values.shape, values.tobytes()) if isinstance(values, np.ndarray) else tuple(values)
+_SEQUENCES = (list, tuple, np.ndarray)  # parameter values the compiled code reads (and checks) itself
 
 
 @dataclass
@@ -188,18 +186,8 @@ class RobotModel:
 
     def param_values(self, values) -> tuple[float, ...]:
         """The parameter values in the order of ``params``, from a dict or a sequence; ValueError if any
-        is missing or not finite. The same list, tuple or array with the same entries as on the last
-        call gives the same tuple back without checking again (the check of a 6R's 32 values took
-        three times as long as its compiled M)."""
-        if not self.params:
-            return ()
-        last = self._numeric.get("param_values")
-        if last is not None and values is last[0] and _entries(values) == last[1]:
-            return last[2]
-        out = tuple(checks.parameter_values(self.params, values))
-        if isinstance(values, (list, tuple, np.ndarray)):
-            self._numeric["param_values"] = (values, _entries(values), out)
-        return out
+        is missing or not finite."""
+        return tuple(checks.parameter_values(self.params, values)) if self.params else ()
 
     def checked_vector(self, x, name: str) -> np.ndarray:
         """``x`` as a float vector of n finite entries, or a ValueError that names it."""
@@ -230,9 +218,9 @@ class RobotModel:
 
     def M_num(self, q, values=None) -> np.ndarray:
         """M(q) for these parameter values: compiled code for a ``from_dh`` model, else lambdified."""
+        if (fast := self.compiled()) is not None:  # a sequence goes to the compiled code as it is
+            return fast.M(q, values if isinstance(values, _SEQUENCES) else self.param_values(values))
         p = self.param_values(values)
-        if (fast := self.compiled()) is not None:
-            return fast.M(q, p)
         f = self._function("M", self.M, (self.q, self.params))
         return np.array(f(self.checked_vector(q, "q"), p), dtype=float)
 
@@ -257,9 +245,9 @@ class RobotModel:
         return lambda q: f(q, p)
 
     def c_num(self, q, qd, values=None) -> np.ndarray:
-        p = self.param_values(values)
         if (fast := self.compiled()) is not None:
-            return fast.c(q, qd, p)
+            return fast.c(q, qd, values if isinstance(values, _SEQUENCES) else self.param_values(values))
+        p = self.param_values(values)
         f = self._function("c", self.c, (self.q, self.qd, self.params))
         return np.array(f(self.checked_vector(q, "q"), self.checked_vector(qd, "qd"), p), dtype=float).reshape(-1)
 
@@ -271,9 +259,9 @@ class RobotModel:
         return fast.bound("c", p) if fast is not None else (lambda q, qd: self.c_num(q, qd, p))
 
     def g_num(self, q, values=None) -> np.ndarray:
-        p = self.param_values(values)
         if (fast := self.compiled()) is not None:
-            return fast.g(q, p)
+            return fast.g(q, values if isinstance(values, _SEQUENCES) else self.param_values(values))
+        p = self.param_values(values)
         f = self._function("g", self.g, (self.q, self.params))
         return np.array(f(self.checked_vector(q, "q"), p), dtype=float).reshape(-1)
 
