@@ -153,8 +153,7 @@ def test_a_wrong_solution_fails_its_checks():
     wrong = dataclasses.replace(sol, x_ss=np.array(params.p_d), tau_force=sol.tau_force + 0.5)
     failed = {c.name for c in F.FAMILY.verify(params, wrong) if not c.passed}
     assert {"simulated rest position and force", "closed loop with force measurement"} <= failed
-    bad = F.ImpedanceFamily()
-    bad.solve = lambda p: wrong
+    bad = dataclasses.replace(F.FAMILY, solve=lambda p: wrong)
     with pytest.raises(UnverifiedVariant):
         run(bad, 0, params=params)
 

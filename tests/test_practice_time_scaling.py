@@ -151,8 +151,7 @@ def test_a_wrong_solution_fails_its_checks():
     wrong = dataclasses.replace(sol, scaling=dataclasses.replace(sc, T_star=sc.T_star * 1.01))
     failed = {c.name for c in F.FAMILY.verify(params, wrong) if not c.passed}
     assert {"T* vs a bisection on T", "binding joint touches its bound at t*"} <= failed
-    bad = F.TimeScalingFamily()
-    bad.solve = lambda p: wrong
+    bad = dataclasses.replace(F.FAMILY, solve=lambda p: wrong)
     with pytest.raises(UnverifiedVariant):
         run(bad, 3, params=params)
 

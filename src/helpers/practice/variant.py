@@ -140,6 +140,18 @@ class Family(Protocol):
     def variant(self, seed: int, params: Any, solution: Any, checks: Sequence[Check]) -> Variant: ...
 
 
+@dataclass(frozen=True)
+class FamilyOf:
+    """A ``Family`` made of a module's five functions, for a family written as functions (ex6, ex8)."""
+    key: str
+    title: str
+    draw: Callable[[np.random.Generator], Any]
+    reject: Callable[[Any], str | None]
+    solve: Callable[[Any], Any]
+    verify: Callable[[Any, Any], Sequence[Check]]
+    variant: Callable[[int, Any, Any, Sequence[Check]], Variant]
+
+
 class UnverifiedVariant(RuntimeError):
     """A variant whose independent check failed: it is never shown."""
 

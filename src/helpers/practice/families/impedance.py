@@ -43,7 +43,7 @@ from helpers.control import impedance as imp
 from helpers.control.impedance_sim import Gains, fitted_double_root, simulate_contact
 from helpers.practice.check import reads_as_right
 from helpers.practice.families._markdown import column, matrix, num, row
-from helpers.practice.variant import Check, Variant, number_answer, vector_answer, with_mistakes
+from helpers.practice.variant import Check, FamilyOf, Variant, number_answer, vector_answer, with_mistakes
 from helpers.robots import two_link
 from helpers.robots.catalog import planar_2r
 from helpers.robots.pinocchio_model import PinocchioBuilder, crba_M
@@ -603,30 +603,14 @@ def draw_figure(fig, params: Params) -> None:
     ax.legend(loc="best", fontsize=7, framealpha=0.9)
 
 
-class ImpedanceFamily:
-    key = KEY
-    title = TITLE
+def _variant(seed: int, params: Params, solution: Solution, checks) -> Variant:
+    def figure(fig):
+        draw_figure(fig, params)
 
-    def draw(self, rng: np.random.Generator) -> Params:
-        return _draw(rng)
-
-    def reject(self, params: Params) -> str | None:
-        return _reject(params)
-
-    def solve(self, params: Params) -> Solution:
-        return _solve(params)
-
-    def verify(self, params: Params, solution: Solution) -> list[Check]:
-        return _verify(params, solution)
-
-    def variant(self, seed: int, params: Params, solution: Solution, checks) -> Variant:
-        def figure(fig):
-            draw_figure(fig, params)
-
-        figure.alt = figure_alt(params)
-        return Variant(KEY, seed, title(params), data(params, solution), statement(params, solution),
-                       solution_text(params, solution, checks), _answers(params, solution), tuple(checks),
-                       draw_figure=figure)
+    figure.alt = figure_alt(params)
+    return Variant(KEY, seed, title(params), data(params, solution), statement(params, solution),
+                   solution_text(params, solution, checks), _answers(params, solution), tuple(checks),
+                   draw_figure=figure)
 
 
-FAMILY = ImpedanceFamily()
+FAMILY = FamilyOf(KEY, TITLE, _draw, _reject, _solve, _verify, _variant)

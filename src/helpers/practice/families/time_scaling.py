@@ -33,7 +33,7 @@ import pinocchio as pin
 from helpers.control import time_scaling as ts
 from helpers.practice.families import fault
 from helpers.practice.families._markdown import num, row
-from helpers.practice.variant import Check, Variant, number_answer, vector_answer, with_mistakes
+from helpers.practice.variant import Check, FamilyOf, Variant, number_answer, vector_answer, with_mistakes
 from helpers.robots.pinocchio_model import PinocchioBuilder
 
 KEY = "ex6"
@@ -347,28 +347,12 @@ def _verify(params: Params, sol: Solution) -> list[Check]:
 # ---------------------------------------------------------------------------------------------------
 # The family
 # ---------------------------------------------------------------------------------------------------
-class TimeScalingFamily:
-    key = KEY
-    title = TITLE
-
-    def draw(self, rng: np.random.Generator) -> Params:
-        return _draw(rng)
-
-    def reject(self, params: Params) -> str | None:
-        return _reject(params)
-
-    def solve(self, params: Params) -> Solution:
-        return _solve(params)
-
-    def verify(self, params: Params, solution: Solution) -> list[Check]:
-        return _verify(params, solution)
-
-    def variant(self, seed: int, params: Params, solution: Solution, checks) -> Variant:
-        return Variant(KEY, seed, title(params), data(params), statement(params), solution_text(params, solution, checks),
-                       _answers(params, solution), tuple(checks), draw_figure=lambda fig: draw_figure(fig, params))
+def _variant(seed: int, params: Params, solution: Solution, checks) -> Variant:
+    return Variant(KEY, seed, title(params), data(params), statement(params), solution_text(params, solution, checks),
+                   _answers(params, solution), tuple(checks), draw_figure=lambda fig: draw_figure(fig, params))
 
 
-FAMILY = TimeScalingFamily()
+FAMILY = FamilyOf(KEY, TITLE, _draw, _reject, _solve, _verify, _variant)
 
 
 def title(params: Params) -> str:
