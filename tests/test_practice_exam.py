@@ -64,6 +64,30 @@ def test_markdown_keeps_math_as_tex_for_mathjax():
     assert "$" not in html
 
 
+def test_each_formula_is_wrapped_once_and_no_div_sits_in_a_paragraph():
+    from html.parser import HTMLParser
+
+    class Elements(HTMLParser):
+        def __init__(self):
+            super().__init__()
+            self.open, self.wrapped, self.div_in_p = [], [], 0
+
+        def handle_starttag(self, tag, attrs):
+            self.div_in_p += tag == "div" and "p" in self.open
+            self.open.append(tag)
+
+        def handle_endtag(self, tag):
+            self.open.pop()
+
+        def handle_data(self, data):
+            if "\\(" in data or "\\[" in data:
+                self.wrapped.append(len(self.open) - self.open.index("p") - 1 if "p" in self.open else len(self.open))
+
+    parsed = Elements()
+    parsed.feed(markdown_html("In a line $a$ and $$b$$ too.\n\n$$c$$\n"))
+    assert parsed.wrapped == [1, 1, 1] and parsed.div_in_p == 0, (parsed.wrapped, parsed.div_in_p)
+
+
 def test_markdown_needs_text():
     with pytest.raises(ValueError, match="text"):
         markdown_html(None)

@@ -18,24 +18,25 @@ from mdit_py_plugins.amsmath import amsmath_plugin
 from mdit_py_plugins.dollarmath import dollarmath_plugin
 
 
-def _math(content: str, options: dict) -> str:
+def _tex(content: str, display: bool) -> str:
+    """The TeX between MathJax's delimiters, HTML-escaped."""
     tex = html.escape(content.strip(), quote=False)
-    if options.get("display_mode"):
-        return f'<span class="math display">\\[{tex}\\]</span>'
-    return f'<span class="math inline">\\({tex}\\)</span>'
-
-
-def _math_block(content: str, options: dict) -> str:
-    return f'<div class="math display">\\[{html.escape(content.strip(), quote=False)}\\]</div>\n'
+    return f"\\[{tex}\\]" if display else f"\\({tex}\\)"
 
 
 @lru_cache(maxsize=1)
 def _parser() -> MarkdownIt:
     md = MarkdownIt("commonmark", {"html": False}).enable("table")
-    md.use(dollarmath_plugin, double_inline=True, renderer=_math, allow_labels=False)
+    md.use(dollarmath_plugin, double_inline=True, allow_labels=False)
     md.use(amsmath_plugin)
-    # A $$...$$ block (its own paragraph) gets a <div>, an inline one a <span>.
-    md.add_render_rule("math_block", lambda self, tokens, idx, options, env: _math_block(tokens[idx].content, {}))
+    # Each formula wrapped once: $...$ in a span, $$...$$ inside a paragraph in a span too (a <div>
+    # may not sit in a <p>), a $$...$$ block (its own paragraph) in a div.
+    wrap = {"math_inline": ('<span class="math inline">', False, "</span>"),
+            "math_inline_double": ('<span class="math display">', True, "</span>"),
+            "math_block": ('<div class="math display">', True, "</div>\n")}
+    for rule, (start, display, end) in wrap.items():
+        md.add_render_rule(rule, lambda self, tokens, idx, options, env, start=start, display=display, end=end:
+                           start + _tex(tokens[idx].content, display) + end)
     return md
 
 
