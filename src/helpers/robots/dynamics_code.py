@@ -329,31 +329,26 @@ class CompiledDynamics:
         p = np.array(checks.parameter_values(self.params, p), dtype=float)
         return (q, p) if qd is None else (q, np.ascontiguousarray(checks.finite_vector(qd, self.n, "qd")), p)
 
+    def _call(self, name: str, q, p, qd=None) -> np.ndarray:
+        f = self._function(name)
+        try:
+            return f(q, p) if qd is None else f(q, qd, p)
+        except (TypeError, ValueError):  # another form of input, or a wrong one: checked, converted
+            return f(*self._checked(q, p, qd))
+
     def M(self, q, p) -> np.ndarray:
         """M(q) for parameter values ``p`` (a sequence in the order of ``params``); a ValueError that
         names q or the values when either is of the wrong length or not finite."""
-        f = self._function("M")
-        try:
-            return f(q, p)
-        except (TypeError, ValueError):  # another form of input, or a wrong one: checked, converted
-            return f(*self._checked(q, p))
+        return self._call("M", q, p)
 
     def c(self, q, qd, p) -> np.ndarray:
-        f = self._function("c")
-        try:
-            return f(q, qd, p)
-        except (TypeError, ValueError):
-            return f(*self._checked(q, p, qd))
+        return self._call("c", q, p, qd)
 
     def g(self, q, p) -> np.ndarray:
         if not self._has_g:
             self._checked(q, p)
             return np.zeros(self.n)
-        f = self._function("g")
-        try:
-            return f(q, p)
-        except (TypeError, ValueError):
-            return f(*self._checked(q, p))
+        return self._call("g", q, p)
 
     def bound(self, name: str, p) -> Callable:
         """``name`` (M, c or g) with the parameter values ``p`` fixed: q -> M(q), (q, qd) -> c(q, qd),
