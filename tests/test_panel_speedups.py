@@ -59,10 +59,18 @@ def ex1_panel():
     return _ex1_panel()
 
 
+def ex2_nominal_panel():
+    from helpers.exams.june2024.ex2 import exam_task
+    from helpers.exams.june2024.ex2_panels import nominal_panel
+
+    return nominal_panel(exam_task())
+
+
 @pytest.mark.parametrize("build, moves", [
     (ex3_panel.build_panel, [("theta_d1", 2.5), ("K_D", 1.0), ("theta_d1", 0.8)]),
     (ex4_fault.build_panel, [("size", -4.0), ("shape", "sinusoid"), ("size", 2.0), ("k1", 30.0)]),
-    (ex1_panel, [("a2", 0.9), ("q2", 2.0), ("a2", 0.5)]),
+    (ex1_panel, [("a2", 0.9), ("q2", 2.0), ("a2", 0.5), ("m1", 6.0), ("q3", 0.5)]),
+    (ex2_nominal_panel, [("beta", 12.0), ("d", 2.5), ("beta", 3.0)]),
 ])
 def test_kept_axes_and_background_give_the_full_picture(build, moves):
     panel = build()
@@ -197,3 +205,54 @@ def test_codegen_bind_rest_without_copy_returns_its_buffer():
     assert buffered([2.0, 1.0]) is first and list(first) == [5.0, 2.0]  # overwritten by the next call
     with pytest.raises(ValueError):
         buffered([1.0, np.nan])
+
+
+def test_an_artist_on_top_is_drawn_once_per_view_and_hides_what_moves_under_it(monkeypatch):
+    import ipywidgets as widgets
+    from matplotlib.legend import Legend
+
+    from helpers.ui.panel import on_top
+
+    def build(fig, r):
+        ax = fig.add_subplot()
+        ax.set(xlim=(0, 10), ylim=(0, 10))
+        (line,) = ax.plot([0, 10], [r, r], lw=6, color="red")
+        line.set_animated(True)
+        ax.plot([], [], color="blue", label="a still blue line")
+        on_top(ax.legend(loc="lower right", framealpha=1.0))
+        return dict(axes=ax, line=line)
+
+    x = widgets.FloatSlider(value=8.0, min=0, max=10, step=0.5)
+    panel = Panel({"x": x}, lambda x: x, persistent_draw(build, lambda a, r: a["line"].set_ydata([r, r])), str,
+                  alt="a horizontal red line at height x")
+    panel.widget()
+    assert_same_picture(panel)  # the line far above the legend: as a full render
+    drawn = []
+    original = Legend.draw
+    monkeypatch.setattr(Legend, "draw", lambda self, renderer: (drawn.append(self), original(self, renderer))[1])
+    legend = panel.figure.axes[0].get_legend()
+    box = legend.legendPatch.get_window_extent(panel.figure.canvas.get_renderer())
+    for value in (7.0, 6.5):
+        x.value = value
+    assert drawn == []  # kept as pixels, not drawn again
+    x.value = 0.5  # the line passes under the legend: the legend's middle shows the legend, not red
+    shown = pixels(panel.image.value)
+    y = panel.figure.axes[0].transData.transform((0.0, 0.5))[1]
+    assert box.y0 + 2 < y < box.y1 - 2
+    row = shown.shape[0] - 1 - int(y)
+    assert not (shown[row, int(box.x0) + 3:int(box.x1) - 3] == [255, 0, 0]).all(axis=1).any()
+    assert (shown[row, 5:int(box.x0) - 5] == [255, 0, 0]).all(axis=1).any()  # and red beside it
+
+
+def test_a_picture_key_skips_the_draw_when_the_picture_stays():
+    panel = ex1_panel()
+    panel.widget()
+    image, calls = panel.image.value, []
+    draw = panel.draw
+    panel.draw = lambda fig, result: (calls.append(1), draw(fig, result))[1]
+    panel.controls["m2"].value = 5.0  # a mass: the readout changes, the arm does not
+    panel.controls["qd1"].value = -1.0
+    assert calls == [] and panel.image.value is image
+    panel.controls["q2"].value = 1.2  # a joint: the arm moves
+    assert calls == [1] and panel.image.value != image
+    assert_same_picture(panel)

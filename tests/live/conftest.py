@@ -141,13 +141,26 @@ def lab_browser():
 
 
 def keydown_timing(timings) -> dict:
-    """Median, p95 and max of the keydown-to-painted-change times, and the slowest moves."""
+    """Median, p95 and max of the keydown-to-painted-change times, and the slowest moves: of the first
+    change (``first``: the readout or the figure, whichever comes first) and of the whole change the user
+    waits for (``picture``: the new picture decoded and painted, or the first change for a move whose
+    figure stays; the later of the two). Each move's times are kept in ``moves``."""
     import statistics
 
-    ms = [t[-1] for t in timings]
-    return {"n": len(ms), "median": statistics.median(ms), "p95": statistics.quantiles(ms, n=20)[-1] if len(ms) > 1 else ms[0],
-            "max": max(ms), "target_p95_ms": 50.0,
-            "slowest": [f"{t[-1]:.1f} ms {t[0]} panel {t[1]} {t[2]}" for t in sorted(timings, key=lambda t: -t[-1])[:5]]}
+    def stats(ms: list[float]) -> dict:
+        return {"median": statistics.median(ms), "p95": statistics.quantiles(ms, n=20)[-1] if len(ms) > 1 else ms[0],
+                "max": max(ms)}
+
+    def whole(t: dict) -> float:
+        return max(t["first"], t["picture"]) if t.get("picture") is not None else t["first"]
+
+    first = [t[-1]["first"] for t in timings]
+    picture = [whole(t[-1]) for t in timings]
+    slowest = sorted(timings, key=lambda t: -whole(t[-1]))[:5]
+    return {"n": len(first), **stats(first), "picture": stats(picture), "target_p95_ms": 50.0,
+            "slowest": [f"{whole(t[-1]):.1f} ms (first change {t[-1]['first']:.1f}) {t[0]} panel {t[1]} {t[2]}"
+                        for t in slowest],
+            "moves": [{"notebook": t[0], "panel": t[1], "slider": t[2], **t[-1]} for t in timings]}
 
 
 def pytest_terminal_summary(terminalreporter):
@@ -161,9 +174,12 @@ def pytest_terminal_summary(terminalreporter):
         path = ROOT / "_build" / "live-timing.json"
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_text(json.dumps(out, indent=1))
-        terminalreporter.section("keydown to the panel's first painted change (JupyterLab)")
-        terminalreporter.write_line(f"{out['n']} moves: median {out['median']:.1f} ms, p95 {out['p95']:.1f} ms, "
+        terminalreporter.section("keydown to the panel's painted changes (JupyterLab)")
+        terminalreporter.write_line(f"{out['n']} moves, first change: median {out['median']:.1f} ms, p95 {out['p95']:.1f} ms, "
                                     f"max {out['max']:.1f} ms (written to {path})")
+        pic = out["picture"]
+        terminalreporter.write_line(f"{out['n']} moves, picture and readout: median {pic['median']:.1f} ms, "
+                                    f"p95 {pic['p95']:.1f} ms, max {pic['max']:.1f} ms")
         for line in out["slowest"]:
             terminalreporter.write_line("  " + line)
 

@@ -104,26 +104,58 @@ READ_PANEL = """([i, k, expected]) => {
 }"""
 
 
-# Times one key press to the first visible change of the panel's output: the press (a capturing keydown
-# listener), the first mutation of the readout or the figure, then the next animation frame (painted).
+# Times one key press to the panel's visible changes: the press (a capturing keydown listener), the first
+# mutation of the readout or the figure and the next animation frame (``first``: painted); and for the
+# picture, the change of its ``src``, the decoded new image (``img.decode()``) and the next animation frame
+# (``picture``: the new picture painted). A move whose figure does not change has no picture time.
 WATCH = """([i]) => {
   const panel = window.jupyterapp.shell.currentWidget.content.node.querySelectorAll('.r2-panel')[i];
-  const watched = [panel.querySelector('.r2-readout'), panel.querySelector('img.widget-image')].filter(Boolean);
-  const t = window.__r2KeyToChange = {key: null, change: null, painted: null};
-  document.addEventListener('keydown', () => { if (t.key === null) t.key = performance.now(); }, {capture: true, once: true});
-  const observer = new MutationObserver(() => {
-    if (t.key === null || t.change !== null) return;
+  const readout = panel.querySelector('.r2-readout');
+  const image = panel.querySelector('img.widget-image');
+  const t = window.__r2KeyToChange = {key: null, epoch: null, change: null, painted: null, readout: null,
+                                      src: null, last: null, decoded: null, picture: null};
+  document.addEventListener('keydown', () => {
+    if (t.key === null) { t.key = performance.now(); t.epoch = performance.timeOrigin + t.key; }
+  }, {capture: true, once: true});
+  const first = () => {
+    if (t.change !== null) return;
     t.change = performance.now();
-    observer.disconnect();
     requestAnimationFrame(() => { t.painted = performance.now(); });
+  };
+  const readoutObserver = new MutationObserver(() => {
+    if (t.key === null || t.readout !== null) return;
+    t.readout = performance.now();
+    readoutObserver.disconnect();
+    first();
   });
-  watched.forEach(e => observer.observe(e, {subtree: true, childList: true, characterData: true, attributes: true}));
-  return watched.length;
+  readoutObserver.observe(readout, {subtree: true, childList: true, characterData: true, attributes: true});
+  if (image) {
+    const before = image.getAttribute('src');
+    const imageObserver = new MutationObserver(() => {
+      const src = image.getAttribute('src');
+      if (t.key === null || src === before || src === t.last) return;
+      first();
+      if (t.src === null) t.src = performance.now();
+      t.last = src;  // the view may set a new src more than once per update: the picture is the last one's
+      t.decoded = t.picture = null;
+      image.decode().catch(() => null).then(() => {
+        if (image.getAttribute('src') !== src) return;
+        t.decoded = performance.now();
+        requestAnimationFrame(() => { if (image.getAttribute('src') === src) t.picture = performance.now(); });
+      });
+    });
+    imageObserver.observe(image, {attributes: true, attributeFilter: ['src']});
+  }
+  return [readout, image].filter(Boolean).length;
 }"""
+# The times of the last move, ms from its keydown: first painted change, readout and picture (null if not yet).
 KEY_TO_CHANGE = """() => { const t = window.__r2KeyToChange;
-  return t && t.key !== null && t.painted !== null ? t.painted - t.key : null; }"""
-#: (notebook, panel, slider, ms from keydown to the painted change), written to _build/live-timing.json
-TIMINGS: list[tuple[str, int, str, float]] = []
+  if (!t || t.key === null || t.painted === null) return null;
+  const since = v => v === null ? null : v - t.key;
+  return {first: since(t.painted), change: since(t.change), readout: since(t.readout), src: since(t.src),
+          decoded: since(t.decoded), picture: since(t.picture), key_epoch_ms: t.epoch}; }"""
+#: (notebook, panel, slider, the times of KEY_TO_CHANGE), written to _build/live-timing.json
+TIMINGS: list[tuple[str, int, str, dict]] = []
 
 
 def fmt(value) -> str:
@@ -183,12 +215,6 @@ def move_and_check(page, index: int, move) -> list[str]:
         return problems + [f"{where} ({move.key}): the readout did not change within {ANSWER_TIMEOUT_MS} ms "
                            f"(still {text_of(before['readout'])!r})"]
     MOVES.append(f"{where} ({move.key}): {text_of(before['readout'])[:70]!r} -> {text_of(after['readout'])[:70]!r}")
-    for _ in range(20):  # the frame after the change (it comes within a frame of the readout)
-        ms = page.evaluate(KEY_TO_CHANGE)
-        if ms is not None:
-            TIMINGS.append((page_name(page), index, move.name, ms))
-            break
-        page.wait_for_timeout(20)
     shown_text = (after["sliderText"] or "").replace("\u2212", "-")  # d3-format writes a minus sign U+2212
     if move.slider_text is not None and shown_text != move.slider_text:
         problems.append(f"{where}: the slider shows {after['sliderText']!r}, one step should give {move.slider_text!r}")
@@ -204,6 +230,13 @@ def move_and_check(page, index: int, move) -> list[str]:
             page.wait_for_timeout(50)
         else:
             problems.append(f"{where}: the panel's figure did not change")
+    for _ in range(50):  # the painted frames after the changes (the picture's a decode later)
+        times = page.evaluate(KEY_TO_CHANGE)
+        if times is not None and (times["picture"] is not None or not move.image_changes):
+            break
+        page.wait_for_timeout(20)
+    if times is not None:
+        TIMINGS.append((page_name(page), index, move.name, times))
     return problems
 
 

@@ -38,6 +38,10 @@ MARGIN, MIN_SIDE = 0.06, 0.35
 TIGHT_ZOOM = 1.2
 #: The same for the panel's box, which keeps its ticks.
 REACH_ZOOM = 1.3
+#: The panel's box ends at one of these times 10^k: few steps, since each new one redraws the 3D axes
+#: (about 40 ms; a length slider crossed three steps of the finer 1, 1.1, 1.25, 1.5, ... in 50 moves and
+#: missed 30 ms at p95), at the price of a box up to 1.5 times the arm's reach.
+REACH_STEPS = (1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0)
 
 
 def frames_function(table: DHTable, params=()) -> Callable:
@@ -113,6 +117,7 @@ def draw_dh_arm(ax, frames: np.ndarray, axis_length: float | None = 0.12, column
         ax.set_xlabel("$x_0$")
         ax.set_ylabel("$y_0$")
         ax.set_zlabel("$z_0$")
+        ax.tick_params(labelsize=7, pad=0)  # once: on every update it cost the panel several ms (new ticks)
     else:
         ax.set_axis_off()
         ax.set_position((0.0, 0.0, 1.0, 1.0))
@@ -151,16 +156,15 @@ def update_dh_arm(artists: dict, frames: np.ndarray) -> None:
 
 
 def _fit_reach(ax, size: float, column: float) -> None:
-    """A box that holds the arm in any configuration, in a few steps (``ui.panel.stepped``)."""
+    """A box that holds the arm in any configuration, in a few steps (``ui.panel.stepped``, REACH_STEPS)."""
     from helpers.ui.panel import stepped
 
-    reach = stepped(max(size, column), steps=(1.0, 1.1, 1.25, 1.5, 1.75, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0))
+    reach = stepped(max(size, column), steps=REACH_STEPS)
     low = max(column, 0.2 * reach)
     ax.set_xlim(-reach, reach)
     ax.set_ylim(-reach, reach)
     ax.set_zlim(-low, reach)
     ax.set_box_aspect((1, 1, (reach + low) / (2 * reach)), zoom=REACH_ZOOM)
-    ax.tick_params(labelsize=7, pad=0)
 
 
 def _fit_tight(ax, points: np.ndarray) -> None:

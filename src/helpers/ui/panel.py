@@ -19,7 +19,15 @@ Fast redraws (a slider answers in a few ms; see ``benchmarks/README.md``):
 * ``Panel.render_png`` renders the figure once per update at the panel's dpi and encodes it with
   PIL. When the draw marks the artists that move as animated (``artist.set_animated(True)``), the
   rest of the figure (axes, ticks, labels, legend: everything that depends only on the axes limits)
-  is rendered once per set of limits, kept, and the animated artists are drawn over it.
+  is rendered once per set of limits, kept, and the animated artists are drawn over it. An artist that
+  does not move but must stay over the moving ones (a legend) is marked ``on_top(artist)``: rendered
+  once per view, kept as pixels and copied over them.
+* ``picture_key(result)`` (a ``Panel`` argument, or an attribute of its ``draw``): what the picture
+  depends on; an update with the same key as the last picture (a mass slider of a drawing of
+  positions) skips the draw, the render and the picture's message.
+* ``Panel.update`` computes the readout, the picture and its alt before it sends anything, the picture
+  and its alt in one message (each message on the image makes the page decode a new picture), then
+  the readout: the two reach the page together.
 
 Every panel that draws a picture takes ``alt``: what the picture shows, as text, for a reader who
 cannot see it. A callable ``alt(result) -> str`` is asked again on every update, so the text follows the
@@ -117,6 +125,19 @@ def encode_png(canvas: FigureCanvasAgg) -> bytes:
     return buffer.getvalue()
 
 
+_ON_TOP: weakref.WeakSet = weakref.WeakSet()
+
+
+def on_top(artist):
+    """Mark an artist that does not move but is drawn over the moving ones (a legend): ``Panel.render_png``
+    renders it once per view over the kept background, keeps its pixels and copies them over the moving
+    artists, instead of drawing it (a legend's layout and mathtext, two thirds of Exercise 2's update) again
+    on every update. What moves under it is hidden by it (its pixels are those over the kept background)."""
+    artist.set_animated(True)
+    _ON_TOP.add(artist)
+    return artist
+
+
 def persistent_draw(build: Callable[[Figure, Any], Any], update: Callable[[Any, Any], None]) -> Callable[[Figure, Any], None]:
     """draw(fig, result): ``build(fig, result) -> artists`` on the first draw of ``fig`` (axes, artists and
     layout, done once), then ``update(artists, result)`` on every draw (data, texts and limits only)."""
@@ -130,6 +151,14 @@ def persistent_draw(build: Callable[[Figure, Any], Any], update: Callable[[Any, 
         update(artists, result)
 
     return draw
+
+
+def on_top_extent(artist, renderer) -> Bbox:
+    """Where an ``on_top`` artist paints: its extent, with a legend's frame (which reaches past its box)."""
+    boxes = [artist.get_window_extent(renderer)]
+    if hasattr(artist, "legendPatch"):
+        boxes.append(artist.legendPatch.get_window_extent(renderer))
+    return Bbox.union(boxes)
 
 
 def stepped(x: float, steps=(1.0, 2.0, 5.0)) -> float:
@@ -164,6 +193,7 @@ class Panel:
         dpi: int = 80,
         alt: str | Callable[[Any], str] | None = None,
         continuous_update: bool = True,
+        picture_key: Callable[[Any], Any] | None = None,
     ):
         if draw is not None and not (callable(alt) or (isinstance(alt, str) and alt.strip())):
             raise ValueError("Panel: alt must say what the picture shows (a text, or alt(result) -> text) "
@@ -173,6 +203,10 @@ class Panel:
         self.continuous_update = bool(continuous_update)
         self.compute = compute
         self.draw = draw
+        # what the picture depends on (its draw's own ``picture_key`` unless given): an update whose key
+        # equals the last drawn one keeps the picture as it is, with no draw, render or message
+        self.picture_key = picture_key if picture_key is not None else getattr(draw, "picture_key", None)
+        self._drawn_key: Any = None
         self.readout = readout
         self.dpi = dpi
         self.figure = Figure(figsize=figsize, dpi=dpi) if draw else None
@@ -207,12 +241,20 @@ class Panel:
             return None
         self.error = None
         self.result = result
-        self.text.remove_class("r2-error")
-        self.text.value = self.readout(result)
-        if self.figure is not None:
+        readout = self.readout(result)
+        key = self.picture_key(result) if self.figure is not None and self.picture_key is not None else None
+        if self.figure is not None and (key is None or key != self._drawn_key):
+            # everything is computed before anything is sent, so that the picture and the readout reach the
+            # page together; value and tooltip in one message (each message makes the view a new picture)
             self.draw(self.figure, result)
-            self.image.value = self.render_png()
-            self.image.tooltip = self.alt_text(result)
+            png = self.render_png()
+            alt = self.alt_text(result)
+            with self.image.hold_sync():
+                self.image.value = png
+                self.image.tooltip = alt
+            self._drawn_key = key
+        self.text.remove_class("r2-error")
+        self.text.value = readout
         return result
 
     def alt_text(self, result) -> str:
@@ -242,9 +284,22 @@ class Panel:
                 ax.invM = np.linalg.inv(ax.M)
         for region in parts:
             canvas.restore_region(region)
+        top = [a for a in animated if a in _ON_TOP and a.get_visible()]
+        if top:
+            kept_top = self._backgrounds.get(("top", view_key(figure)))
+            if kept_top is None:  # the artists on top over the kept background, kept by the view
+                renderer = canvas.get_renderer()
+                for artist in top:
+                    figure.draw_artist(artist)
+                kept_top = self._backgrounds[("top", view_key(figure))] = [
+                    canvas.copy_from_bbox(Bbox.intersection(on_top_extent(a, renderer), figure.bbox) or figure.bbox) for a in top]
+                for region in parts:
+                    canvas.restore_region(region)
         for artist in animated:
-            if artist.get_visible():
+            if artist.get_visible() and artist not in _ON_TOP:
                 figure.draw_artist(artist)
+        for region in kept_top if top else ():
+            canvas.restore_region(region)
         return encode_png(canvas)
 
     def _kept_parts(self, figure: Figure, canvas: FigureCanvasAgg) -> list:
@@ -270,7 +325,10 @@ class Panel:
             if kept is None:
                 canvas.restore_region(self._backgrounds[size])
                 figure.draw_artist(ax)  # the axes without its animated artists
-                box = Bbox.intersection(ax.get_tightbbox(canvas.get_renderer()).padded(2), figure.bbox) or figure.bbox
+                # one axes: its region is the figure (its tight box, a second layout of the axes, cost a 3D
+                # axes a third of this redraw); several: each axes' own box, to notice overlaps
+                box = figure.bbox if len(figure.axes) == 1 else (
+                    Bbox.intersection(ax.get_tightbbox(canvas.get_renderer()).padded(2), figure.bbox) or figure.bbox)
                 kept = self._backgrounds[("axes", ax_key)] = (canvas.copy_from_bbox(box), box)
             else:
                 self._backgrounds.move_to_end(("axes", ax_key))
@@ -280,7 +338,7 @@ class Panel:
             canvas.draw()  # skips the animated artists
             parts = [canvas.copy_from_bbox(figure.bbox)]
             self._backgrounds[("figure", key)] = parts[0]
-        while len(self._backgrounds) > BACKGROUNDS_KEPT * (1 + len(figure.axes)):
+        while len(self._backgrounds) > BACKGROUNDS_KEPT * (2 + len(figure.axes)):
             self._backgrounds.popitem(last=False)
         return parts
 

@@ -268,6 +268,14 @@ def panel_draw(fig, result):
 _panel_drawing = persistent_draw(_panel_build, _panel_update)
 
 
+def _panel_picture_key(result) -> tuple:
+    """What the picture shows: the frames and the column (the masses and q-dots change the readout only)."""
+    return result["frames"].tobytes(), float(result["column"])
+
+
+panel_draw.picture_key = _panel_picture_key  # see ui.panel.Panel: a mass or q-dot slider sends no new picture
+
+
 def panel_alt(result) -> str:
     """What the panel's picture shows, as text (its alt): the 3R arm in 3D at the sliders' q."""
     q1_, q2_, q3_ = (float(v) for v in result["q"])

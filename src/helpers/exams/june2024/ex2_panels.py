@@ -13,7 +13,7 @@ from helpers.exams.june2024.ex2 import BETA, K, P_T_SECOND, PD_T, Q0, nominal_ca
 from helpers.exams.june2024.ex2_figures import draw_pointing_scene, update_pointing_scene
 from helpers.exams.june2024.ex2 import EXAM_RANGES
 from helpers.ui.drawing import update_planar_arm
-from helpers.ui.panel import Panel, persistent_draw
+from helpers.ui.panel import Panel, on_top, persistent_draw
 from helpers.control.pointing import PointingTask, qd_feedback
 
 #: The ghost arm shows q0 + qd * GHOST_DT: where the command takes the arm in a short time.
@@ -47,10 +47,10 @@ def _build_case(arm, fig, result) -> dict:
     velocity = ax.annotate("", p_t + 0.5 * result["pd_t"], p_t, arrowprops=dict(arrowstyle="-|>", color="#e67e22", lw=1.5))
     ax.set(xlim=(-2.2, 5.2), ylim=(-1.0, 5.0), xlabel="$x_0$ [m]", ylabel="$y_0$ [m]")
     ax.grid(alpha=0.3)
-    legend = ax.legend(loc="lower right", fontsize=7)
-    moving = [*scene["arm"], *scene["ghost"], scene["ray"], scene["sight"], scene["target"], velocity, legend]
+    on_top(ax.legend(loc="lower right", fontsize=7))  # over the moving artists, kept as pixels (Panel.render_png)
+    moving = [*scene["arm"], *scene["ghost"], scene["ray"], scene["sight"], scene["target"], velocity]
     for artist in moving:
-        artist.set_animated(True)  # drawn over the kept axes (see Panel.render_png); the legend stays on top
+        artist.set_animated(True)  # drawn over the kept axes (see Panel.render_png)
     fig.tight_layout()
     return dict(axes=ax, scene=scene, velocity=velocity)
 
