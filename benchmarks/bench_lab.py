@@ -5,8 +5,9 @@
 It runs the classroom test (``tests/live/test_live_panels.py``: JupyterLab on 127.0.0.1, every
 exercise notebook run, each slider moved one step with the keyboard) in a process of its own. That
 test records, for every move, the time from the keydown (a capturing listener in the page) to the
-first animation frame after the readout or the figure changed (a MutationObserver), and writes them
-to ``_build/live-timing.json``; this module reads the file. The whole round trip is in it: the
+first animation frame after the readout or the figure changed (a MutationObserver), and to the frame
+after the new picture was decoded (``img.decode()`` of its new ``src``; the readout for a move whose
+picture stays), and writes them to ``_build/live-timing.json``; this module reads the file. The whole round trip is in it: the
 widget's message to the kernel, the panel's update in Python, the new PNG and readout back, and the
 browser's layout and paint. The target is a p95 under 50 ms.
 """
@@ -29,7 +30,10 @@ def run() -> dict:
     return {"JupyterLab keydown to painted change: moves": (t["n"], ""),
             "JupyterLab keydown to painted change: median": (t["median"], "ms"),
             "JupyterLab keydown to painted change: p95": (t["p95"], "ms"),
-            "JupyterLab keydown to painted change: max": (t["max"], "ms")}
+            "JupyterLab keydown to painted change: max": (t["max"], "ms"),
+            "JupyterLab keydown to new picture painted: median": (t["picture"]["median"], "ms"),
+            "JupyterLab keydown to new picture painted: p95": (t["picture"]["p95"], "ms"),
+            "JupyterLab keydown to new picture painted: max": (t["picture"]["max"], "ms")}
 
 
 def main():

@@ -31,6 +31,8 @@ OPEN_TIMEOUT_MS = 90_000
 RUN_TIMEOUT_MS = 240_000
 ANSWER_TIMEOUT_MS = 30_000
 ONLY_FIRST_SLIDER = os.environ.get("R2_LIVE_SLIDERS", "all") == "first"
+#: R2_LIVE_ROUNDS=n moves every slider n times (one step each time, in turn): more timed moves per notebook
+ROUNDS = int(os.environ.get("R2_LIVE_ROUNDS", "1"))
 
 OPEN = """async (name) => {
   const app = window.jupyterapp;
@@ -167,20 +169,21 @@ def text_of(html: str | None) -> str:
 
 
 def check_panel(page, index: int, panel) -> list[str]:
-    """Move the sliders of panel `index` one step each (the first only, with R2_LIVE_SLIDERS=first);
-    the problems found, none when every move shows what the helpers compute."""
+    """Move the sliders of panel `index` one step each (the first only, with R2_LIVE_SLIDERS=first; R2_LIVE_ROUNDS
+    times); the problems found, none when every move shows what the helpers compute."""
     moved = 0
-    for name, move in slider_moves(panel):
-        if move is None:
-            MOVES.append(f"{page_name(page)} panel {index}, slider {name!r}: one step leaves the readout as it is; not moved")
-            continue
-        problems = move_and_check(page, index, move)
-        if problems:
-            return problems
-        apply(panel, move)
-        moved += 1
-        if ONLY_FIRST_SLIDER:
-            break
+    for _ in range(ROUNDS):
+        for name, move in slider_moves(panel):
+            if move is None:
+                MOVES.append(f"{page_name(page)} panel {index}, slider {name!r}: one step leaves the readout as it is; not moved")
+                continue
+            problems = move_and_check(page, index, move)
+            if problems:
+                return problems
+            apply(panel, move)
+            moved += 1
+            if ONLY_FIRST_SLIDER:
+                break
     if not moved:
         return [f"panel {index}: no slider whose one-step move changes the readout (controls: {list(panel.controls)})"]
     return []

@@ -25,9 +25,9 @@ Fast redraws (a slider answers in a few ms; see ``benchmarks/README.md``):
 * ``picture_key(result)`` (a ``Panel`` argument, or an attribute of its ``draw``): what the picture
   depends on; an update with the same key as the last picture (a mass slider of a drawing of
   positions) skips the draw, the render and the picture's message.
-* ``Panel.update`` computes the readout, the picture and its alt before it sends anything, the picture
-  and its alt in one message (each message on the image makes the page decode a new picture), then
-  the readout: the two reach the page together.
+* ``Panel.update`` computes the readout, the picture and its alt before it sends anything, then sends
+  the readout and, at once after it, the picture and its alt in one message (each message on the image
+  makes the page decode a new picture): the two reach the page together.
 
 Every panel that draws a picture takes ``alt``: what the picture shows, as text, for a reader who
 cannot see it. A callable ``alt(result) -> str`` is asked again on every update, so the text follows the
@@ -243,18 +243,20 @@ class Panel:
         self.result = result
         readout = self.readout(result)
         key = self.picture_key(result) if self.figure is not None and self.picture_key is not None else None
+        picture = None
         if self.figure is not None and (key is None or key != self._drawn_key):
-            # everything is computed before anything is sent, so that the picture and the readout reach the
-            # page together; value and tooltip in one message (each message makes the view a new picture)
             self.draw(self.figure, result)
-            png = self.render_png()
-            alt = self.alt_text(result)
+            picture = self.render_png(), self.alt_text(result)
+        # everything is computed before anything is sent, so that the readout and the picture reach the page
+        # together: the readout (small, shown at once), then the picture and its alt in one message (each
+        # message on the image makes the page decode a new picture)
+        with self.text.hold_sync():
+            self.text.remove_class("r2-error")
+            self.text.value = readout
+        if picture is not None:
             with self.image.hold_sync():
-                self.image.value = png
-                self.image.tooltip = alt
+                self.image.value, self.image.tooltip = picture
             self._drawn_key = key
-        self.text.remove_class("r2-error")
-        self.text.value = readout
         return result
 
     def alt_text(self, result) -> str:
