@@ -38,10 +38,12 @@ MARGIN, MIN_SIDE = 0.06, 0.35
 TIGHT_ZOOM = 1.2
 #: The same for the panel's box, which keeps its ticks.
 REACH_ZOOM = 1.3
-#: The panel's box ends at one of these times 10^k: few steps, since each new one redraws the 3D axes
-#: (about 40 ms; a length slider crossed three steps of the finer 1, 1.1, 1.25, 1.5, ... in 50 moves and
-#: missed 30 ms at p95), at the price of a box up to 1.5 times the arm's reach.
-REACH_STEPS = (1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0)
+#: The box of ``fit="reach"`` ends at one of these times 10^k (``reach_steps``).
+REACH_STEPS = (1.0, 1.1, 1.25, 1.5, 1.75, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0)
+#: Fewer steps, for a panel with a link-length slider: each new box redraws the 3D axes (about 40 ms), and
+#: Exercise 1's a2 crossed three steps of REACH_STEPS in the bench's 50 moves (30 ms missed at p95); the
+#: price is a box up to 1.5 times the arm's reach.
+LENGTH_SLIDER_REACH_STEPS = (1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0)
 
 
 def frames_function(table: DHTable, params=()) -> Callable:
@@ -85,14 +87,14 @@ def axis_lengths(frames: np.ndarray, length: float) -> np.ndarray:
 
 
 def draw_dh_arm(ax, frames: np.ndarray, axis_length: float | None = 0.12, column: float = 0.0,
-                fit: str = "reach") -> dict:
+                fit: str = "reach", reach_steps=REACH_STEPS) -> dict:
     """Links O_{i-1} O_i, joints, the frames (x_i, z_i labelled), and an optional base column of
     height ``column`` under O_0. ``axis_length=None`` takes a quarter of the arm's size (at least
     a fifth of the column).
 
     Returns the artists that move with q (for ``update_dh_arm``). With ``fit="reach"`` the limits
     hold the arm in any configuration; with ``fit="tight"`` they hold what is drawn at these frames
-    (a still figure: no panes, ticks or grid).
+    (a still figure: no panes, ticks or grid). The reach box ends at one of ``reach_steps`` times 10^k.
     """
     if fit not in FITS:
         raise ValueError(f"fit must be one of {FITS}, got {fit!r}")
@@ -122,7 +124,7 @@ def draw_dh_arm(ax, frames: np.ndarray, axis_length: float | None = 0.12, column
         ax.set_axis_off()
         ax.set_position((0.0, 0.0, 1.0, 1.0))
     artists = dict(axes=ax, links=links, joints=joints, frame_axes=frame_axes, labels=labels,
-                   axis_length=axis_length, column=column, fit=fit)
+                   axis_length=axis_length, column=column, fit=fit, reach_steps=tuple(reach_steps))
     update_dh_arm(artists, frames)
     return artists
 
@@ -152,14 +154,14 @@ def update_dh_arm(artists: dict, frames: np.ndarray) -> None:
     if artists["fit"] == "tight":
         _fit_tight(ax, np.vstack([O, np.array(tips), [[0.0, 0.0, -column]]]))
     else:
-        _fit_reach(ax, arm_size(frames) + 0.5 * artists["axis_length"], column)
+        _fit_reach(ax, arm_size(frames) + 0.5 * artists["axis_length"], column, artists["reach_steps"])
 
 
-def _fit_reach(ax, size: float, column: float) -> None:
-    """A box that holds the arm in any configuration, in a few steps (``ui.panel.stepped``, REACH_STEPS)."""
+def _fit_reach(ax, size: float, column: float, steps=REACH_STEPS) -> None:
+    """A box that holds the arm in any configuration, in a few steps (``ui.panel.stepped`` on ``steps``)."""
     from helpers.ui.panel import stepped
 
-    reach = stepped(max(size, column), steps=REACH_STEPS)
+    reach = stepped(max(size, column), steps=steps)
     low = max(column, 0.2 * reach)
     ax.set_xlim(-reach, reach)
     ax.set_ylim(-reach, reach)

@@ -25,9 +25,10 @@ Fast redraws (a slider answers in a few ms; see ``benchmarks/README.md``):
 * ``picture_key(result)`` (a ``Panel`` argument, or an attribute of its ``draw``): what the picture
   depends on; an update with the same key as the last picture (a mass slider of a drawing of
   positions) skips the draw, the render and the picture's message.
-* ``Panel.update`` computes the readout, the picture and its alt before it sends anything, then sends
-  the readout and, at once after it, the picture and its alt in one message (each message on the image
-  makes the page decode a new picture): the two reach the page together.
+* ``Panel.update`` sends the readout as soon as it is computed (the page shows it while the picture is
+  drawn), then the picture and its alt in one message: each message on the image makes the page decode
+  a new picture, and a tooltip sent apart from its picture made it decode the same picture twice. The
+  live test (tests/live) times both: the first change and the new picture painted.
 
 Every panel that draws a picture takes ``alt``: what the picture shows, as text, for a reader who
 cannot see it. A callable ``alt(result) -> str`` is asked again on every update, so the text follows the
@@ -241,21 +242,15 @@ class Panel:
             return None
         self.error = None
         self.result = result
-        readout = self.readout(result)
+        with self.text.hold_sync():  # the readout as soon as it is known (the picture takes longer)
+            self.text.remove_class("r2-error")
+            self.text.value = self.readout(result)
         key = self.picture_key(result) if self.figure is not None and self.picture_key is not None else None
-        picture = None
         if self.figure is not None and (key is None or key != self._drawn_key):
             self.draw(self.figure, result)
-            picture = self.render_png(), self.alt_text(result)
-        # everything is computed before anything is sent, so that the readout and the picture reach the page
-        # together: the readout (small, shown at once), then the picture and its alt in one message (each
-        # message on the image makes the page decode a new picture)
-        with self.text.hold_sync():
-            self.text.remove_class("r2-error")
-            self.text.value = readout
-        if picture is not None:
-            with self.image.hold_sync():
-                self.image.value, self.image.tooltip = picture
+            png, alt = self.render_png(), self.alt_text(result)
+            with self.image.hold_sync():  # one message: each message on the image makes the page decode a new picture
+                self.image.value, self.image.tooltip = png, alt
             self._drawn_key = key
         return result
 

@@ -244,10 +244,11 @@ def panel_compute(q2=0.6, q3=-1.0, m1=4.0, m2=3.0, m3=2.0, a2=0.5, a3=0.4, qd1=1
 
 def _panel_build(fig, result) -> dict:
     """The 3D axes, the arm and its frames, made once; the moving artists drawn over the kept axes."""
-    from helpers.ui.arm3d import draw_dh_arm, moving_artists
+    from helpers.ui.arm3d import LENGTH_SLIDER_REACH_STEPS, draw_dh_arm, moving_artists
 
     ax = fig.add_subplot(projection="3d")
-    artists = draw_dh_arm(ax, result["frames"], axis_length=0.12, column=result["column"])
+    artists = draw_dh_arm(ax, result["frames"], axis_length=0.12, column=result["column"],
+                          reach_steps=LENGTH_SLIDER_REACH_STEPS)  # the a2, a3 sliders: few new boxes
     ax.view_init(elev=20, azim=-60)
     for artist in moving_artists(artists):
         artist.set_animated(True)  # see Panel.render_png
