@@ -74,18 +74,42 @@ def _cache_dir() -> Path:
     return folder
 
 
-def compile_shared_library(source: str, flags: Sequence[str] = (), stem: str | None = None) -> Path:
+def compile_shared_library(sources: str | Sequence[tuple[str, Sequence[str]]], stem: str | None = None) -> Path:
     """Compile C source to a shared library once (cached by the hash of the source); its path.
-    ``flags`` go to the compiler (e.g. include folders); ``stem`` names the file (an extension
-    module's file must carry the module's name)."""
+
+    ``sources`` is one C text, or several (text, compiler flags) pairs, e.g. an extension module's
+    compute code and its wrapper with Python's include folders: those are compiled at the same time,
+    one compiler each, then linked (the wrapper's headers cost about as long to read as a 6R's M
+    takes to compile). ``stem`` names the file (an extension module's file carries its name)."""
     cc = compiler()
     if cc is None:
         raise RuntimeError("no C compiler found (set $CC)")
-    digest = stem or "m_" + hashlib.sha256(source.encode()).hexdigest()[:20]
+    units = [(sources, ())] if isinstance(sources, str) else [(text, tuple(flags)) for text, flags in sources]
+    digest = stem or "m_" + hashlib.sha256(repr(units).encode()).hexdigest()[:20]
     folder = _cache_dir()
     library = folder / f"{digest}.so"
     if library.exists():
         return library
+    tag = f"{digest}_{os.getpid()}"
+    c_files = [folder / f"{tag}_{k}.c" for k in range(len(units))]
+    objects = [c.with_suffix(".o") for c in c_files]
+    partial = folder / f"{tag}.so"
+    try:
+        for c_file, (text, _) in zip(c_files, units):
+            c_file.write_text(text)
+        running = [subprocess.Popen([cc, "-O2", "-fPIC", "-c", *flags, "-o", str(o), str(c)], stderr=subprocess.PIPE, text=True)
+                   for c, o, (_, flags) in zip(c_files, objects, units)]
+        errors = [e for e in (job.communicate()[1] for job in running)]
+        if any(job.returncode for job in running):
+            raise RuntimeError(f"C compilation failed: {' '.join(errors).strip()[:2000]}")
+        result = subprocess.run([cc, "-shared", "-o", str(partial), *map(str, objects), "-lm"], capture_output=True, text=True)
+        if result.returncode != 0:
+            raise RuntimeError(f"C compilation failed: {result.stderr.strip()[:2000]}")
+    finally:
+        for f in (*c_files, *objects):
+            f.unlink(missing_ok=True)
+    os.replace(partial, library)  # atomic: a concurrent build of the same source is harmless
+    return library
     c_file = folder / f"{digest}_{os.getpid()}.c"
     c_file.write_text(source)
     partial = folder / f"{digest}_{os.getpid()}.so"
@@ -183,8 +207,10 @@ def compile_function(source: str, name: str, sizes: Sequence[int], shape: tuple[
     for key, value in fill.items():
         wrapper = wrapper.replace(f"@{key}@", value)
     versions = f"/* Python {sys.version.split()[0]}, numpy {np.__version__} */\n"
+    declaration = f"int {name}({', '.join(['const double *'] * len(sizes))}, double *);\n"
     module = "r2_" + hashlib.sha256((versions + source + wrapper).encode()).hexdigest()[:20]
-    path = compile_shared_library(versions + source + wrapper.replace("@MODULE@", module), _python_headers(), module)
+    path = compile_shared_library([(source, ()), (versions + declaration + wrapper.replace("@MODULE@", module), _python_headers())],
+                                  module)
     if module not in sys.modules:
         loader = importlib.machinery.ExtensionFileLoader(module, str(path))
         spec = importlib.util.spec_from_file_location(module, str(path), loader=loader)
