@@ -21,9 +21,15 @@ The stored mistakes of expression answers hold only values at points (no formula
 tested on a synthesized page, a practice page served with extra fields of this file's own answers
 (their mistakes built from known wrong formulas), typed like the others. A page opened from file://
 keeps its answers over a reload too.
-The time from key press to verdict of every check is recorded, not asserted (a shared 2-core machine
-makes timed assertions flaky; the project measures speed, it does not test it): median, p95 and
-max go into _build/practice-timing.json and are printed, next to the target of 50 ms.
+How the checks reach the page: on each page, one field of each kind (number, vector, expression) is
+typed into with the keyboard (a key event per character, then Enter), and its verdict checked; every
+other text goes through the page's own Enter handler too (its value set, a keydown Enter dispatched
+on the field), but all of a page's texts in one call to the browser (a round trip per text was most of
+this test's time after the page loads).
+The time from key press to verdict of the typed checks is recorded, not asserted (a shared 2-core
+machine makes timed assertions flaky; the project measures speed, it does not test it): median, p95 and
+max go into _build/practice-timing.json (merged from every pytest-xdist worker, conftest.py) and are
+printed, next to the target of 50 ms, beside the page's own time for every check (data-check-ms).
 """
 from __future__ import annotations
 
@@ -31,7 +37,6 @@ import functools
 import json
 import math
 import re
-import statistics
 
 import pytest
 import sympy as sp
@@ -44,28 +49,54 @@ from helpers.practice.pages import answer_field, page_answer_json
 from helpers.practice.variant import (Answer, Mistake, Variant, expression_answer, generate, number_answer,
                                       plain, vector_answer, with_mistakes)
 from test_book_pages import LOAD_TIMEOUT_MS, open_page
-from webtest import BOOK_HTML, ROOT
+from webtest import BOOK_HTML, PRACTICE_TIMING as RECORD
 
 PRACTICE = BOOK_HTML / "book" / "practice"
 PAGES = sorted(p.name for p in PRACTICE.glob("*.html") if p.name != "index.html") if PRACTICE.is_dir() else []
 TARGET_MS = 50.0
-TIMINGS: dict[str, list[float]] = {"check_ms": [], "key_to_verdict_ms": [], "best_of_3_ms": []}
-SLOWEST: list[tuple[float, str, str]] = []
 
 HOSTILE = ['constructor.constructor("alert(1)")()', 'import("x")', "__proto__", "toString",
            "x" * 5000, "y" * 2001, "(" * 500 + "1" + ")" * 500, "-" * 300 + "1", "9^9^9^9^9", "Infinity",
            "sin(" * 25 + "1" + ")" * 25, "a.b", "1 ? 2 : 3", "[1, 2]", "f(x) = 1", "evaluate(1)",
            "compile(1)", "import(1)", "createUnit(1)"]
 
-# Types `text` into the field, presses Enter (a real key event) and reads the verdict, timing the lot.
-TYPE_AND_CHECK = """([field, text]) => {
-  const input = field.querySelector('.r2-answer-input');
-  input.value = text;
-  const t0 = performance.now();
-  input.dispatchEvent(new KeyboardEvent('keydown', {key: 'Enter', bubbles: true}));
-  const ms = performance.now() - t0;
+# The page's own Enter handler on each (field index, text): the field's value set, a keydown Enter
+# dispatched on it (what the page listens to), the verdict read back; a whole page's texts in one call.
+CHECK_ALL = """(cases) => {
+  const fields = [...document.querySelectorAll('.r2-answer[data-answer]')];
+  return cases.map(([i, text]) => {
+    const field = fields[i], input = field.querySelector('.r2-answer-input');
+    input.value = text;
+    const t0 = performance.now();
+    input.dispatchEvent(new KeyboardEvent('keydown', {key: 'Enter', bubbles: true}));
+    const ms = performance.now() - t0;
+    return {message: field.querySelector('.r2-answer-feedback').textContent,
+            verdict: field.getAttribute('data-verdict'), ms: ms,
+            checkMs: parseFloat(field.getAttribute('data-check-ms')),
+            mistake: field.getAttribute('data-mistake') || ''};
+  });
+}"""
+
+# Each field's Answer JSON and how many labels its input has, in one call.
+FIELDS = """() => [...document.querySelectorAll('.r2-answer[data-answer]')].map(f => ({
+  answer: f.getAttribute('data-answer'), labels: f.querySelector('input').labels.length}))"""
+
+# Key to verdict of real typing: a capturing listener on the window sees the Enter first, one in the
+# bubbling phase after the field's own handler has shown the verdict (the check runs in that handler).
+KEY_CLOCK = """() => {
+  if (window.__r2KeyClock) return;
+  window.__r2KeyClock = [];
+  let t0 = null;
+  window.addEventListener('keydown', e => { if (e.key === 'Enter') t0 = performance.now(); }, true);
+  window.addEventListener('keydown', e => {
+    if (e.key === 'Enter' && t0 !== null) { window.__r2KeyClock.push(performance.now() - t0); t0 = null; }
+  }, false);
+}"""
+
+READ_FIELD = """([i]) => {
+  const field = document.querySelectorAll('.r2-answer[data-answer]')[i];
   return {message: field.querySelector('.r2-answer-feedback').textContent,
-          verdict: field.getAttribute('data-verdict'), ms: ms,
+          verdict: field.getAttribute('data-verdict'), ms: window.__r2KeyClock.pop(),
           checkMs: parseFloat(field.getAttribute('data-check-ms')),
           mistake: field.getAttribute('data-mistake') || ''};
 }"""
@@ -237,18 +268,22 @@ def malformed_texts(a: Answer) -> list[str]:
     return [f"({base}", f"{base} *", "2 # 3"]
 
 
-@pytest.fixture(scope="module")
-def pages_checked():
-    return []
+@pytest.mark.skipif(not PAGES, reason=f"no practice pages in {PRACTICE}: build the book (make book)")
+def test_every_practice_page_is_checked():
+    """The pages checked below are the part's pages, one per family and seed of helpers.practice.pages.SEEDS
+    (so that no page goes unchecked, whichever worker of pytest-xdist checks which)."""
+    from helpers.practice.pages import SEEDS
+
+    assert PAGES == sorted(f"{family}-{seed}.html" for family, seeds in SEEDS.items() for seed in seeds)
 
 
 @pytest.mark.skipif(not PAGES, reason=f"no practice pages in {PRACTICE}: build the book (make book)")
 @pytest.mark.parametrize("name", PAGES)
-def test_practice_page(browser, book_server, failures_dir, name, pages_checked):
+def test_practice_page(browser, book_server, failures_dir, name):
     context, page, guard, problems = open_page(browser, f"{book_server.url}/book/practice/{name}", book_server.url)
     try:
         page.wait_for_selector("html[data-r2-practice=ready]", timeout=LOAD_TIMEOUT_MS)
-        fields = page.query_selector_all(".r2-answer[data-answer]")
+        fields = page.evaluate(FIELDS)
         assert fields, f"{name}: no answer field"
         # the solution: folded in the book, absent from the practice edition (hide_solutions)
         solutions = page.evaluate("() => [...document.querySelectorAll('.solution')].map(e => e.className)")
@@ -259,23 +294,24 @@ def test_practice_page(browser, book_server, failures_dir, name, pages_checked):
                 f"{name}: the solution is not one folded dropdown: {solutions}"
         variant = generated(name)
         assert len(fields) == len(variant.answers), f"{name}: {len(fields)} fields, {len(variant.answers)} answers"
-        mismatches = []
+        planned = []
         for i, (field, stored) in enumerate(zip(fields, variant.answers)):
-            data = json.loads(field.get_attribute("data-answer"))
+            data = json.loads(field["answer"])
             assert "expression" not in data, f"{name} {stored.name}: the page holds the correct expression"
             assert canonical(data) == canonical(page_answer_json(stored)), f"{name} {stored.name}: not the Python answer"
             a = stored
-            assert page.evaluate("f => f.querySelector('input').labels.length", field) == 1, f"{a.name}: no label"
+            assert field["labels"] == 1, f"{a.name}: no label"
             cases = [(correct_text(a), "correct", "")] + [(t, "not correct", None) for t in perturbed_texts(a)]
             cases += form_cases(a)
             cases += [(t, "cannot read", None) for t in malformed_texts(a)]
             if i == 0:
                 cases += [(t, None, None) for t in HOSTILE]
-            mismatches += type_cases(page, field, a, cases, name)
+            planned += [(i, a, *case) for case in cases]
+        mismatches = run_cases(page, planned, name)
         # the page's verdicts, messages and mistake names are exactly Python's
         assert not mismatches, "\n".join(mismatches)
         # the keyboard alone: Tab to the button, Space checks
-        first = fields[0]
+        first = page.query_selector(".r2-answer[data-answer]")
         first.query_selector("input").fill(correct_text(variant.answers[0]))
         first.query_selector("input").focus()
         page.keyboard.press("Tab")
@@ -299,7 +335,7 @@ def test_practice_page(browser, book_server, failures_dir, name, pages_checked):
         assert page.evaluate("() => Object.keys(localStorage).filter(k => k.startsWith('r2-practice:')).length") == 0
         assert not guard.blocked, f"requests to other hosts: {guard.blocked}"
         assert not problems, "\n".join(problems)
-        pages_checked.append((name, len(fields)))
+        RECORD["pages"].append([name, len(fields)])
     except Exception:
         page.screenshot(path=str(failures_dir / f"practice-{name}.png"), full_page=True)
         raise
@@ -307,21 +343,57 @@ def test_practice_page(browser, book_server, failures_dir, name, pages_checked):
         context.close()
 
 
-def type_cases(page, field, a: Answer, cases, name: str) -> list[str]:
-    """Types each (text, verdict, mistake) into ``field``; asserts the Python verdict and mistake name
-    expected, and returns where the page's message or verdict differs from Python's."""
+def keyboard_cases(planned) -> set[int]:
+    """Which of ``planned`` are typed with the keyboard: for each kind of field on the page (number,
+    vector, expression), the shortest text that is a right answer (a key event per character: a
+    600-character formula typed took 9 s, and the key-to-verdict time is the Enter's, whatever the text)."""
+    first: dict[str, int] = {}
+    for k, (i, a, text, verdict, mistake) in enumerate(planned):
+        if verdict == "correct" and (a.kind not in first or len(text) < len(planned[first[a.kind]][2])):
+            first[a.kind] = k
+    return set(first.values())
+
+
+def type_by_keyboard(page, i: int, text: str) -> dict:
+    """Types ``text`` into field ``i`` a key at a time, presses Enter; the verdict and the key-to-verdict
+    time (KEY_CLOCK). A check slower than the target is timed twice more (Enter again): on this shared
+    2-core machine a single slow run is the scheduler's (or a GC pause), the fastest of three is the check's."""
+    page.evaluate(KEY_CLOCK)
+    field = page.locator(".r2-answer[data-answer]").nth(i)
+    field.locator(".r2-answer-input").fill("")
+    field.locator(".r2-answer-input").press_sequentially(text)
+    field.locator(".r2-answer-input").press("Enter")
+    got = page.evaluate(READ_FIELD, [i])
+    assert got["ms"] is not None, f"field {i}: the Enter typed reached no listener"
+    best = got["ms"]
+    for _ in range(2 if best >= TARGET_MS else 0):
+        field.locator(".r2-answer-input").press("Enter")
+        best = min(best, page.evaluate(READ_FIELD, [i])["ms"])
+    got["best"] = best
+    return got
+
+
+def run_cases(page, planned, name: str) -> list[str]:
+    """Checks each planned (field index, Answer, text, verdict, mistake) in the page: one field of each
+    kind typed with the keyboard, the others through the page's Enter handler in one call. Asserts the
+    Python verdict and mistake name expected, and returns where the page's message or verdict differs
+    from Python's."""
+    typed = keyboard_cases(planned)
+    assert {planned[k][1].kind for k in typed} == {a.kind for _, a, *_ in planned}, f"{name}: a kind is never typed"
+    results: dict[int, dict] = {}
+    for k in sorted(typed):
+        results[k] = got = type_by_keyboard(page, planned[k][0], planned[k][2])
+        RECORD["key_to_verdict_ms"].append(got["ms"])
+        RECORD["best_of_3_ms"].append(got["best"])
+        RECORD["slowest"].append([got["ms"], name, planned[k][2][:40]])
+    rest = [k for k in range(len(planned)) if k not in typed]
+    for k, got in zip(rest, page.evaluate(CHECK_ALL, [[planned[k][0], planned[k][2]] for k in rest])):
+        results[k] = got
+        RECORD["dispatch_ms"].append(got["ms"])
     mismatches = []
-    for text, verdict, mistake in cases:
-        got = page.evaluate(TYPE_AND_CHECK, [field, text])
-        TIMINGS["key_to_verdict_ms"].append(got["ms"])
-        TIMINGS["check_ms"].append(got["checkMs"])
-        SLOWEST.append((got["ms"], name, text[:40]))
-        # a check slower than the target is timed twice more: on this shared 2-core machine a
-        # single slow run is the scheduler's (or a GC pause), the fastest of three is the check's
-        best = got["ms"]
-        for _ in range(2 if best >= TARGET_MS else 0):
-            best = min(best, page.evaluate(TYPE_AND_CHECK, [field, text])["ms"])
-        TIMINGS["best_of_3_ms"].append(best)
+    for k, (i, a, text, verdict, mistake) in enumerate(planned):
+        got = results[k]
+        RECORD["check_ms"].append(got["checkMs"])
         expected = py_check(a, text)
         if verdict is not None:
             assert expected.verdict == verdict, f"{a.name}: Python says {expected.message!r} to {text[:80]!r}"
@@ -330,18 +402,16 @@ def type_cases(page, field, a: Answer, cases, name: str) -> list[str]:
         if mistake is not None:
             assert expected.mistake == mistake, f"{a.name}: Python names {expected.mistake!r} for {text[:80]!r}"
         if got["message"] != expected.message or got["verdict"] != expected.verdict or got["mistake"] != expected.mistake:
-            mismatches.append(f"{a.name} {text[:60]!r}: page {got['message']!r}, Python {expected.message!r}")
+            how = "typed" if k in typed else "sent"
+            mismatches.append(f"{a.name} {text[:60]!r} ({how}): page {got['message']!r}, Python {expected.message!r}")
     return mismatches
 
 
 def answer_all(page, variant: Variant) -> list[str]:
-    """Types every answer of the page right (Enter); returns the texts typed."""
-    typed = []
-    for field, a in zip(page.query_selector_all(".r2-answer[data-answer]"), variant.answers):
-        text = correct_text(a)
-        got = page.evaluate(TYPE_AND_CHECK, [field, text])
+    """Answers every field of the page right (its Enter handler, one call); returns the texts."""
+    typed = [correct_text(a) for a in variant.answers]
+    for a, got in zip(variant.answers, page.evaluate(CHECK_ALL, list(enumerate(typed)))):
         assert got["verdict"] == "correct", f"{a.name}: {got['message']}"
-        typed.append(text)
     return typed
 
 
@@ -425,11 +495,10 @@ def test_synthesized_page_names_the_mistakes(browser, book_server):
         page.route(url + "?synthesized", lambda route: route.fulfill(status=200, content_type="text/html", body=body))
         page.goto(url + "?synthesized", wait_until="load", timeout=LOAD_TIMEOUT_MS)
         page.wait_for_selector("html[data-r2-practice=ready]", timeout=LOAD_TIMEOUT_MS)
-        mismatches = []
-        for a, cases in specs:
-            field = page.query_selector(f'.r2-answer[data-page="synth-1"][data-name="{a.name}"]')
-            assert field is not None
-            mismatches += type_cases(page, field, a, cases, "synthesized")
+        names = page.evaluate("() => [...document.querySelectorAll('.r2-answer[data-answer]')]"
+                              ".map(f => f.getAttribute('data-page') + '/' + f.getAttribute('data-name'))")
+        planned = [(names.index(f"synth-1/{a.name}"), a, *case) for a, cases in specs for case in cases]
+        mismatches = run_cases(page, planned, "synthesized")
         assert not mismatches, "\n".join(mismatches)
         assert not guard.blocked and not problems, (guard.blocked, problems)
     finally:
@@ -463,26 +532,3 @@ def test_math_js_is_loaded_on_practice_pages_only(browser, book_server):
         assert not problems
     finally:
         context.close()
-
-
-def test_zz_timing_report(pages_checked):
-    """Writes the timings of the page tests above (run after them), with the target beside them."""
-    if not TIMINGS["key_to_verdict_ms"]:
-        pytest.skip("no practice page was checked")
-    out = {k: {"n": len(v), "median": statistics.median(v), "p95": statistics.quantiles(v, n=20)[-1],
-               "max": max(v)} for k, v in TIMINGS.items()}
-    out["slowest"] = [f"{ms:.1f} ms {page} {text!r}" for ms, page, text in sorted(SLOWEST, reverse=True)[:5]]
-    out["pages"] = len(pages_checked)
-    out["fields"] = sum(n for _, n in pages_checked)
-    built = sorted(p.name for p in (BOOK_HTML / "book" / "practice").glob("*-*.html"))
-    assert out["pages"] == len(built), f"{out['pages']} practice pages checked of {len(built)} built"
-    assert len(TIMINGS["key_to_verdict_ms"]) >= out["fields"] > 0  # every field was typed into at least once
-    out["target_ms"] = TARGET_MS
-    out["p95_met"] = out["key_to_verdict_ms"]["p95"] < TARGET_MS
-    path = ROOT / "_build" / "practice-timing.json"
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(out, indent=1) + "\n")
-    print(f"\npractice pages: {out['pages']}, answer fields: {out['fields']}, key to verdict: median "
-          f"{out['key_to_verdict_ms']['median']:.2f} ms, p95 {out['key_to_verdict_ms']['p95']:.2f} ms, "
-          f"max {out['key_to_verdict_ms']['max']:.2f} ms (target p95 < {TARGET_MS:g} ms: "
-          f"{'met' if out['p95_met'] else 'missed'})")

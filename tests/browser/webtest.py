@@ -121,3 +121,10 @@ def one_practice_page_per_family(pages: list[str]) -> list[str]:
         if m:
             first.setdefault(m.group(1), page)
     return [page for page in pages if not practice.fullmatch(page) or page in first.values()]
+
+
+# What tests/browser/test_practice.py records in this process (one pytest-xdist worker, or the whole run):
+# key-to-verdict times of the typed checks, the page's own check times, the pages and their field counts.
+# conftest.py merges every worker's record into _build/practice-timing.json.
+PRACTICE_TIMING: dict[str, list] = {"key_to_verdict_ms": [], "best_of_3_ms": [], "check_ms": [], "dispatch_ms": [],
+                                    "slowest": [], "pages": []}
