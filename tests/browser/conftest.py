@@ -75,7 +75,7 @@ def practice_report(record: dict[str, list]) -> dict:
     """Median, p95 and max of each time, the slowest typed checks, the pages and fields checked."""
     def stats(v):
         return {"n": len(v), "median": statistics.median(v),
-                "p95": statistics.quantiles(v, n=20)[-1] if len(v) > 1 else v[0], "max": max(v)}
+                "p95": statistics.quantiles(v, n=20, method="inclusive")[-1] if len(v) > 1 else v[0], "max": max(v)}
 
     out = {k: stats(record[k]) for k in ("key_to_verdict_ms", "best_of_3_ms", "check_ms", "dispatch_ms") if record[k]}
     out["slowest"] = [f"{ms:.1f} ms {page} {text!r}" for ms, page, text in sorted(record["slowest"], reverse=True)[:5]]

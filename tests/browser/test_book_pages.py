@@ -156,9 +156,9 @@ RUN_AXE = """async (fails) => {
 }"""
 
 
-def open_page(browser, url: str, allowed_origin: str | None):
+def open_page(browser, url: str, allowed_origin: str | None, viewport: tuple[int, int] = (1280, 900)):
     """A fresh page that records blocked hosts, failing local requests, console errors and exceptions."""
-    context = browser.new_context(viewport={"width": 1280, "height": 900})
+    context = browser.new_context(viewport={"width": viewport[0], "height": viewport[1]})
     guard = OwnHostOnly(allowed_origin)
     context.route("**/*", guard)
     page = context.new_page()

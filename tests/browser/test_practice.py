@@ -1,6 +1,8 @@
 """The Practice part in Chromium, offline: every answer field of every practice page checks answers.
 
-For each field of each page (book/practice/*.html of the built book):
+Each page is opened on a 390 px phone, and first measured there as test_widths measures every page
+(it fits its column; test_widths leaves these pages to this file). For each field of each page
+(book/practice/*.html of the built book):
   - the field's data is the Python Answer (regenerated from its family and seed) without the correct
     expression's text (issue 18, item 6);
   - the stored correct answer typed (and Enter pressed) gives "correct"; so do the other input forms
@@ -49,6 +51,7 @@ from helpers.practice.pages import answer_field, page_answer_json
 from helpers.practice.variant import (Answer, Mistake, Variant, expression_answer, generate, number_answer,
                                       plain, vector_answer, with_mistakes)
 from test_book_pages import LOAD_TIMEOUT_MS, open_page
+from test_widths import WIDTHS, fits_its_column
 from webtest import BOOK_HTML, PRACTICE_TIMING as RECORD
 
 PRACTICE = BOOK_HTML / "book" / "practice"
@@ -280,8 +283,11 @@ def test_every_practice_page_is_checked():
 @pytest.mark.skipif(not PAGES, reason=f"no practice pages in {PRACTICE}: build the book (make book)")
 @pytest.mark.parametrize("name", PAGES)
 def test_practice_page(browser, book_server, failures_dir, name):
-    context, page, guard, problems = open_page(browser, f"{book_server.url}/book/practice/{name}", book_server.url)
+    # opened on the phone: the page fits its column there (test_widths' check, in this page load)
+    context, page, guard, problems = open_page(browser, f"{book_server.url}/book/practice/{name}", book_server.url,
+                                               viewport=WIDTHS["phone-390"])
     try:
+        fits_its_column(page, f"book/practice/{name}", "phone-390", failures_dir)
         page.wait_for_selector("html[data-r2-practice=ready]", timeout=LOAD_TIMEOUT_MS)
         fields = page.evaluate(FIELDS)
         assert fields, f"{name}: no answer field"

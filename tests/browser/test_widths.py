@@ -1,5 +1,6 @@
 """Every page fits its column on a 390 px phone, and in a 1300 px window (there, of the generated
-practice pages one per family).
+practice pages one per family). The generated practice pages are measured on the phone by
+test_practice.py, in the page load it types into (``fits_its_column``).
 
 On each page of the built book, after MathJax and the widgets have rendered:
   - the page itself never scrolls sideways (document scrollWidth <= window width);
@@ -13,6 +14,7 @@ as a screenshot in _build/browser-failures/ (R2_BROWSER_FAILURES), named after t
 """
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import pytest
@@ -106,11 +108,30 @@ MEASURE = """(strict) => {
 }"""
 
 
+PRACTICE_PAGE = re.compile(r"book/practice/ex\d+-\d+\.html")
+
+
 def cases(pages: list[str]) -> list[tuple[str, str]]:
-    """Every page on the phone; at 1300 px, every page but the generated practice pages, of which one
-    per family (``webtest.one_practice_page_per_family``: the wider column of one template)."""
+    """Every page on the phone but the generated practice pages, which test_practice opens on the phone
+    and measures with this file's SETTLE and MEASURE before it types into them (a page load less for
+    each of the 80); at 1300 px, every page but the generated practice pages, of which one per family
+    (``webtest.one_practice_page_per_family``: the wider column of one template)."""
     wide = set(one_practice_page_per_family(pages))
-    return [(p, w) for p in pages for w in WIDTHS if w == "phone-390" or p in wide]
+    return [(p, w) for p in pages for w in WIDTHS
+            if (w == "phone-390" and not PRACTICE_PAGE.fullmatch(p)) or p in wide]
+
+
+def fits_its_column(page, page_path: str, width: str, failures_dir: Path) -> None:
+    """Asserts that the page loaded in ``page`` (at ``width``) fits its column; a screenshot if not."""
+    w, h = WIDTHS[width]
+    assert page.evaluate(SETTLE), "the stored widgets did not render"
+    result = page.evaluate(MEASURE, (page_path, width) in STRICT)
+    if result["problems"]:
+        shot = failures_dir / f"width-{width}-{page_path.replace('/', '_')}.png"
+        page.screenshot(path=str(shot), full_page=True)
+    problems = result["problems"]
+    assert not problems, (f"{page_path} at {w} px (column {result['column']} px), {len(problems)} problem(s):\n  "
+                          + "\n  ".join(problems[:25]))
 
 
 @pytest.mark.skipif(not PAGES, reason=f"no built book at {BOOK_HTML}")
@@ -122,13 +143,6 @@ def test_page_fits_its_column(browser, book_server, failures_dir, page_path, wid
     try:
         page = context.new_page()
         page.goto(f"{book_server.url}/{page_path}", wait_until="load", timeout=TIMEOUT_MS)
-        assert page.evaluate(SETTLE), "the stored widgets did not render"
-        result = page.evaluate(MEASURE, (page_path, width) in STRICT)
-        if result["problems"]:
-            shot = failures_dir / f"width-{width}-{page_path.replace('/', '_')}.png"
-            page.screenshot(path=str(shot), full_page=True)
-        problems = result["problems"]
-        assert not problems, (f"{page_path} at {w} px (column {result['column']} px), {len(problems)} problem(s):\n  "
-                              + "\n  ".join(problems[:25]))
+        fits_its_column(page, page_path, width, failures_dir)
     finally:
         context.close()
