@@ -14,6 +14,8 @@ but the generated practice pages, of which one per family: ``webtest.one_practic
   - served on 127.0.0.1, in a 1300 px wide window, axe-core (pinned in assets/package-lock.json,
     injected by the test, never loaded by the book) finds no critical or serious violation: every
     picture, animation frame and slider has a name, links have enough contrast, names match labels.
+The generated practice pages (book/practice/exN-seed.html) get these served checks, axe-core included,
+in test_practice.py, after the reload that restores the answers typed into them.
 A failing page is saved as a screenshot in _build/browser-failures/ (R2_BROWSER_FAILURES).
 """
 from __future__ import annotations
@@ -295,23 +297,33 @@ def accessibility(page) -> list[str]:
     return problems
 
 
+def served_problems(page, guard, problems: list[str], axe: bool = False) -> list[str]:
+    """What is wrong with the page loaded in ``page`` (its guard and console problems recorded by
+    open_page): math, images, widgets, the search field, the first slider and animation, axe-core."""
+    settle(page, problems)
+    found, info = inspect(page)
+    problems = problems + found
+    problems += one_search_field(page)
+    problems += check_interaction(page, info)
+    if axe:
+        problems += accessibility(page)
+    problems += [f"request to another host (blocked): {u}" for u in guard.blocked]
+    return list(dict.fromkeys(problems))
+
+
+def fail_with_screenshot(page, url: str, problems: list[str], screenshot: Path) -> None:
+    screenshot.parent.mkdir(parents=True, exist_ok=True)
+    page.screenshot(path=str(screenshot), full_page=True)
+    pytest.fail(f"{url}: {len(problems)} problem(s) (screenshot: {screenshot})\n  " + "\n  ".join(problems),
+                pytrace=False)
+
+
 def check_page(browser, url: str, allowed_origin: str | None, screenshot: Path, axe: bool = False) -> None:
     context, page, guard, problems = open_page(browser, url, allowed_origin)
     try:
-        settle(page, problems)
-        found, info = inspect(page)
-        problems += found
-        problems += one_search_field(page)
-        problems += check_interaction(page, info)
-        if axe:
-            problems += accessibility(page)
-        problems += [f"request to another host (blocked): {u}" for u in guard.blocked]
-        if problems:
-            screenshot.parent.mkdir(parents=True, exist_ok=True)
-            page.screenshot(path=str(screenshot), full_page=True)
-            unique = list(dict.fromkeys(problems))
-            pytest.fail(f"{url}: {len(unique)} problem(s) (screenshot: {screenshot})\n  " + "\n  ".join(unique),
-                        pytrace=False)
+        found = served_problems(page, guard, problems, axe)
+        if found:
+            fail_with_screenshot(page, url, found, screenshot)
     finally:
         context.close()
 
@@ -325,7 +337,12 @@ def test_the_book_has_pages(book_html):
     assert "index.html" in PAGES
 
 
-@pytest.mark.parametrize("page_path", PAGES)
+PRACTICE_PAGE = re.compile(r"book/practice/ex\d+-\d+\.html")
+
+
+# The generated practice pages are checked so (served_problems, axe-core included) by test_practice, in
+# the page load where it reloads the answers typed (80 page loads fewer).
+@pytest.mark.parametrize("page_path", [p for p in PAGES if not PRACTICE_PAGE.fullmatch(p)])
 def test_page_served_on_localhost(page_path, book_server, browser, failures_dir):
     check_page(browser, f"{book_server.url}/{page_path}", book_server.url,
                failures_dir / screenshot_name(page_path, "http"), axe=True)

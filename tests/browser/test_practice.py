@@ -11,8 +11,10 @@ Each page is opened on a 390 px phone, and first measured there as test_widths m
     spellings of its names) and a 3-significant-digit answer; a decimal comma gets "use a decimal
     point"; each stored mistake's value (numbers and vectors) gets its message, and the sign flipped,
     a matrix typed column by column get theirs;
-  - after every field is answered right, a reload restores what was typed and its verdict
-    (localStorage), and the Practice index counts the exercise solved, until its button clears it;
+  - after every field is answered right, a reload (in a 1280 px window) restores what was typed and its
+    verdict (localStorage), and that load passes test_book_pages' checks of a served page (math typeset,
+    no raw TeX, images described, one search field, axe-core: test_book_pages leaves these pages to
+    this file); the Practice index counts the exercise solved, until its button clears it;
   - perturbed answers (a coefficient changed, a term dropped; for a number or vector, a value outside
     the tolerance) give "not correct";
   - malformed input gives the "cannot read this" message, and hostile input a clean verdict;
@@ -50,7 +52,7 @@ from helpers.practice.check import parse, spellings
 from helpers.practice.pages import answer_field, page_answer_json
 from helpers.practice.variant import (Answer, Mistake, Variant, expression_answer, generate, number_answer,
                                       plain, vector_answer, with_mistakes)
-from test_book_pages import LOAD_TIMEOUT_MS, open_page
+from test_book_pages import LOAD_TIMEOUT_MS, fail_with_screenshot, open_page, served_problems
 from test_widths import WIDTHS, fits_its_column
 from webtest import BOOK_HTML, PRACTICE_TIMING as RECORD
 
@@ -331,8 +333,13 @@ def test_practice_page(browser, book_server, failures_dir, name):
             "math.js was not loaded from the book"
         # every answer right, then a reload: the page restores them (localStorage) and checks them again
         typed = answer_all(page, variant)
+        page.set_viewport_size({"width": 1280, "height": 900})
         page.reload(wait_until="load")
         assert_restored(page, typed, name)
+        # this load, in a 1280 px window, gets test_book_pages' checks of a served page (axe-core included)
+        found = served_problems(page, guard, problems, axe=True)
+        if found:
+            fail_with_screenshot(page, f"book/practice/{name}", found, failures_dir / f"practice-{name}-served.png")
         # the Practice index counts the exercise solved; its button clears the progress
         page.goto(f"{book_server.url}/book/practice/index.html", wait_until="load")
         assert_progress(page, variant.family, 1)

@@ -110,10 +110,11 @@ class OwnHostOnly:
 
 def one_practice_page_per_family(pages: list[str]) -> list[str]:
     """``pages`` without the generated practice pages but the first of each family. Those pages are one
-    template filled from data, and every one of them is served and checked in full (test_book_pages'
-    served test at 1300 px with axe-core, the widths test at 390 px, test_practice typing every
-    answer); what is checked again only on one page per family is the page opened from disk and the
-    1300 px column, which is wider than the phone's (72 fewer page loads each, about 3.5 minutes of CI)."""
+    template filled from data, and every one of them is served and checked in full by test_practice
+    (opened at 390 px and measured as test_widths measures, every answer typed, then reloaded at 1280 px
+    and given test_book_pages' served checks with axe-core); what is checked again only on one page per
+    family is the page opened from disk and the 1300 px column, which is wider than the phone's (72
+    fewer page loads each, about 3.5 minutes of CI)."""
     practice = re.compile(r"book/practice/(ex\d+)-\d+\.html")
     first: dict[str, str] = {}
     for page in pages:
