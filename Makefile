@@ -95,13 +95,19 @@ book-pdf: $(STAMP) figures vendor $(CHROMIUM)
 # built book in Chromium, the live panels.
 test: test-layers test-helpers test-notebooks test-book test-practice test-book-pdf test-browser test-live
 
+# pytest-xdist: the helpers and browser suites in two worker processes, for CI's two cores (a browser
+# worker drives its own Chromium and serves the book itself; the helpers suite hands out whole files,
+# --dist loadfile, so that a module's fixture, fifty verified variants say, is built once). XDIST= runs
+# them in one process, as before.
+XDIST ?= -n 2
+
 # A lower layer of src/helpers never imports a higher one (.importlinter).
 test-layers: $(STAMP)
 	$(BIN)/lint-imports --no-cache
 
 # (Chromium, pdftotext and the vendored MathJax: tests/test_practice_exam.py prints an exam to PDF.)
 test-helpers: $(STAMP) $(CHROMIUM) $(PDFTOTEXT) vendor
-	$(BIN)/python -m pytest -q tests --ignore=tests/browser --ignore=tests/live --ignore=tests/book --ignore=tests/pdf
+	$(BIN)/python -m pytest -q $(XDIST) $(if $(XDIST),--dist loadfile) tests --ignore=tests/browser --ignore=tests/live --ignore=tests/book --ignore=tests/pdf
 
 test-notebooks: $(STAMP)
 	$(BIN)/python scripts/test_notebooks.py
@@ -119,7 +125,7 @@ test-book-pdf: $(STAMP) figures vendor $(CHROMIUM) $(PDFTOTEXT)
 
 # Every page of _build/html in Chromium, offline (tests/browser); failing pages: _build/browser-failures/.
 test-browser: $(STAMP) $(CHROMIUM) test-book
-	$(BIN)/python -m pytest -q -p no:cacheprovider tests/browser
+	$(BIN)/python -m pytest -q -p no:cacheprovider $(XDIST) tests/browser
 
 # JupyterLab on 127.0.0.1: every exercise notebook run, each panel's sliders moved by keyboard (tests/live).
 test-live: $(STAMP) $(CHROMIUM)
