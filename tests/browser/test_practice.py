@@ -28,8 +28,8 @@ keeps its answers over a reload too.
 How the checks reach the page: on each page, one field of each kind (number, vector, expression) is
 typed into with the keyboard (a key event per character, then Enter), and its verdict checked; every
 other text goes through the page's own Enter handler too (its value set, a keydown Enter dispatched
-on the field), but all of a page's texts in one call to the browser (a round trip per text was most of
-this test's time after the page loads).
+on the field), but all of a page's texts in one call to the browser (a round trip per text, 80 to 220
+a page, cost 0.5-2.7 s of a page's 7-12 s; its three page loads cost most of the rest).
 The time from key press to verdict of the typed checks is recorded, not asserted (a shared 2-core
 machine makes timed assertions flaky; the project measures speed, it does not test it): median, p95 and
 max go into _build/practice-timing.json (merged from every pytest-xdist worker, conftest.py) and are
