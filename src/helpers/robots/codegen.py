@@ -74,18 +74,17 @@ def _cache_dir() -> Path:
     return folder
 
 
-def compile_shared_library(sources: str | Sequence[tuple[str, Sequence[str]]], stem: str | None = None) -> Path:
-    """Compile C source to a shared library once (cached by the hash of the source); its path.
+def compile_shared_library(units: Sequence[tuple[str, Sequence[str]]], stem: str) -> Path:
+    """Compile C sources to the shared library ``stem``.so once (a cached file of that name is kept:
+    ``stem`` carries the hash of what it is built from); its path.
 
-    ``sources`` is one C text, or several (text, compiler flags) pairs, e.g. an extension module's
-    compute code and its wrapper with Python's include folders: those are compiled at the same time,
-    one compiler each, then linked (the wrapper's headers cost about as long to read as a 6R's M
-    takes to compile). ``stem`` names the file (an extension module's file carries its name)."""
+    ``units`` are (text, compiler flags) pairs, e.g. an extension module's compute code and its wrapper
+    with Python's include folders: they are compiled at the same time, one compiler each, then linked
+    (the wrapper's headers cost about as long to read as a 6R's M takes to compile)."""
     cc = compiler()
     if cc is None:
         raise RuntimeError("no C compiler found (set $CC)")
-    units = [(sources, ())] if isinstance(sources, str) else [(text, tuple(flags)) for text, flags in sources]
-    digest = stem or "m_" + hashlib.sha256(repr(units).encode()).hexdigest()[:20]
+    digest = stem
     folder = _cache_dir()
     library = folder / f"{digest}.so"
     if library.exists():
@@ -99,7 +98,7 @@ def compile_shared_library(sources: str | Sequence[tuple[str, Sequence[str]]], s
             c_file.write_text(text)
         running = [subprocess.Popen([cc, "-O2", "-fPIC", "-c", *flags, "-o", str(o), str(c)], stderr=subprocess.PIPE, text=True)
                    for c, o, (_, flags) in zip(c_files, objects, units)]
-        errors = [e for e in (job.communicate()[1] for job in running)]
+        errors = [job.communicate()[1] for job in running]
         if any(job.returncode for job in running):
             raise RuntimeError(f"C compilation failed: {' '.join(errors).strip()[:2000]}")
         result = subprocess.run([cc, "-shared", "-o", str(partial), *map(str, objects), "-lm"], capture_output=True, text=True)
@@ -108,16 +107,6 @@ def compile_shared_library(sources: str | Sequence[tuple[str, Sequence[str]]], s
     finally:
         for f in (*c_files, *objects):
             f.unlink(missing_ok=True)
-    os.replace(partial, library)  # atomic: a concurrent build of the same source is harmless
-    return library
-    c_file = folder / f"{digest}_{os.getpid()}.c"
-    c_file.write_text(source)
-    partial = folder / f"{digest}_{os.getpid()}.so"
-    result = subprocess.run([cc, "-O2", "-shared", "-fPIC", *flags, "-o", str(partial), str(c_file), "-lm"],
-                            capture_output=True, text=True)
-    c_file.unlink(missing_ok=True)
-    if result.returncode != 0:
-        raise RuntimeError(f"C compilation failed: {result.stderr.strip()[:2000]}")
     os.replace(partial, library)  # atomic: a concurrent build of the same source is harmless
     return library
 
