@@ -322,11 +322,14 @@ class CompiledDynamics:
             self._f[name] = compile_function(c_function(name, groups, compute), name, [len(g) for g in groups], shape)
         return self._f[name]
 
+    def _values(self, p) -> np.ndarray:
+        """The parameter values as a float array in the order of ``params``, or the ValueError that names them."""
+        return np.array(checks.parameter_values(self.params, p), dtype=float)
+
     def _checked(self, q, p, qd=None):
         """(q, p) or (q, qd, p) as contiguous float arrays (the form the compiled code reads in
         place), or the ValueError that names the wrong input."""
-        q = np.ascontiguousarray(checks.finite_vector(q, self.n, "q"))
-        p = np.array(checks.parameter_values(self.params, p), dtype=float)
+        q, p = np.ascontiguousarray(checks.finite_vector(q, self.n, "q")), self._values(p)
         return (q, p) if qd is None else (q, np.ascontiguousarray(checks.finite_vector(qd, self.n, "qd")), p)
 
     def _call(self, name: str, q, p, qd=None) -> np.ndarray:
@@ -354,7 +357,7 @@ class CompiledDynamics:
         """``name`` (M, c or g) with the parameter values ``p`` fixed: q -> M(q), (q, qd) -> c(q, qd),
         q -> g(q), for loops. Wrong or non-finite inputs raise the ``ValueError`` of ``M``, ``c``
         and ``g``, naming q or qd."""
-        f, p = self._function(name), self._checked(np.zeros(self.n), p)[1]
+        f, p = self._function(name), self._values(p)
         if name == "c":
             def evaluate(q, qd) -> np.ndarray:
                 try:
