@@ -29,6 +29,10 @@ import sympy as sp
 
 CACHE_ENV = "HELPERS_CODEGEN_CACHE"  # folder for the compiled libraries (default: a temp folder)
 COMPILER_ENV = "CC"
+# -O1, not -O2: on straight-line code after cse the calls cost the same within a few per cent (the Puma
+# 560's M, c, g: 1.00, 1.00, 0.50 us against 0.97, 0.99, 0.47, CPU time of 100,000 calls), and they
+# compile in three quarters of the time (M: 0.39 against 0.51 s of CPU), which is a 6R's first M_num.
+OPTIMIZE = "-O1"
 
 
 def _groups(args: Sequence[Sequence[sp.Symbol]]) -> list[tuple[sp.Symbol, ...]]:
@@ -96,7 +100,7 @@ def compile_shared_library(units: Sequence[tuple[str, Sequence[str]]], stem: str
     try:
         for c_file, (text, _) in zip(c_files, units):
             c_file.write_text(text)
-        running = [subprocess.Popen([cc, "-O2", "-fPIC", "-c", *flags, "-o", str(o), str(c)], stderr=subprocess.PIPE, text=True)
+        running = [subprocess.Popen([cc, OPTIMIZE, "-fPIC", "-c", *flags, "-o", str(o), str(c)], stderr=subprocess.PIPE, text=True)
                    for c, o, (_, flags) in zip(c_files, objects, units)]
         errors = [job.communicate()[1] for job in running]
         if any(job.returncode for job in running):
@@ -195,7 +199,7 @@ def compile_function(source: str, name: str, sizes: Sequence[int], shape: tuple[
     wrapper = _EXTENSION
     for key, value in fill.items():
         wrapper = wrapper.replace(f"@{key}@", value)
-    versions = f"/* Python {sys.version.split()[0]}, numpy {np.__version__} */\n"
+    versions = f"/* Python {sys.version.split()[0]}, numpy {np.__version__}, {OPTIMIZE} */\n"
     declaration = f"int {name}({', '.join(['const double *'] * len(sizes))}, double *);\n"
     module = "r2_" + hashlib.sha256((versions + source + wrapper).encode()).hexdigest()[:20]
     path = compile_shared_library([(source, ()), (versions + declaration + wrapper.replace("@MODULE@", module), _python_headers())],

@@ -206,7 +206,7 @@ class RobotModel:
                 table, links, g0 = dh
                 kept = set(self.params) | set(self.q)
                 unused = _data_symbols(table, links, g0) - kept
-                used = set().union(*(x.free_symbols for x in (*self.M, *self.g)))
+                used = set().union(*(x.free_symbols for x in (*self.M, *self.g))) if unused else set()
                 if not unused & used:  # e.g. I_1x of a link turning about z only: absent from M, c, g
                     table, links, g0 = _substituted(table, links, g0, {s: 0 for s in unused})
                     try:
