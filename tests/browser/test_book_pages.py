@@ -26,6 +26,7 @@ from urllib.parse import unquote, urljoin
 
 import pytest
 
+from test_widths import PAGES as WIDTH_PAGES, WIDTHS, fits_its_column
 from webtest import BOOK_HTML, OwnHostOnly, axe_source, one_practice_page_per_family
 
 SKIP_DIRS = {"_static", "_sources", "_images", "_downloads", "vendor"}
@@ -318,9 +319,17 @@ def fail_with_screenshot(page, url: str, problems: list[str], screenshot: Path) 
                 pytrace=False)
 
 
-def check_page(browser, url: str, allowed_origin: str | None, screenshot: Path, axe: bool = False) -> None:
-    context, page, guard, problems = open_page(browser, url, allowed_origin)
+def check_page(browser, url: str, allowed_origin: str | None, screenshot: Path, axe: bool = False,
+               width: str | None = None, page_path: str | None = None) -> None:
+    """The checks of a page, opened at ``width`` (one of test_widths.WIDTHS) and first measured there as
+    test_widths measures when it is a content page (``page_path`` in test_widths.PAGES); any other page
+    (the search page, the index, a redirect) in a 1300 px window."""
+    measured = width is not None and page_path in WIDTH_PAGES
+    context, page, guard, problems = open_page(browser, url, allowed_origin,
+                                               viewport=WIDTHS[width if measured else "window-1300"])
     try:
+        if measured:
+            fits_its_column(page, page_path, width, screenshot.parent)
         found = served_problems(page, guard, problems, axe)
         if found:
             fail_with_screenshot(page, url, found, screenshot)
@@ -342,12 +351,19 @@ PRACTICE_PAGE = re.compile(r"book/practice/ex\d+-\d+\.html")
 
 # The generated practice pages are checked so (served_problems, axe-core included) by test_practice, in
 # the page load where it reloads the answers typed (80 page loads fewer).
-@pytest.mark.parametrize("page_path", [p for p in PAGES if not PRACTICE_PAGE.fullmatch(p)])
+# Served, a page is opened in a 1300 px window, and from the disk on a 390 px phone: each load is also
+# test_widths' measurement at that width (a page load less for each, 44 in all).
+SERVED = [p for p in PAGES if not PRACTICE_PAGE.fullmatch(p)]
+AS_A_FILE = one_practice_page_per_family(PAGES)
+
+
+@pytest.mark.parametrize("page_path", SERVED)
 def test_page_served_on_localhost(page_path, book_server, browser, failures_dir):
     check_page(browser, f"{book_server.url}/{page_path}", book_server.url,
-               failures_dir / screenshot_name(page_path, "http"), axe=True)
+               failures_dir / screenshot_name(page_path, "http"), axe=True, width="window-1300", page_path=page_path)
 
 
-@pytest.mark.parametrize("page_path", one_practice_page_per_family(PAGES))
+@pytest.mark.parametrize("page_path", AS_A_FILE)
 def test_page_opened_as_a_file(page_path, book_html, browser, failures_dir):
-    check_page(browser, (book_html / page_path).as_uri(), None, failures_dir / screenshot_name(page_path, "file"))
+    check_page(browser, (book_html / page_path).as_uri(), None, failures_dir / screenshot_name(page_path, "file"),
+               width="phone-390", page_path=page_path)

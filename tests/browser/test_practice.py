@@ -54,7 +54,7 @@ from helpers.practice.variant import (Answer, Mistake, Variant, expression_answe
                                       plain, vector_answer, with_mistakes)
 from test_book_pages import LOAD_TIMEOUT_MS, fail_with_screenshot, open_page, served_problems
 from test_widths import WIDTHS, fits_its_column
-from webtest import BOOK_HTML, PRACTICE_TIMING as RECORD
+from webtest import BOOK_HTML, PRACTICE_TIMING as RECORD, one_practice_page_per_family
 
 PRACTICE = BOOK_HTML / "book" / "practice"
 PAGES = sorted(p.name for p in PRACTICE.glob("*.html") if p.name != "index.html") if PRACTICE.is_dir() else []
@@ -282,14 +282,23 @@ def test_every_practice_page_is_checked():
     assert PAGES == sorted(f"{family}-{seed}.html" for family, seeds in SEEDS.items() for seed in seeds)
 
 
+# The first page of each family (ex1-101.html, ...): the part of the check that is the template's, not
+# the variant's, is made on these only (see the module docstring).
+FIRST_OF_FAMILY = {p.rsplit("/", 1)[-1] for p in one_practice_page_per_family([f"book/practice/{n}" for n in PAGES])}
+
+
 @pytest.mark.skipif(not PAGES, reason=f"no practice pages in {PRACTICE}: build the book (make book)")
 @pytest.mark.parametrize("name", PAGES)
 def test_practice_page(browser, book_server, failures_dir, name):
-    # opened on the phone: the page fits its column there (test_widths' check, in this page load)
+    # opened on the phone: the page fits its column there (test_widths' check, in this page load), and
+    # passes test_book_pages' checks of a served page (axe-core aside: on the first page of a family)
     context, page, guard, problems = open_page(browser, f"{book_server.url}/book/practice/{name}", book_server.url,
                                                viewport=WIDTHS["phone-390"])
     try:
         fits_its_column(page, f"book/practice/{name}", "phone-390", failures_dir)
+        found = served_problems(page, guard, problems)
+        if found:
+            fail_with_screenshot(page, f"book/practice/{name}", found, failures_dir / f"practice-{name}-served.png")
         page.wait_for_selector("html[data-r2-practice=ready]", timeout=LOAD_TIMEOUT_MS)
         fields = page.evaluate(FIELDS)
         assert fields, f"{name}: no answer field"
@@ -331,29 +340,35 @@ def test_practice_page(browser, book_server, failures_dir, name):
         loaded = page.evaluate("() => performance.getEntriesByType('resource').map(e => e.name)")
         assert any(u.startswith(book_server.url + "/vendor/mathjs/math.js") for u in loaded), \
             "math.js was not loaded from the book"
-        # every answer right, then a reload: the page restores them (localStorage) and checks them again
-        typed = answer_all(page, variant)
-        page.set_viewport_size({"width": 1280, "height": 900})
-        page.reload(wait_until="load")
-        assert_restored(page, typed, name)
-        # this load, in a 1280 px window, gets test_book_pages' checks of a served page (axe-core included)
-        found = served_problems(page, guard, problems, axe=True)
-        if found:
-            fail_with_screenshot(page, f"book/practice/{name}", found, failures_dir / f"practice-{name}-served.png")
-        # the Practice index counts the exercise solved; its button clears the progress
-        page.goto(f"{book_server.url}/book/practice/index.html", wait_until="load")
-        assert_progress(page, variant.family, 1)
-        page.click(".r2-progress-clear")
-        assert_progress(page, variant.family, 0)
-        assert page.evaluate("() => Object.keys(localStorage).filter(k => k.startsWith('r2-practice:')).length") == 0
-        assert not guard.blocked, f"requests to other hosts: {guard.blocked}"
-        assert not problems, "\n".join(problems)
+        if name in FIRST_OF_FAMILY:
+            the_template_in_a_window(page, variant, guard, problems, book_server, failures_dir, name)
         RECORD["pages"].append([name, len(fields)])
     except Exception:
         page.screenshot(path=str(failures_dir / f"practice-{name}.png"), full_page=True)
         raise
     finally:
         context.close()
+
+
+def the_template_in_a_window(page, variant: Variant, guard, problems: list[str], book_server, failures_dir, name):
+    """What the first page of a family gets besides: every answer right, then a reload in a 1300 px window
+    restores them (localStorage); that load fits its column (test_widths' window-1300) and passes the
+    served checks with axe-core; the Practice index counts the exercise solved, until its button clears it."""
+    typed = answer_all(page, variant)
+    page.set_viewport_size({"width": WIDTHS["window-1300"][0], "height": WIDTHS["window-1300"][1]})
+    page.reload(wait_until="load")
+    assert_restored(page, typed, name)
+    fits_its_column(page, f"book/practice/{name}", "window-1300", failures_dir)
+    found = served_problems(page, guard, problems, axe=True)
+    if found:
+        fail_with_screenshot(page, f"book/practice/{name}", found, failures_dir / f"practice-{name}-window.png")
+    page.goto(f"{book_server.url}/book/practice/index.html", wait_until="load")
+    assert_progress(page, variant.family, 1)
+    page.click(".r2-progress-clear")
+    assert_progress(page, variant.family, 0)
+    assert page.evaluate("() => Object.keys(localStorage).filter(k => k.startsWith('r2-practice:')).length") == 0
+    assert not guard.blocked, f"requests to other hosts: {guard.blocked}"
+    assert not problems, "\n".join(problems)
 
 
 def keyboard_cases(planned) -> set[int]:

@@ -1,6 +1,9 @@
 """Every page fits its column on a 390 px phone, and in a 1300 px window (there, of the generated
-practice pages one per family). The generated practice pages are measured on the phone by
-test_practice.py, in the page load it types into (``fits_its_column``).
+practice pages one per family). This file holds the measurement (``fits_its_column``); it is made in the
+page loads of the other tests, a load less for each page and width: test_book_pages measures each page
+it serves (1300 px) and each page it opens from the disk (390 px), test_practice each generated practice
+page on the phone and the first of each family again in the window. ``test_every_page_is_measured_at_both_widths``
+keeps that covering every page.
 
 On each page of the built book, after MathJax and the widgets have rendered:
   - the page itself never scrolls sideways (document scrollWidth <= window width);
@@ -14,12 +17,11 @@ as a screenshot in _build/browser-failures/ (R2_BROWSER_FAILURES), named after t
 """
 from __future__ import annotations
 
-import re
 from pathlib import Path
 
 import pytest
 
-from webtest import BOOK_HTML, OwnHostOnly, one_practice_page_per_family
+from webtest import BOOK_HTML
 
 SKIP_DIRS = {"_static", "_sources", "_images", "_downloads", "vendor"}
 WIDTHS = {"window-1300": (1300, 900), "phone-390": (390, 844)}
@@ -108,19 +110,6 @@ MEASURE = """(strict) => {
 }"""
 
 
-PRACTICE_PAGE = re.compile(r"book/practice/ex\d+-\d+\.html")
-
-
-def cases(pages: list[str]) -> list[tuple[str, str]]:
-    """Every page on the phone but the generated practice pages, which test_practice opens on the phone
-    and measures with this file's SETTLE and MEASURE before it types into them (a page load less for
-    each of the 80); at 1300 px, every page but the generated practice pages, of which one per family
-    (``webtest.one_practice_page_per_family``: the wider column of one template)."""
-    wide = set(one_practice_page_per_family(pages))
-    return [(p, w) for p in pages for w in WIDTHS
-            if (w == "phone-390" and not PRACTICE_PAGE.fullmatch(p)) or p in wide]
-
-
 def fits_its_column(page, page_path: str, width: str, failures_dir: Path) -> None:
     """Asserts that the page loaded in ``page`` (at ``width``) fits its column; a screenshot if not."""
     w, h = WIDTHS[width]
@@ -135,14 +124,16 @@ def fits_its_column(page, page_path: str, width: str, failures_dir: Path) -> Non
 
 
 @pytest.mark.skipif(not PAGES, reason=f"no built book at {BOOK_HTML}")
-@pytest.mark.parametrize("page_path, width", cases(PAGES))
-def test_page_fits_its_column(browser, book_server, failures_dir, page_path, width):
-    w, h = WIDTHS[width]
-    context = browser.new_context(viewport={"width": w, "height": h})
-    context.route("**/*", OwnHostOnly(book_server.url))
-    try:
-        page = context.new_page()
-        page.goto(f"{book_server.url}/{page_path}", wait_until="load", timeout=TIMEOUT_MS)
-        fits_its_column(page, page_path, width, failures_dir)
-    finally:
-        context.close()
+def test_every_page_is_measured_at_both_widths():
+    """Each content page is measured at both widths in another test's page load (this file's docstring);
+    of the generated practice pages in the 1300 px window, the first of each family."""
+    from test_book_pages import AS_A_FILE, SERVED
+    from test_practice import FIRST_OF_FAMILY, PAGES as PRACTICE_PAGES
+
+    practice = {f"book/practice/{n}" for n in PRACTICE_PAGES}
+    measured = ({(p, "window-1300") for p in SERVED} | {(p, "phone-390") for p in AS_A_FILE}
+                | {(p, "phone-390") for p in practice} | {(f"book/practice/{n}", "window-1300") for n in FIRST_OF_FAMILY})
+    missing = [(p, w) for p in PAGES for w in WIDTHS
+               if (p, w) not in measured and not (w == "window-1300" and p in practice)]
+    assert not missing, f"pages not measured: {missing}"
+    assert {n.split("-")[0] for n in FIRST_OF_FAMILY} == {n.split("-")[0] for n in PRACTICE_PAGES}
