@@ -1,7 +1,9 @@
 """Every page of the built book, in Chromium, served on 127.0.0.1 with every other host blocked.
 
-For each page (and once more opened as a file, as a student opens the book on a train: every page
-but the generated practice pages, of which one per family: ``webtest.one_practice_page_per_family``):
+For each page, served in a 1300 px window (and once more opened as a file on a 390 px phone, as a student
+opens the book on a train: every page but the generated practice pages, of which one per family:
+``webtest.one_practice_page_per_family``), first measured in that load as test_widths measures (it
+fits its column at that width) when it is a content page:
   - no request goes to another host, and no local request fails;
   - no console errors, no uncaught exceptions;
   - math is typeset (each math element holds a MathJax container, no MathJax error) and no raw TeX
@@ -14,8 +16,8 @@ but the generated practice pages, of which one per family: ``webtest.one_practic
   - served on 127.0.0.1, in a 1300 px wide window, axe-core (pinned in assets/package-lock.json,
     injected by the test, never loaded by the book) finds no critical or serious violation: every
     picture, animation frame and slider has a name, links have enough contrast, names match labels.
-The generated practice pages (book/practice/exN-seed.html) get these served checks, axe-core included,
-in test_practice.py, after the reload that restores the answers typed into them.
+The generated practice pages (book/practice/exN-seed.html) get these served checks in test_practice.py,
+on the phone; axe-core on the first of each family, after the reload that restores the answers typed.
 A failing page is saved as a screenshot in _build/browser-failures/ (R2_BROWSER_FAILURES).
 """
 from __future__ import annotations

@@ -1,8 +1,9 @@
 """The Practice part in Chromium, offline: every answer field of every practice page checks answers.
 
 Each page is opened on a 390 px phone, and first measured there as test_widths measures every page
-(it fits its column; test_widths leaves these pages to this file). For each field of each page
-(book/practice/*.html of the built book):
+(it fits its column) and given test_book_pages' checks of a served page (math typeset, no raw TeX,
+images described, one search field, no console error; test_book_pages leaves these pages to this
+file). For each field of each page (book/practice/*.html of the built book):
   - the field's data is the Python Answer (regenerated from its family and seed) without the correct
     expression's text (issue 18, item 6);
   - the stored correct answer typed (and Enter pressed) gives "correct"; so do the other input forms
@@ -11,16 +12,18 @@ Each page is opened on a 390 px phone, and first measured there as test_widths m
     spellings of its names) and a 3-significant-digit answer; a decimal comma gets "use a decimal
     point"; each stored mistake's value (numbers and vectors) gets its message, and the sign flipped,
     a matrix typed column by column get theirs;
-  - after every field is answered right, a reload (in a 1280 px window) restores what was typed and its
-    verdict (localStorage), and that load passes test_book_pages' checks of a served page (math typeset,
-    no raw TeX, images described, one search field, axe-core: test_book_pages leaves these pages to
-    this file); the Practice index counts the exercise solved, until its button clears it;
   - perturbed answers (a coefficient changed, a term dropped; for a number or vector, a value outside
     the tolerance) give "not correct";
   - malformed input gives the "cannot read this" message, and hostile input a clean verdict;
   - every message is exactly the one the Python checker (helpers.practice.check) gives for the same
     answer and text, so the notebook and the page agree;
 and each page makes no request to another host, logs no console error and loads math.js only there.
+What is the template's rather than the variant's is checked on the first page of each family
+(``FIRST_OF_FAMILY``; the pages of a family differ only in their numbers and formulas): after every field
+is answered right, a reload in a 1300 px window restores what was typed and its verdict (localStorage),
+and that load fits its column and passes the served checks with axe-core; the Practice index counts the
+exercise solved, until its button clears it. (On all 80 pages these cost about 7 s a page, two page
+loads of the three and axe-core: about 8 of CI's minutes.)
 The stored mistakes of expression answers hold only values at points (no formula to type): they are
 tested on a synthesized page, a practice page served with extra fields of this file's own answers
 (their mistakes built from known wrong formulas), typed like the others. A page opened from file://
@@ -29,7 +32,7 @@ How the checks reach the page: on each page, one field of each kind (number, vec
 typed into with the keyboard (a key event per character, then Enter), and its verdict checked; every
 other text goes through the page's own Enter handler too (its value set, a keydown Enter dispatched
 on the field), but all of a page's texts in one call to the browser (a round trip per text, 80 to 220
-a page, cost 0.5-2.7 s of a page's 7-12 s; its three page loads cost most of the rest).
+a page, cost 0.5-2.7 s of a page's 7-12 s; its page loads cost most of the rest).
 The time from key press to verdict of the typed checks is recorded, not asserted (a shared 2-core
 machine makes timed assertions flaky; the project measures speed, it does not test it): median, p95 and
 max go into _build/practice-timing.json (merged from every pytest-xdist worker, conftest.py) and are

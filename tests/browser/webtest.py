@@ -110,11 +110,11 @@ class OwnHostOnly:
 
 def one_practice_page_per_family(pages: list[str]) -> list[str]:
     """``pages`` without the generated practice pages but the first of each family. Those pages are one
-    template filled from data, and every one of them is served and checked in full by test_practice
-    (opened at 390 px and measured as test_widths measures, every answer typed, then reloaded at 1280 px
-    and given test_book_pages' served checks with axe-core); what is checked again only on one page per
-    family is the page opened from disk and the 1300 px column, which is wider than the phone's (72
-    fewer page loads each, about 3.5 minutes of CI)."""
+    template filled from data: every one of them is checked by test_practice in a load on the phone
+    (measured as test_widths measures, test_book_pages' served checks, every answer typed), and what
+    is the template's is checked on the first of each family only: opened from disk (test_book_pages),
+    reloaded in the 1300 px window with its answers restored, axe-core, the Practice index
+    (test_practice)."""
     practice = re.compile(r"book/practice/(ex\d+)-\d+\.html")
     first: dict[str, str] = {}
     for page in pages:
