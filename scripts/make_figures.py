@@ -1,4 +1,5 @@
 """Redraw the exam's lost figures (Fig. 1, the 4R planar robot; Fig. 2, the PR robot) into book/_generated/."""
+import os
 from pathlib import Path
 
 import matplotlib
@@ -60,7 +61,11 @@ def main():
     OUT.mkdir(parents=True, exist_ok=True)
     for name, make in [("fig1_4r_planar", figure_4r), ("fig2_pr_robot", figure_pr)]:
         fig = make()
-        fig.savefig(OUT / f"{name}.svg", bbox_inches="tight")
+        # Written beside and then renamed over the old file: two `make` runs at once (tests/pdf builds both
+        # editions at the same time) never let a build read a half-written figure.
+        partial = OUT / f".{name}.{os.getpid()}.svg"
+        fig.savefig(partial, bbox_inches="tight")
+        os.replace(partial, OUT / f"{name}.svg")
         plt.close(fig)
         print(f"wrote {OUT / (name + '.svg')}")
 

@@ -1,11 +1,11 @@
 """The whole book as a PDF (`make book-pdf`, issue 19 item 4), read back with pdftotext.
 
-`make book-pdf` runs once per edition into a temporary folder, as a user runs it. The full edition's PDF
-must hold every chapter's title (read from the sources of _toc.yml, not from the build), a sample of the
-numbers that each worked notebook prints (read from the notebooks' stored text outputs), the errata,
-page numbers, and no raw TeX and no blank page; every formula of every page, measured as printed
-(the report that `book_pdf.py --report` writes), fits the A4 text column at 85 % of the text size or
-more. The practice edition's PDF holds the practice pages and none of the worked notebooks, the
+`make book-pdf` runs once per edition into a temporary folder, as a user runs it (the two editions at
+the same time). The full edition's PDF must hold every chapter's title (read from the sources of _toc.yml,
+not from the build), a sample of the numbers that each worked notebook prints (read from the notebooks'
+stored text outputs), the errata, page numbers, and no raw TeX and no blank page; every formula of every
+page, measured as printed (the report that `book_pdf.py --report` writes), fits the A4 text column at
+85 % of the text size or more. The practice edition's PDF holds the practice pages and none of the worked notebooks, the
 corrections or a solution.
 R2_BOOK_PDF_DIR=<folder> tests the PDFs that `make book-pdf` wrote there before (both editions).
 """
@@ -16,6 +16,7 @@ import os
 import re
 import subprocess
 import time
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import pytest
@@ -89,12 +90,22 @@ def pdfs(tmp_path_factory):
     """{edition: (pdf path, pages' text, formula report, seconds)}, `make book-pdf` run for each edition."""
     given = os.environ.get("R2_BOOK_PDF_DIR")
     folder = Path(given) if given else tmp_path_factory.mktemp("book-pdf")
-    out = {}
-    for edition, name in (("full", "robotics2-book"), ("practice", "robotics2-book-practice")):
+    editions = {"full": "robotics2-book", "practice": "robotics2-book-practice"}
+
+    def book_pdf(edition: str) -> float:
         start = time.monotonic()
         if not given:
             subprocess.run(["make", "-s", "book-pdf", f"EDITION={edition}", f"PDF_DIR={folder}"], cwd=ROOT, check=True)
-        seconds = time.monotonic() - start
+        return time.monotonic() - start
+
+    # Both editions at the same time: each build is one Python process (Sphinx) and then one Chromium
+    # renderer (MathJax, the print), each busy on one core, so on CI's two cores the pair takes about as long
+    # as the full edition alone. Each writes its own PDF_DIR/EDITION/; `make figures` replaces its files whole.
+    with ThreadPoolExecutor(max_workers=len(editions)) as pool:
+        times = dict(zip(editions, pool.map(book_pdf, editions)))
+    out = {}
+    for edition, name in editions.items():
+        seconds = times[edition]
         pdf = folder / f"{name}.pdf"
         text = subprocess.run(["pdftotext", "-layout", str(pdf), "-"], check=True, capture_output=True, text=True).stdout
         report = json.loads((folder / f"{name}.formulas.json").read_text())
