@@ -15,6 +15,7 @@ import re
 import shutil
 import subprocess
 import sys
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import jsonschema
@@ -238,12 +239,17 @@ def two_runs(request, tmp_path_factory):
     if not PDF_TOOLS:
         pytest.skip("Chromium, pdftotext or the vendored MathJax is missing: `make test-helpers` installs them")
     command = FAKE_CLI if request.param == "fake" else REAL_CLI
-    outs = []
-    for hash_seed in ("1", "2"):
-        out = tmp_path_factory.mktemp(f"exam-{request.param}")
-        result = cli(command, "exam", "--seed", SEED, "--out", out, env={"PYTHONHASHSEED": hash_seed})
+    outs = [tmp_path_factory.mktemp(f"exam-{request.param}") for _ in range(2)]
+
+    def run(out: Path, hash_seed: str):
+        return cli(command, "exam", "--seed", SEED, "--out", out, env={"PYTHONHASHSEED": hash_seed})
+
+    # The two processes at the same time (each is one busy Python process, then one Chromium renderer):
+    # nothing is shared between them but the source tree they read, so the comparison is as strict.
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        results = list(pool.map(run, outs, ("1", "2")))
+    for result in results:
         assert result.returncode == 0, result.stderr
-        outs.append(out)
     return request.param, outs
 
 
