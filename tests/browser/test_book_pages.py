@@ -351,9 +351,8 @@ def test_the_book_has_pages(book_html):
 PRACTICE_PAGE = re.compile(r"book/practice/ex\d+-\d+\.html")
 
 
-# The generated practice pages are checked so (served_problems, axe-core included) by test_practice, in
-# the page load where it reloads the answers typed (80 page loads fewer).
-# Served, a page is opened in a 1300 px window, and from the disk on a 390 px phone: each load is also
+# The generated practice pages get these served checks in test_practice, in its load on the phone (axe-core
+# on the first of each family, in its reload). Served, a page is opened in a 1300 px window, and from the disk on a 390 px phone: each load is also
 # test_widths' measurement at that width (a page load less for each, 44 in all).
 SERVED = [p for p in PAGES if not PRACTICE_PAGE.fullmatch(p)]
 AS_A_FILE = one_practice_page_per_family(PAGES)
