@@ -106,6 +106,10 @@ READ_PANEL = """([i, k, expected]) => {
 }"""
 
 
+# Resolves once the page has painted twice and is idle (at most 2 s): what a focus or a scroll set off is done.
+SETTLED = """() => new Promise(done => requestAnimationFrame(() => requestAnimationFrame(
+  () => requestIdleCallback(done, {timeout: 2000}))))"""
+
 # Times one key press to the panel's visible changes: the press (a capturing keydown listener), the first
 # mutation of the readout or the figure and the next animation frame (``first``: painted); and for the
 # picture, the change of its ``src``, the decoded new image (``img.decode()``) and the next animation frame
@@ -205,8 +209,15 @@ def move_and_check(page, index: int, move) -> list[str]:
     if before["readout"] != before["expected"]:
         return problems + [f"panel {index}: before any move, JupyterLab shows {text_of(before['readout'])!r} but "
                            f"the helpers in the test process compute {text_of(before['expected'])!r}"]
+    # As a student does: the handle is brought into view and focused (a click or Tab), the page settles,
+    # then the key is pressed. Only the key is timed: bringing a cell into view and making it the active
+    # cell is the page's answer to the focus, not to the key (it cost the first move of a notebook 30-200 ms).
+    handle = page.locator('[data-r2-live="handle"]')
+    handle.scroll_into_view_if_needed()
+    handle.focus()
+    page.evaluate(SETTLED)
     page.evaluate(WATCH, [index])
-    page.locator('[data-r2-live="handle"]').press(move.key)
+    page.keyboard.press(move.key)
     deadline = time.monotonic() + ANSWER_TIMEOUT_MS / 1000
     after = before
     while time.monotonic() < deadline:
