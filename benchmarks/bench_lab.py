@@ -10,22 +10,28 @@ after the new picture was decoded (``img.decode()`` of its new ``src``; the read
 picture stays), and writes them to ``_build/live-timing.json``; this module reads the file. The whole round trip is in it: the
 widget's message to the kernel, the panel's update in Python, the new PNG and readout back, and the
 browser's layout and paint. The target is a p95 under 50 ms.
+
+Every slider is moved three times here (``R2_LIVE_ROUNDS``, 3 unless set; CI's live test moves each
+once): 126 moves instead of 42, so that the p95 is the 7th-slowest move rather than the 3rd, and one
+stray frame of the host moves it less.
 """
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 TIMING = ROOT / "_build" / "live-timing.json"
+ROUNDS = os.environ.get("R2_LIVE_ROUNDS", "3")
 
 
 def run() -> dict:
     TIMING.unlink(missing_ok=True)
     subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "tests/live/test_live_panels.py"],
-                   cwd=ROOT, check=True, capture_output=True, text=True)
+                   cwd=ROOT, check=True, capture_output=True, text=True, env={**os.environ, "R2_LIVE_ROUNDS": ROUNDS})
     t = json.loads(TIMING.read_text())
     return {"JupyterLab keydown to painted change: moves": (t["n"], ""),
             "JupyterLab keydown to painted change: median": (t["median"], "ms"),
