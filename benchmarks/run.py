@@ -126,7 +126,8 @@ def targets(results: dict) -> list[dict]:
     if "lab" in results:                           # issue 20, part 3
         add("issue 20: JupyterLab keydown to the panel's first painted change, p95",
             _value(results["lab"], "JupyterLab keydown to painted change: p95"), 50.0, "ms")
-        add("issue 20: JupyterLab keydown to the panel's new picture and readout painted, p95",
+        # Beyond the issue's target (the first visible change): the new picture too, held to the same 50 ms.
+        add("JupyterLab keydown to the panel's new picture and readout painted, p95 (beyond issue 20)",
             _value(results["lab"], "JupyterLab keydown to new picture painted: p95"), 50.0, "ms")
     if "classset" in results:                      # issue 19, on the 2-core machine
         c = results["classset"]
