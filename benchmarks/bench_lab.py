@@ -12,8 +12,8 @@ widget's message to the kernel, the panel's update in Python, the new PNG and re
 browser's layout and paint. The target is a p95 under 50 ms.
 
 Every slider is moved three times here (``R2_LIVE_ROUNDS``, 3 unless set; CI's live test moves each
-once): 126 moves instead of 42, so that the p95 is the 7th-slowest move rather than the 3rd, and one
-stray frame of the host moves it less.
+once): three times as many moves (127 against 42 today), so that the p95 is about the 7th-slowest move
+rather than the 3rd, and one stray frame of the host moves it less.
 """
 from __future__ import annotations
 

@@ -20,7 +20,7 @@ JUPYTER = Path(__file__).resolve().parents[2] / "jupyter"
 
 
 class RecordingHandler(KernelWebsocketHandler):
-    """jupyter_server's kernel WebSocket handler that records ``set_nodelay`` instead of touching a socket (never initialised)."""
+    """jupyter_server's kernel WebSocket handler, never initialised, that records ``set_nodelay`` (no socket)."""
 
     def set_nodelay(self, value: bool) -> None:
         self.calls.append(("set_nodelay", value))
