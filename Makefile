@@ -26,7 +26,7 @@ lock: $(STAMP)
 figures: $(STAMP)
 	$(BIN)/python scripts/make_figures.py
 
-# The Practice part (book/practice/) from the seeds of helpers.practice.pages.SEEDS; commit the result.
+# The Practice part (book/practice/) from the seeds of helpers.publish.pages.SEEDS; commit the result.
 practice-pages: $(STAMP)
 	$(BIN)/python scripts/make_practice_pages.py
 
@@ -75,7 +75,7 @@ book-practice: $(STAMP) figures vendor
 	  --path-output $(PRACTICE_DIR)
 	@echo; echo "Practice edition built. Open: file://$(abspath $(PRACTICE_DIR))/_build/html/index.html"
 
-# The whole book as one PDF, printed by the exams' headless Chromium (helpers.practice.pdf), offline: the
+# The whole book as one PDF, printed by the exams' headless Chromium (helpers.publish.pdf), offline: the
 # one-page build (--builder singlehtml; scripts/book_config.py --pdf), then scripts/book_pdf.py (panels
 # as their stored pictures, print styles, page numbers). EDITION=practice: the practice edition, without
 # solutions. PDF_DIR: where to (the build goes in PDF_DIR/EDITION/, the PDF and its formula report beside it).

@@ -19,7 +19,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from helpers.practice import families
+from helpers import exercises as families
 
 ROOT = Path(__file__).resolve().parents[1]
 COUNT = 30
@@ -32,8 +32,8 @@ def available() -> str | None:
 
 
 def _can_print() -> bool:
-    from helpers.practice.exam import MATHJAX_DIR
-    from helpers.practice.pdf import CHROMIUM
+    from helpers.publish.exam import MATHJAX_DIR
+    from helpers.publish.pdf import CHROMIUM
 
     return Path(CHROMIUM).exists() and (MATHJAX_DIR / "tex-mml-chtml.js").is_file()
 

@@ -5,7 +5,7 @@
 ``run()`` returns {name: (value, unit)} for ``benchmarks/run.py``, which runs it in a fresh process
 (sympy's cache would otherwise remember other sections' derivations). In that process: the four
 family modules are imported first (timed on its own), then the exam of ``SEED`` is generated
-(``helpers.practice.exam.make_exam``: draw, solve, verify, for ex1..ex4 with their derived seeds),
+(``helpers.publish.exam.make_exam``: draw, solve, verify, for ex1..ex4 with their derived seeds),
 then its pages, figures and answers.json are written, and its PDFs printed
 (Chromium's start included; by default when Chromium and the vendored MathJax are there). Then each family alone, seed ``VARIANT_SEED``, with sympy's cache
 cleared before each; and each family beyond the exam's four (issue 17) five times, every cache cleared before
@@ -24,9 +24,9 @@ from pathlib import Path
 
 from sympy.core.cache import clear_cache
 
-from helpers.practice import exam as E
-from helpers.practice import families
-from helpers.practice.variant import generate
+from helpers.publish import exam as E
+from helpers import exercises as families
+from helpers.exercises import generate
 
 SEED = 2025
 VARIANT_SEED = 7
@@ -45,7 +45,7 @@ def _time(f):
 
 
 def _can_print() -> bool:
-    from helpers.practice.pdf import CHROMIUM
+    from helpers.publish.pdf import CHROMIUM
 
     return Path(CHROMIUM).exists() and (E.MATHJAX_DIR / "tex-mml-chtml.js").is_file()
 
@@ -62,7 +62,7 @@ def run(seed: int = SEED, pdf: bool | None = None) -> dict:
         _, t = _time(lambda: E.write(exam, out, pdf=False))
         figures[f"exam seed {seed}: write pages, figures, answers.json"] = (t, "s")
         if pdf:
-            from helpers.practice.pdf import print_pdfs
+            from helpers.publish.pdf import print_pdfs
 
             _, t = _time(lambda: print_pdfs([Path(out) / "statement.html", Path(out) / "solution.html"]))
             figures[f"exam seed {seed}: print both PDFs (Chromium start included)"] = (t, "s")

@@ -51,17 +51,17 @@ def _ex2_task():
 
 
 def _ex8_panel():
-    from helpers.practice.families import impedance_panel
+    from helpers.panels import ex8_impedance as impedance_panel
 
     return impedance_panel.build_panel()
 
 
 def panels():
     """(name, factory) for every slider panel of the book, as the notebooks build them."""
-    from helpers.exams.june2024 import ex3_panel
-    from helpers.exams.june2024 import ex4 as ex4_fault
-    from helpers.exams.june2024.ex2_panels import nominal_panel, second_case_panel
-    from helpers.ui import task_priority_panel
+    from helpers.panels import ex3_elastic_pd as ex3_panel
+    from helpers.panels import ex4_fault_residual as ex4_fault
+    from helpers.panels.ex2_pointing import nominal_panel, second_case_panel
+    from helpers.panels import ex7_task_priority as task_priority_panel
 
     task = {}
 
@@ -76,13 +76,13 @@ def panels():
         ("Ex4 fault residual", ex4_fault.build_panel),
         ("Ex8 impedance contact", _ex8_panel),
         ("Ex6 time scaling", _ex6_panel),
-        ("Ex5 Newton-Euler", lambda: __import__("helpers.practice.families.newton_euler_panel", fromlist=["x"]).build_panel()),
+        ("Ex5 Newton-Euler", lambda: __import__("helpers.panels.ex5_newton_euler", fromlist=["x"]).build_panel()),
         ("Ex7 task priority", task_priority_panel.build_panel),
     ]
 
 
 def _ex6_panel():
-    from helpers.practice.families.time_scaling_panel import build_panel
+    from helpers.panels.ex6_time_scaling import build_panel
     return build_panel()
 
 

@@ -9,7 +9,7 @@ config of ``scripts/book_config.py --pdf``); this script then
    which no printer could move anyway) becomes its current picture, its readout, the slider values
    and a line saying that the live version is in the notebook. The widget state is read from the
    notebooks' own metadata, where ``make execute`` stored it;
-2. prints it with the exams' printer (``helpers.practice.pdf``: Debian's headless Chromium under
+2. prints it with the exams' printer (``helpers.publish.pdf``: Debian's headless Chromium under
    Playwright, every non-local request refused, after MathJax has typeset every formula; a display a
    little too wide is then fitted to the column, never below 85 % of the text size, as on the exam
    pages), with the
@@ -31,8 +31,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
 
-from helpers.practice.pdf import browser, formula_boxes, open_offline, save_pdf  # noqa: E402
-from helpers.practice.render import FIT_DISPLAYS_JS, MIN_MATH_SCALE  # noqa: E402
+from helpers.publish.pdf import browser, formula_boxes, open_offline, save_pdf  # noqa: E402
+from helpers.publish.render import FIT_DISPLAYS_JS, MIN_MATH_SCALE  # noqa: E402
 from helpers.ui.latex import split_inline, split_tex  # noqa: E402
 
 #: The whole book typesets in about 100 s on the 2-core machine; this leaves room for a busy one.
@@ -183,7 +183,7 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--build", required=True, help="the singlehtml build folder (holds _static/ and the page)")
     parser.add_argument("--out", required=True, help="the PDF to write")
-    parser.add_argument("--report", help="a JSON file for every formula as printed (helpers.practice.pdf.formula_boxes)")
+    parser.add_argument("--report", help="a JSON file for every formula as printed (helpers.publish.pdf.formula_boxes)")
     parser.add_argument("--notebooks", nargs="*", default=sorted(map(str, (ROOT / "notebooks").glob("*.ipynb"))))
     args = parser.parse_args(argv)
     result = print_book(Path(args.build), Path(args.out), args.notebooks)

@@ -1,9 +1,9 @@
-"""Write the book's Practice part (book/practice/) from the seeds in helpers.practice.pages.SEEDS.
+"""Write the book's Practice part (book/practice/) from the seeds in helpers.publish.pages.SEEDS.
 
 Usage:
     python scripts/make_practice_pages.py                 # every family, the seeds of SEEDS
     python scripts/make_practice_pages.py --out DIR       # somewhere else (the regeneration test)
-    python scripts/make_practice_pages.py --seeds demo=1,2,3 --family demo=helpers.practice.families.demo
+    python scripts/make_practice_pages.py --seeds demo=1,2,3 --family demo=helpers.exercises.demo
         # other seeds, or a family module not in the registry (here the stand-in demo family);
         # --path DIR adds a folder to import such a module from
 
@@ -37,8 +37,8 @@ def seed_list(text: str) -> tuple[str, tuple[int, ...]]:
 
 
 def main(argv=None) -> int:
-    from helpers.practice import pages
-    from helpers.practice.families import MODULES
+    from helpers.publish import pages
+    from helpers.exercises import MODULES
 
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--out", type=Path, default=pages.PRACTICE_DIR)
@@ -58,7 +58,7 @@ def main(argv=None) -> int:
         written = pages.write_pages(args.out, seeds, modules=MODULES)
     except ModuleNotFoundError as e:
         print(f"a family module is missing ({e.name}): merge the families first, or pass --seeds for "
-              f"the ones present (e.g. --seeds demo=1,2,3 --family demo=helpers.practice.families.demo)",
+              f"the ones present (e.g. --seeds demo=1,2,3 --family demo=helpers.exercises.demo)",
               file=sys.stderr)
         return 2
     n_pages = sum(1 for p in written if p.suffix == ".md") - 1

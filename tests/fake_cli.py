@@ -8,6 +8,6 @@ import fake_family  # noqa: E402
 
 fake_family.install()
 
-from helpers.practice.__main__ import main  # noqa: E402
+from helpers.publish.cli import main  # noqa: E402
 
 sys.exit(main(sys.argv[1:]))

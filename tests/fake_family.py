@@ -1,10 +1,10 @@
 """A small stand-in family for the exam writer's tests, with the ``Family`` protocol of
-``helpers.practice.variant``: a planar 2R arm (a DH table with random link lengths and a
+``helpers.exercises.variant``: a planar 2R arm (a DH table with random link lengths and a
 configuration), asked for its end-effector position (number, vector and expression answers).
 
 It is solved with the library's DH kinematics and verified against the closed form
 p = (l1 c1 + l2 c12, l1 s1 + l2 s12), so its checks can fail. ``install()`` registers it under
-every key of ``helpers.practice.families.MODULES`` (one module per key, ``fake_family_ex1`` ...), so
+every key of ``helpers.exercises.MODULES`` (one module per key, ``fake_family_ex1`` ...), so
 that the exam writer can be tested before the real families exist.
 """
 from __future__ import annotations
@@ -16,8 +16,9 @@ import types
 import numpy as np
 import sympy as sp
 
-from helpers.practice import families
-from helpers.practice.variant import Check, Variant, expression_answer, number_answer, vector_answer
+from helpers import exercises as families
+from helpers.exercises.variant import Variant
+from helpers.grading.answer import Check, expression_answer, number_answer, vector_answer
 
 
 class FakeFamily:
@@ -80,14 +81,21 @@ class FakeFamily:
                        statement, solution_md, answers, tuple(checks), draw_figure)
 
 
+def family_module(name: str, fam: FakeFamily) -> types.ModuleType:
+    """A module that holds ``fam`` as a family module does: KEY, TITLE and the five functions."""
+    module = types.ModuleType(name)
+    module.KEY, module.TITLE = fam.key, fam.title
+    for function in ("draw", "reject", "solve", "verify", "variant"):
+        setattr(module, function, getattr(fam, function))
+    return module
+
+
 def install(monkeypatch=None):
     """Register the fake family under every key (with pytest's ``monkeypatch``, undone after the test)."""
     modules = {}
     for key in families.MODULES:
         name = f"fake_family_{key}"
-        module = types.ModuleType(name)
-        module.FAMILY = FakeFamily(key)
-        sys.modules[name] = module
+        sys.modules[name] = family_module(name, FakeFamily(key))
         modules[key] = name
     if monkeypatch is not None:
         monkeypatch.setattr(families, "MODULES", modules)

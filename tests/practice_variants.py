@@ -3,7 +3,7 @@ import time
 
 import numpy as np
 
-from helpers.practice.variant import generate
+from helpers.exercises import generate
 
 
 def generate_timed(name: str, seeds) -> dict:
@@ -32,7 +32,7 @@ def cannot_be_told_apart(wrong, right, rtol: float, atol: float) -> bool:
     """Why a declared mistake may be missing from a variant: its value is within the answer's tolerance
     of the right one, or, typed in full or to 3 significant digits (of the largest entry), it is the right
     value rounded to that last digit within one unit, as the checker's digit rule accepts. Written here
-    from the rule's statement (helpers.practice.check's docstring), not from the checker's code."""
+    from the rule's statement (helpers.grading.check's docstring), not from the checker's code."""
     wrong, right = np.atleast_1d(np.asarray(wrong, dtype=float)), np.atleast_1d(np.asarray(right, dtype=float))
     if np.all(np.abs(wrong - right) <= atol + rtol * np.abs(right)):
         return True

@@ -3,13 +3,14 @@ import numpy as np
 import pytest
 
 from helpers.exams.june2024 import ex4
+from helpers.panels import ex4_fault_residual as panel
 from helpers.control.fault_sim import Fault
 from helpers.control.residual import residual_from_momentum, residual_scalar_gain
 
 
 @pytest.fixture(scope="module")
 def signals():
-    return ex4._signals("ramp", 2.0, 0.3)  # t, p, beta, u_f1 of a simulated faulty run
+    return panel._signals("ramp", 2.0, 0.3)  # t, p, beta, u_f1 of a simulated faulty run
 
 
 @pytest.mark.parametrize("k", [1.0, 10.0, 50.0])
@@ -29,7 +30,7 @@ def test_non_uniform_samples_fall_back_to_the_loop():
 
 
 def test_the_panel_result_still_follows_the_first_order_theory():
-    view = ex4.compute(k1=10.0, size=2.0, onset=0.0, shape="step")
+    view = panel.compute(k1=10.0, size=2.0, onset=0.0, shape="step")
     # r1 -> u_f1 = 2 N with time constant 1/k1 (the same check as the exercise's own test, by theory)
     assert abs(view.r1[-1] - 2.0) < 1e-3
     assert np.abs(view.r1 - ex4.first_order_response(Fault("step", 2.0, 0.0), 10.0, view.t)).max() < 0.05

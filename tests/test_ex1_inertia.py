@@ -4,6 +4,7 @@ import pytest
 import sympy as sp
 
 from helpers.exams.june2024 import ex1 as E
+from helpers.panels import ex1_moving_frames as P
 from helpers.robots.pinocchio_model import PinocchioBuilder, crba_M, max_difference_from_pinocchio
 from helpers.robots.catalog import planar_2r, planar_2r_textbook_M, puma_like_6r
 from helpers.robots.lagrange import RobotModel
@@ -100,22 +101,22 @@ def test_cylinder_values_are_uniform_cylinders_and_reject_bad_input():
 
 
 def test_panel_gives_pinocchio_M_and_T_as_the_quadratic_form():
-    r = E.panel_compute(q2=0.3, q3=1.1, m2=2.5, a3=0.35, qd1=0.7, qd2=-0.2, qd3=0.9)
+    r = P.panel_compute(q2=0.3, q3=1.1, m2=2.5, a3=0.35, qd1=0.7, qd2=-0.2, qd3=0.9)
     values = E.cylinder_values((4.0, 2.5, 2.0), (0.5, 0.35))
     model = PinocchioBuilder(E.TABLE, E.links(), E.PARAMS).model(values)
     assert np.allclose(r["M"], crba_M(model, r["q"]), atol=1e-9)
     assert r["T"] == pytest.approx(0.5 * r["qd"] @ r["M"] @ r["qd"], rel=1e-12)
     assert np.allclose(r["frames"][0], np.eye(4))
-    assert "M(q)" in E.panel_readout(r)
+    assert "M(q)" in P.panel_readout(r)
     with pytest.raises(ValueError):
-        E.panel_compute(m1=0.0)
+        P.panel_compute(m1=0.0)
 
 
 def test_panel_draws_the_arm():
     from matplotlib.figure import Figure
 
     fig = Figure()
-    E.panel_draw(fig, E.panel_compute())
+    P.panel_draw(fig, P.panel_compute())
     assert len(fig.axes) == 1
 
 

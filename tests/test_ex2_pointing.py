@@ -12,7 +12,7 @@ import pytest
 from helpers.ui.drawing import planar_joint_positions
 from helpers.exams.june2024.ex2 import BETA, K, P_T_SECOND, PD_T, PRINTED, Q0, exam_task, nominal_case, qd_as_printed, \
     second_case
-from helpers.exams.june2024.ex2_panels import nominal_panel, second_case_panel
+from helpers.panels.ex2_pointing import nominal_panel, second_case_panel
 from helpers.exams.june2024.ex2 import EXAM_RANGES
 from helpers.control.pointing import PointingTask, qd_feedback, qd_projected_gradient, row_pinv, wrap_angle
 from helpers.robots.planar import PlanarArm

@@ -3,7 +3,7 @@ import math
 
 import numpy as np
 
-from helpers.exams.june2024.ex3_panel import build_panel, compute, readout
+from helpers.panels.ex3_elastic_pd import build_panel, compute, readout
 
 
 def test_compute_converges_to_theta_d_and_reports_a_settling_time():

@@ -15,7 +15,7 @@ from helpers.exams.june2024 import ex4  # noqa: E402
 from helpers.exams.june2024.ex2 import BETA, EXAM_RANGES, K, P_T_SECOND, PD_T, Q0, exam_task  # noqa: E402
 from helpers.exams.june2024.ex2_figures import pointing_animation_html  # noqa: E402
 from helpers.exams.june2024.ex3_figures import animate_arm_html  # noqa: E402
-from helpers.exams.june2024.ex3_panel import compute as ex3_compute  # noqa: E402
+from helpers.panels.ex3_elastic_pd import compute as ex3_compute  # noqa: E402
 
 
 def parts(player: str):

@@ -1,4 +1,5 @@
-"""The layer rule of src/helpers: robots <- control <- ui <- exams, and no UI toolkit below ui.
+"""The layer rule of src/helpers: robots <- control <- ui | grading <- exams <- exercises <- publish <- panels,
+no UI toolkit below ui, and grading above the robot library only.
 
 The contract is ``.importlinter`` at the root (run by ``make test-layers``). These tests run it on the
 real package, and on a copy with one upward import added, to show that the contract can fail.
@@ -23,13 +24,18 @@ def lint(src: Path) -> subprocess.CompletedProcess:
 def test_the_package_keeps_its_layers():
     result = lint(ROOT / "src")
     assert result.returncode == 0, result.stdout + result.stderr
-    assert "2 kept, 0 broken" in result.stdout
+    assert "3 kept, 0 broken" in result.stdout
 
 
 @pytest.mark.parametrize("module, line", [
     ("robots/dh.py", "from helpers.control import pointing  # upward"),
     ("control/residual.py", "import matplotlib  # a UI toolkit below ui"),
     ("robots/lagrange.py", "from helpers.exams.june2024 import ex1  # an exam in the library"),
+    ("grading/answer.py", "from helpers.exercises import family  # the answer model on the families"),
+    ("grading/check.py", "from helpers.control import pointing  # grading above the robot library"),
+    ("exercises/dynamics.py", "from helpers.publish import exam  # a family on what publishes it"),
+    ("publish/exam.py", "from helpers.panels import ex5_newton_euler  # publishing on a notebook's panel"),
+    ("exams/june2024/ex1.py", "from helpers.exercises import dynamics  # the exam's data on a family"),
 ])
 def test_an_upward_import_breaks_the_contract(tmp_path, module, line):
     shutil.copytree(ROOT / "src" / "helpers", tmp_path / "helpers", ignore=shutil.ignore_patterns("__pycache__"))

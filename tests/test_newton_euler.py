@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from helpers.practice.families import dynamics as D
+from helpers.exercises import dynamics as D
 from helpers.robots.dh import dh_table
 from helpers.robots.lagrange import RobotModel
 from helpers.robots.moving_frames import LinkInertia, moving_frames, velocity_symbols

@@ -4,8 +4,8 @@ import math
 import numpy as np
 import pinocchio as pin
 
-from helpers.practice.families import newton_euler_panel as P
-from helpers.practice.families import newton_euler as F
+from helpers.panels import ex5_newton_euler as P
+from helpers.exercises import newton_euler as F
 from helpers.robots.pinocchio_model import PinocchioBuilder
 
 
@@ -51,5 +51,5 @@ def test_the_panel_shows_and_updates():
 
 def test_the_worked_instance_is_a_well_posed_draw_of_the_family():
     params = P.example()
-    assert F.FAMILY.reject(params) is None
+    assert F.reject(params) is None
     assert params.q == (math.pi / 6, math.pi / 4)

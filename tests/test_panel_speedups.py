@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from helpers.exams.june2024 import ex3_panel
+from helpers.panels import ex3_elastic_pd as ex3_panel
 from helpers.exams.june2024 import ex4 as ex4_fault
 from helpers.robots.codegen import compiler
 from helpers.control.elastic_sim import simulate
@@ -61,7 +61,7 @@ def ex1_panel():
 
 def ex2_nominal_panel():
     from helpers.exams.june2024.ex2 import exam_task
-    from helpers.exams.june2024.ex2_panels import nominal_panel
+    from helpers.panels.ex2_pointing import nominal_panel
 
     return nominal_panel(exam_task())
 

@@ -1,4 +1,4 @@
-"""The Python checker of typed answers (helpers.practice.check): verdicts, messages, hostile input.
+"""The Python checker of typed answers (helpers.grading.check): verdicts, messages, hostile input.
 
 Expected values come from ``math`` directly, not from the checker's own evaluation.
 """
@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from helpers.practice.check import MAX_DEPTH, MAX_LENGTH, check, fmt, parse, ReadError
-from helpers.practice.variant import expression_answer, number_answer, vector_answer
+from helpers.grading.check import MAX_DEPTH, MAX_LENGTH, check, fmt, parse, ReadError
+from helpers.grading.answer import expression_answer, number_answer, vector_answer
 
 q2, q3 = sp.symbols("q2 q3")
 m3, d_c3, I_c3z = sp.symbols("m3 d_c3 I_c3z", positive=True)
@@ -165,9 +165,9 @@ def test_fmt(x, text):
 # ---------------------------------------------------------------------------------------------------
 # Issue 18: input as people type it, tolerance that follows the digits, mistakes named
 # ---------------------------------------------------------------------------------------------------
-from helpers.practice.check import fmt_pair, resolve, spellings  # noqa: E402
-from helpers.practice.pages import answer_field, answer_hint, page_answer_json  # noqa: E402
-from helpers.practice.variant import with_mistakes  # noqa: E402
+from helpers.grading.check import fmt_pair, resolve, spellings  # noqa: E402
+from helpers.publish.pages import answer_field, answer_hint, page_answer_json  # noqa: E402
+from helpers.grading.mistakes import with_mistakes  # noqa: E402
 
 POINT = {"m3": 1.7, "d_c3": 0.35, "q2": 0.8, "q3": -0.6, "qd1": 1.3, "m2": 2.2}
 
@@ -355,7 +355,7 @@ def test_two_values_never_print_alike(x, v):
 
 
 def test_the_page_holds_no_formula_and_hints_every_spelling():
-    from helpers.practice.variant import Variant
+    from helpers.exercises.variant import Variant
     expr = m3 * d_c3 ** 2 + sp.Symbol("qd1") * q2
     a = expression_answer("T", "T", expr, np.random.default_rng(7), variables=[m3, d_c3, q2, sp.Symbol("qd1")])
     assert "expression" not in page_answer_json(a)

@@ -20,7 +20,7 @@ import os
 import re
 import subprocess
 import sys
-import types
+
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -31,13 +31,14 @@ import referencing
 import sympy as sp
 
 import fake_family
-from helpers.practice import classset as C
-from helpers.practice import exam as E
-from helpers.practice import families
-from helpers.practice import grade as G
-from helpers.practice import moodle as M
-from helpers.practice.check import check, parse
-from helpers.practice.variant import plain, vector_answer, with_mistakes
+from helpers.publish import classset as C
+from helpers.publish import exam as E
+from helpers import exercises as families
+from helpers.publish import grade as G
+from helpers.publish import moodle as M
+from helpers.grading.check import check, parse
+from helpers.grading.answer import plain, vector_answer
+from helpers.grading.mistakes import with_mistakes
 
 ROOT = Path(__file__).resolve().parents[1]
 FAKE_CLI = [sys.executable, str(Path(__file__).with_name("fake_cli.py"))]
@@ -55,8 +56,7 @@ def cli(command, *args, env=None):
 def fake(monkeypatch):
     """The fake family under ex1..ex4 and under ex7 (a family outside the default exam)."""
     fake_family.install(monkeypatch)
-    module = types.ModuleType("fake_family_ex7")
-    module.FAMILY = fake_family.FakeFamily("ex7")
+    module = fake_family.family_module("fake_family_ex7", fake_family.FakeFamily("ex7"))
     monkeypatch.setitem(sys.modules, "fake_family_ex7", module)
     monkeypatch.setattr(families, "MODULES", {**families.MODULES, "ex7": "fake_family_ex7"})
 
@@ -88,7 +88,7 @@ def test_bad_families_are_named(fake, text, message):
 
 
 def test_exam_command_composes_families(fake, tmp_path, capsys):
-    from helpers.practice.__main__ import main
+    from helpers.publish.cli import main
 
     assert main(["exam", "--seed", "7", "--families", "ex7,ex1", "--out", str(tmp_path), "--no-pdf"]) == 0
     document = json.loads((tmp_path / "answers.json").read_text())

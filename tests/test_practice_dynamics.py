@@ -10,8 +10,9 @@ import pytest
 import sympy as sp
 
 from helpers.exams.june2024 import ex1
-from helpers.practice.families import dynamics as D
-from helpers.practice.variant import UnverifiedVariant, generate, run
+from helpers.exercises import dynamics as D
+from helpers.exercises import generate
+from helpers.exercises.variant import Family, UnverifiedVariant, run
 from helpers.robots.moving_frames import moving_frames
 from helpers.robots.pinocchio_model import PinocchioBuilder, coefficient_count, link_velocities
 from helpers.ui.latex import same
@@ -66,7 +67,7 @@ def test_same_seed_gives_identical_bytes_in_this_and_another_process():
     first = generate("ex1", 3).dumps()
     _clear_caches()
     assert generate("ex1", 3).dumps() == first
-    code = "from helpers.practice.variant import generate; import sys; sys.stdout.write(generate('ex1', 3).dumps())"
+    code = "from helpers.exercises.variant import generate; import sys; sys.stdout.write(generate('ex1', 3).dumps())"
     env = dict(os.environ, PYTHONHASHSEED="12345")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True).stdout
     assert out == first
@@ -74,7 +75,7 @@ def test_same_seed_gives_identical_bytes_in_this_and_another_process():
 
 def test_june_2024_instance_is_the_exam_exercise():
     params = D.june2024_params()
-    v = run(D.FAMILY, 2024, params=params)
+    v = run(Family.of(D), 2024, params=params)
     R = D.robot(params)
     assert R.table == ex1.TABLE
     exam_links = ex1.links()
@@ -98,10 +99,10 @@ def test_june_2024_instance_is_the_exam_exercise():
 
 def test_a_wrong_answer_fails_its_check():
     params = D.june2024_params()
-    sol = D.FAMILY.solve(params)
+    sol = D.solve(params)
     wrong = [a if a.name != "M22" else dataclasses.replace(a, values=tuple(x * 1.001 for x in a.values))
              for a in sol.answers]
-    checks = D.FAMILY.verify(params, dataclasses.replace(sol, answers=tuple(wrong)))
+    checks = D.verify(params, dataclasses.replace(sol, answers=tuple(wrong)))
     failed = [c for c in checks if not c.passed]
     assert [c.name for c in failed] == ["answers vs Pinocchio at their sample points"]
     assert "M22" in failed[0].detail
@@ -113,10 +114,10 @@ def test_a_wrong_answer_fails_its_check():
 
 def test_degenerate_draws_are_rejected():
     R0, P0 = D.Joint("R", 0, False), D.Joint("P", 0, False)
-    assert "same axis" in D.FAMILY.reject(D.Params((R0, D.Joint("R", 1, True))))
-    assert "parallel axes" in D.FAMILY.reject(D.Params((P0, D.Joint("P", 1, False), D.Joint("R", 0, True))))
-    assert "constant" in D.FAMILY.reject(D.Params((D.Joint("P", 1, False), D.Joint("P", 1, False, theta=1))))
-    assert "does not depend on q" in D.FAMILY.reject(D.Params((D.Joint("R", 0, False, True), D.Joint("P", 0, False))))
+    assert "same axis" in D.reject(D.Params((R0, D.Joint("R", 1, True))))
+    assert "parallel axes" in D.reject(D.Params((P0, D.Joint("P", 1, False), D.Joint("R", 0, True))))
+    assert "constant" in D.reject(D.Params((D.Joint("P", 1, False), D.Joint("P", 1, False, theta=1))))
+    assert "does not depend on q" in D.reject(D.Params((D.Joint("R", 0, False, True), D.Joint("P", 0, False))))
     with pytest.raises(ValueError, match="2-4 joints"):
         D.Params((R0,))
     with pytest.raises(ValueError, match="inertia"):
@@ -158,8 +159,8 @@ def _params_of(seed: int) -> D.Params:
     """The draw that ``generate`` keeps for ``seed`` (the loop of ``variant.run``)."""
     rng = np.random.default_rng(seed)
     while True:
-        params = D.FAMILY.draw(rng)
-        if D.FAMILY.reject(params) is None:
+        params = D.draw(rng)
+        if D.reject(params) is None:
             return params
 
 

@@ -2,7 +2,7 @@
 
 The June 2024 instance is compared with what the exam's own pipeline computes: the equilibria of
 ``control.elastic_pd.equilibria`` and the V of ``lyapunov`` on ``planar_2r_elastic`` with the
-worked notebook's numbers (``helpers.exams.june2024.ex3_panel``), evaluated by sympy, not by the
+worked notebook's numbers (``helpers.panels.ex3_elastic_pd``), evaluated by sympy, not by the
 family's code.
 """
 import io
@@ -17,11 +17,16 @@ import sympy as sp
 from matplotlib.figure import Figure
 
 from helpers.control.elastic_pd import PDGains, damping_power, equilibria, lyapunov
-from helpers.exams.june2024.ex3_panel import ELASTIC, GAINS, LINKS
-from helpers.practice.families.elastic import FAMILY, Params, june2024_params
+from helpers.exams.june2024.ex3 import ELASTIC, GAINS, LINKS
+from helpers.exercises.elastic import Params, june2024_params
 from practice_variants import cannot_be_told_apart, generate_timed
-from helpers.practice.variant import generate, run
+from helpers.exercises import generate
+from helpers.exercises.variant import run
 from helpers.robots.elastic import planar_2r_elastic
+from helpers.exercises import family
+
+FAMILY = family("ex3")
+
 
 SEEDS = range(50)
 
@@ -108,7 +113,7 @@ def test_stiffness_bound_by_numpy_eigenvalues(variants):
 def test_same_seed_same_bytes_even_in_a_fresh_process(variants):
     for seed in (0, 11, 42):
         assert generate("ex3", seed).dumps() == variants[seed].dumps()
-    code = "from helpers.practice.variant import generate; import sys; sys.stdout.write(generate('ex3', 11).dumps())"
+    code = "from helpers.exercises.variant import generate; import sys; sys.stdout.write(generate('ex3', 11).dumps())"
     fresh = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert fresh == variants[11].dumps()
 

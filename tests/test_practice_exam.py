@@ -23,10 +23,10 @@ import numpy as np
 import pytest
 
 import fake_family
-from helpers.practice import exam as E
-from helpers.practice import families
-from helpers.practice.render import markdown_html
-from helpers.practice.variant import generate
+from helpers.publish import exam as E
+from helpers import exercises as families
+from helpers.publish.render import markdown_html
+from helpers.exercises import generate
 
 ROOT = Path(__file__).resolve().parents[1]
 FAKE_CLI = [sys.executable, str(Path(__file__).with_name("fake_cli.py"))]
@@ -265,7 +265,7 @@ def test_the_same_seed_gives_the_same_bytes(two_runs):
                 "vendor/mathjax/tex-mml-chtml.js"}
     assert expected <= first.keys()
     different = [name for name in first if first[name] != second[name]]
-    assert different == []           # PDFs included: their dates are fixed (helpers.practice.pdf)
+    assert different == []           # PDFs included: their dates are fixed (helpers.publish.pdf)
     assert b"/CreationDate (D:20000101000000" in first["statement.pdf"]
 
 
@@ -333,8 +333,8 @@ def test_the_pdfs_hold_the_dh_tables_and_the_answers(two_runs):
 
 @pytest.mark.skipif(not PDF_TOOLS, reason="Chromium or the vendored MathJax is missing")
 def test_printing_refuses_a_page_that_is_not_offline_or_not_typeset(tmp_path):
-    from helpers.practice.pdf import print_pdfs
-    from helpers.practice.render import html_page
+    from helpers.publish.pdf import print_pdfs
+    from helpers.publish.render import html_page
 
     E.copy_mathjax(tmp_path)
     body = ('<p>\\(x^\\)</p><img src="figures/missing.svg" alt="a missing figure">'

@@ -13,8 +13,9 @@ from scipy.integrate import solve_ivp
 from helpers.control.fault_sim import Fault, PDGravity, simulate_lsoda
 from helpers.control.residual import alpha, generalized_momentum, residual_response
 from helpers.exams.june2024 import ex4
-from helpers.practice.families import fault as F
-from helpers.practice.variant import UnverifiedVariant, generate, run
+from helpers.exercises import fault as F
+from helpers.exercises import generate
+from helpers.exercises.variant import Family, UnverifiedVariant, run
 from helpers.robots import pr_robot
 from helpers.ui.latex import same
 from practice_variants import cannot_be_told_apart
@@ -56,7 +57,7 @@ def test_the_draws_cover_the_family(variants):
 def test_same_seed_gives_identical_bytes_in_this_and_another_process():
     first = generate("ex4", 4).dumps()
     assert generate("ex4", 4).dumps() == first
-    code = "from helpers.practice.variant import generate; import sys; sys.stdout.write(generate('ex4', 4).dumps())"
+    code = "from helpers.exercises.variant import generate; import sys; sys.stdout.write(generate('ex4', 4).dumps())"
     env = dict(os.environ, PYTHONHASHSEED="777")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True).stdout
     assert out == first
@@ -68,7 +69,7 @@ def _parsed(answer, symbols):
 
 def test_june_2024_instance_is_the_exam_exercise():
     params = F.june2024_params()
-    v = run(F.FAMILY, 2024, params=params)
+    v = run(Family.of(F), 2024, params=params)
     exam = pr_robot.pr_model()  # the exam's model, from its energies
     mine = F.model(params.kinds, params.gravity)  # the family's, from the DH table by moving frames
     for name in ("M", "c", "g"):
@@ -94,10 +95,10 @@ def test_june_2024_instance_is_the_exam_exercise():
 
 def test_a_wrong_closed_form_fails_its_checks():
     params = F.june2024_params()
-    sol = F.FAMILY.solve(params)
+    sol = F.solve(params)
     t = F.T_SYMBOL
     wrong = dataclasses.replace(sol, response=[(0, sp.oo, 2 * (1 - sp.exp(-12 * t)))])  # k = 12 instead of 10
-    failed = {c.name for c in F.FAMILY.verify(params, wrong) if not c.passed}
+    failed = {c.name for c in F.verify(params, wrong) if not c.passed}
     assert failed == {"r_j(t) solves rdot = k (u_f - r)", "simulated r1 follows r1(t)"}
     bad = F.FaultFamily()
     bad.solve = lambda p: wrong
@@ -137,7 +138,7 @@ def test_params_are_checked():
         dataclasses.replace(good, shape="sinusoid")
     with pytest.raises(ValueError, match="rise"):
         dataclasses.replace(good, shape="ramp", rise=0.0)
-    assert "damping ratio" in F.FAMILY.reject(dataclasses.replace(good, Kd=(1.0, 20.0)))
+    assert "damping ratio" in F.reject(dataclasses.replace(good, Kd=(1.0, 20.0)))
 
 
 def test_the_figure_draws_each_robot(variants):
@@ -168,8 +169,8 @@ def _params_of(seed: int) -> F.Params:
     """The draw that ``generate`` keeps for ``seed`` (the same loop as ``variant.run``)."""
     rng = np.random.default_rng(seed)
     while True:
-        params = F.FAMILY.draw(rng)
-        if F.FAMILY.reject(params) is None:
+        params = F.draw(rng)
+        if F.reject(params) is None:
             return params
 
 

@@ -11,9 +11,9 @@ from collections import Counter
 import numpy as np
 import pytest
 
-from helpers.practice.check import check
-from helpers.practice.families import impedance as F
-from helpers.practice.variant import UnverifiedVariant, run
+from helpers.grading.check import check
+from helpers.exercises import impedance as F
+from helpers.exercises.variant import Family, UnverifiedVariant, run
 from practice_variants import generate_timed
 
 SEEDS = range(50)
@@ -98,7 +98,7 @@ def test_a_wrong_answer_fails_its_check(variants):
 
 def test_same_seed_gives_identical_bytes_in_this_and_another_process(variants):
     first = variants[4].dumps()
-    code = "from helpers.practice.variant import generate; import sys; sys.stdout.write(generate('ex8', 4).dumps())"
+    code = "from helpers.exercises.variant import generate; import sys; sys.stdout.write(generate('ex8', 4).dumps())"
     env = dict(os.environ, PYTHONHASHSEED="777")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True).stdout
     assert out == first
@@ -114,7 +114,7 @@ def test_rejected_draws_are_counted_and_explained():
     counts = Counter()
     for seed in SEEDS:
         rng = np.random.default_rng(seed)
-        while (reason := F.FAMILY.reject(F.FAMILY.draw(rng))) is not None:
+        while (reason := F.reject(F.draw(rng))) is not None:
             kind = [k for k, text in kinds.items() if text in reason]
             assert len(kind) == 1, reason
             counts[kind[0]] += 1
@@ -126,8 +126,8 @@ def accepted_draw(seed: int):
     """The first draw of ``seed``'s sequence that the family accepts (as ``run`` takes it)."""
     rng = np.random.default_rng(seed)
     for _ in range(200):
-        params = F.FAMILY.draw(rng)
-        if F.FAMILY.reject(params) is None:
+        params = F.draw(rng)
+        if F.reject(params) is None:
             return params
     raise AssertionError(f"no accepted draw for seed {seed}")
 
@@ -135,25 +135,25 @@ def accepted_draw(seed: int):
 def test_degenerate_draws_are_rejected_with_a_reason():
     base = accepted_draw(0)
     stretched = dataclasses.replace(base, q=(0.3, 0.05))
-    assert "singularity" in F.FAMILY.reject(stretched)
+    assert "singularity" in F.reject(stretched)
     far = dataclasses.replace(base, p_d=(5.0, 5.0))
-    assert "workspace" in F.FAMILY.reject(far)
+    assert "workspace" in F.reject(far)
     with pytest.raises(ValueError, match="params"):
-        run(F.FAMILY, 0, params=stretched)
+        run(Family.of(F), 0, params=stretched)
 
 
 def test_a_wrong_solution_fails_its_checks():
     params = accepted_draw(0)
-    sol = F.FAMILY.solve(params)
+    sol = F.solve(params)
     # the free-motion damping in place of the critical one in contact: the run is underdamped
     wrong = dataclasses.replace(sol, d_crit=2 * math.sqrt(params.normal[0] * params.normal[2]))
-    failed = {c.name for c in F.FAMILY.verify(params, wrong) if not c.passed}
+    failed = {c.name for c in F.verify(params, wrong) if not c.passed}
     assert {"no overshoot along the normal", "fitted double root"} <= failed
     # the rest position of the reference p_d (environment ignored)
     wrong = dataclasses.replace(sol, x_ss=np.array(params.p_d), tau_force=sol.tau_force + 0.5)
-    failed = {c.name for c in F.FAMILY.verify(params, wrong) if not c.passed}
+    failed = {c.name for c in F.verify(params, wrong) if not c.passed}
     assert {"simulated rest position and force", "closed loop with force measurement"} <= failed
-    bad = dataclasses.replace(F.FAMILY, solve=lambda p: wrong)
+    bad = dataclasses.replace(Family.of(F), solve=lambda p: wrong)
     with pytest.raises(UnverifiedVariant):
         run(bad, 0, params=params)
 
@@ -179,7 +179,7 @@ def test_figure_draws_the_arm_the_wall_and_the_reference(variants):
 
 
 def test_the_notebook_panel_agrees_with_the_variant_and_survives_its_extremes(variants):
-    from helpers.practice.families import impedance_panel as P
+    from helpers.panels import ex8_impedance as P
 
     v = variants[7]
     params, sol, again = P.worked_instance(7)

@@ -1,12 +1,12 @@
-"""Typical mistakes stored beside an answer (helpers.practice.variant.with_mistakes)."""
+"""Typical mistakes stored beside an answer (helpers.exercises.variant.with_mistakes)."""
 import math
 
 import numpy as np
 import pytest
 import sympy as sp
 
-from helpers.practice.variant import (Answer, expression_answer, number_answer, vector_answer,
-                                      with_mistakes)
+from helpers.grading.answer import Answer, expression_answer, number_answer, vector_answer
+from helpers.grading.mistakes import with_mistakes
 
 
 def test_a_vector_mistake_is_stored_with_its_message():

@@ -13,9 +13,9 @@ import pinocchio as pin
 import pytest
 import sympy as sp
 
-from helpers.practice.check import check
-from helpers.practice.families import newton_euler as F
-from helpers.practice.variant import MAX_DRAWS, UnverifiedVariant, run
+from helpers.grading.check import check
+from helpers.exercises import newton_euler as F
+from helpers.exercises.variant import Family, MAX_DRAWS, UnverifiedVariant, run
 from helpers.robots.dh import dh_table
 from helpers.robots.moving_frames import LinkInertia
 from helpers.robots.pinocchio_model import PinocchioBuilder
@@ -71,21 +71,21 @@ def test_rejected_draws_are_counted_and_explained():
     for seed in range(20):
         rng = np.random.default_rng(seed)
         for _ in range(MAX_DRAWS):
-            params = F.FAMILY.draw(rng)
-            reason = F.FAMILY.reject(params)
+            params = F.draw(rng)
+            reason = F.reject(params)
             if reason is None:
                 break
             pattern = next((p for p in REASONS if re.match(p, reason)), None)
             assert pattern, reason
             reasons[pattern] += 1
-        assert F.data(params)["q"] == run(F.FAMILY, seed, np.random.default_rng(seed)).data["q"]
+        assert F.data(params)["q"] == run(Family.of(F), seed, np.random.default_rng(seed)).data["q"]
     print(f"\nex5 rejections over seeds 0-19: {sum(reasons.values())}: {dict(reasons)}")
     assert sum(reasons.values()) < 20 * 10
 
 
 def test_same_seed_gives_identical_bytes_in_this_and_another_process(variants):
     first = variants[6].dumps()
-    code = "from helpers.practice.variant import generate; import sys; sys.stdout.write(generate('ex5', 6).dumps())"
+    code = "from helpers.exercises.variant import generate; import sys; sys.stdout.write(generate('ex5', 6).dumps())"
     env = dict(os.environ, PYTHONHASHSEED="777")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True).stdout
     assert out == first
@@ -164,12 +164,12 @@ def test_the_mistakes_are_the_library_s_wrong_recursions(variants):
 
 def test_a_wrong_solution_fails_its_checks():
     rng = np.random.default_rng(0)
-    params = F.FAMILY.draw(rng)
-    while F.FAMILY.reject(params):
-        params = F.FAMILY.draw(rng)
-    sol = F.FAMILY.solve(params)
+    params = F.draw(rng)
+    while F.reject(params):
+        params = F.draw(rng)
+    sol = F.solve(params)
     wrong = dataclasses.replace(sol, result=sol.wrong["modified_dh"])
-    failed = {c.name for c in F.FAMILY.verify(params, wrong) if not c.passed}
+    failed = {c.name for c in F.verify(params, wrong) if not c.passed}
     assert {"tau vs Pinocchio rnea", "tau vs Lagrange M qdd + c + g", "recursion vectors vs Pinocchio"} <= failed
     bad = F.NewtonEulerFamily()
     bad.solve = lambda p: wrong
@@ -178,7 +178,7 @@ def test_a_wrong_solution_fails_its_checks():
 
 
 def test_params_are_checked(variants):
-    good = F.FAMILY.draw(np.random.default_rng(3))
+    good = F.draw(np.random.default_rng(3))
     with pytest.raises(ValueError, match="gravity"):
         dataclasses.replace(good, gravity="+z0")
     with pytest.raises(ValueError, match="qd"):

@@ -4,7 +4,8 @@ import re
 import numpy as np
 import sympy as sp
 
-from helpers.practice.variant import expression_answer, generate, plain
+from helpers.exercises import generate
+from helpers.grading.answer import expression_answer, plain
 
 theta1, theta2 = sp.symbols("theta1 theta2")
 # no float printed with an exponent below -9: such a coefficient is noise next to the data

@@ -1,11 +1,11 @@
-"""The practice notebook's panel (helpers.practice.notebook), its callbacks run without a kernel."""
+"""The practice notebook's panel (helpers.panels.practice), its callbacks run without a kernel."""
 from __future__ import annotations
 
 import math
 
 import pytest
 
-from helpers.practice.notebook import PracticePanel, available_families, markdown_html
+from helpers.panels.practice import PracticePanel, available_families, markdown_html
 
 
 @pytest.fixture

@@ -1,4 +1,4 @@
-"""The Practice part (book/practice/) is what helpers.practice.pages writes from its seeds.
+"""The Practice part (book/practice/) is what helpers.publish.pages writes from its seeds.
 
 Regenerating from the manifest's families and seeds into a temporary folder gives byte-identical
 files, so the committed pages cannot drift from the code. Once the four families are in the
@@ -16,8 +16,8 @@ from pathlib import Path
 
 import pytest
 
-from helpers.practice import pages
-from helpers.practice.families import MODULES
+from helpers.publish import pages
+from helpers.exercises import MODULES
 
 
 SCRIPT = Path(__file__).resolve().parents[1] / "scripts" / "make_practice_pages.py"
@@ -78,7 +78,7 @@ def test_every_page_has_its_fields_figure_and_folded_solution():
 
 
 def test_a_stored_answer_that_its_checker_rejects_stops_the_generation(tmp_path):
-    from helpers.practice.families import demo as fake_family
+    from helpers.exercises import demo as fake_family
     from dataclasses import replace
 
     def broken(key, seed):

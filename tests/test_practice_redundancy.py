@@ -14,9 +14,14 @@ import pytest
 from matplotlib.figure import Figure
 
 from helpers.exams.june2024 import ex2
-from helpers.practice.families.redundancy import FAMILY, Params, june2024_params
+from helpers.exercises.redundancy import Params, june2024_params
 from practice_variants import cannot_be_told_apart, generate_timed
-from helpers.practice.variant import generate, run
+from helpers.exercises import generate
+from helpers.exercises.variant import run
+from helpers.exercises import family
+
+FAMILY = family("ex2")
+
 
 SEEDS = range(50)
 
@@ -60,7 +65,7 @@ def test_data_are_statement_data_in_si_units(variants):
 def test_same_seed_same_bytes_even_in_a_fresh_process(variants):
     for seed in (0, 7, 31):
         assert generate("ex2", seed).dumps() == variants[seed].dumps()
-    code = "from helpers.practice.variant import generate; import sys; sys.stdout.write(generate('ex2', 7).dumps())"
+    code = "from helpers.exercises.variant import generate; import sys; sys.stdout.write(generate('ex2', 7).dumps())"
     fresh = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert fresh == variants[7].dumps()
 

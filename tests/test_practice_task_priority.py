@@ -9,9 +9,9 @@ import sys
 import numpy as np
 import pytest
 
-from helpers.practice import check
-from helpers.practice.families import task_priority as F
-from helpers.practice.variant import UnverifiedVariant, run
+from helpers.grading import check
+from helpers.exercises import task_priority as F
+from helpers.exercises.variant import Family, UnverifiedVariant, run
 from helpers.ui.drawing import planar_joint_positions
 from practice_variants import generate_timed
 
@@ -84,7 +84,7 @@ def test_answers_re_solved_from_the_data_alone(variants):
 
 def test_same_seed_gives_identical_bytes_in_this_and_another_process(variants):
     first = variants[4].dumps()
-    code = "from helpers.practice.variant import generate; import sys; sys.stdout.write(generate('ex7', 4).dumps())"
+    code = "from helpers.exercises.variant import generate; import sys; sys.stdout.write(generate('ex7', 4).dumps())"
     env = dict(os.environ, PYTHONHASHSEED="777")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True).stdout
     assert out == first
@@ -95,8 +95,8 @@ def test_rejected_draws_are_counted_and_explained():
     rng = np.random.default_rng(12345)
     accepted = 0
     for _ in range(60):
-        params = F.FAMILY.draw(rng)
-        reason = F.FAMILY.reject(params)
+        params = F.draw(rng)
+        reason = F.reject(params)
         if reason is None:
             accepted += 1
         else:
@@ -127,11 +127,11 @@ def test_a_wrong_answer_fails_its_check_and_a_mistake_is_named(variants):
 def test_a_wrong_solution_fails_verification(variants):
     params = None
     rng = np.random.default_rng(7)
-    while params is None or F.FAMILY.reject(params) is not None:
-        params = F.FAMILY.draw(rng)
-    sol = F.FAMILY.solve(params)
+    while params is None or F.reject(params) is not None:
+        params = F.draw(rng)
+    sol = F.solve(params)
     wrong = dataclasses.replace(sol, result=dataclasses.replace(sol.result, qd=sol.result.qd + 1e-3))
-    failed = {c.name for c in F.FAMILY.verify(params, wrong) if not c.passed}
+    failed = {c.name for c in F.verify(params, wrong) if not c.passed}
     assert "primary task realized exactly: J1 qd = xd1" in failed
     bad = F.TaskPriorityFamily()
     bad.solve = lambda p: wrong
@@ -159,11 +159,11 @@ def test_params_are_checked_and_the_figure_draws(variants):
     params = F.Params(good.data["n"], tuple(good.data["link_lengths"]), tuple(good.data["q"]), good.data["secondary"],
                       good.data["secondary_frame"], tuple(good.data["p_d"]), tuple(good.data["pd_d"]),
                       tuple(good.data["x2_d"]), good.data["k"])
-    assert run(F.FAMILY, good.seed, params=params).dumps() == good.dumps()
+    assert run(Family.of(F), good.seed, params=params).dumps() == good.dumps()
     with pytest.raises(ValueError, match="k > 0"):
-        run(F.FAMILY, 0, params=dataclasses.replace(params, k=0.0))
+        run(Family.of(F), 0, params=dataclasses.replace(params, k=0.0))
     with pytest.raises(ValueError, match="secondary"):
-        run(F.FAMILY, 0, params=dataclasses.replace(params, secondary="force"))
+        run(Family.of(F), 0, params=dataclasses.replace(params, secondary="force"))
     for secondary in ("point", "orientation"):
         v = next(v for v in variants.values() if v.data["secondary"] == secondary)
         fig = plt.figure()

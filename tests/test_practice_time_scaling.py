@@ -11,10 +11,10 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from helpers.practice.check import check
-from helpers.practice.families import fault
-from helpers.practice.families import time_scaling as F
-from helpers.practice.variant import MAX_DRAWS, UnverifiedVariant, run
+from helpers.grading.check import check
+from helpers.exercises import fault
+from helpers.exercises import time_scaling as F
+from helpers.exercises.variant import Family, MAX_DRAWS, UnverifiedVariant, run
 from helpers.robots.pinocchio_model import PinocchioBuilder
 from practice_variants import generate_timed
 
@@ -74,8 +74,8 @@ def test_rejected_draws_are_counted_and_explained():
     for seed in SEEDS:
         rng = np.random.default_rng(seed)
         for _ in range(MAX_DRAWS):
-            params = F.FAMILY.draw(rng)
-            reason = F.FAMILY.reject(params)
+            params = F.draw(rng)
+            reason = F.reject(params)
             if reason is None:
                 break
             kind = next(k for k in ("moves by less", "gravity alone", "ambiguous binding joint", "ambiguous instant", "T*/T")
@@ -90,7 +90,7 @@ def test_rejected_draws_are_counted_and_explained():
 
 def test_same_seed_gives_identical_bytes_in_this_and_another_process(variants):
     first = variants[4].dumps()
-    code = "from helpers.practice.variant import generate; import sys; sys.stdout.write(generate('ex6', 4).dumps())"
+    code = "from helpers.exercises.variant import generate; import sys; sys.stdout.write(generate('ex6', 4).dumps())"
     env = dict(os.environ, PYTHONHASHSEED="777")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True).stdout
     assert out == first
@@ -119,7 +119,7 @@ def test_the_mistake_of_dropping_gravity_is_the_minimum_duration_without_gravity
         if dropped is None:
             continue
         params = _params(v)
-        flat = F.FAMILY.solve(dataclasses.replace(params, gravity=None)).scaling.T_star
+        flat = F.solve(dataclasses.replace(params, gravity=None)).scaling.T_star
         assert dropped.value == pytest.approx(flat, rel=1e-9)
         break
     else:
@@ -143,21 +143,21 @@ def test_the_data_alone_re_solve_the_variant_by_bisection(variants):
 
 
 def test_a_wrong_solution_fails_its_checks():
-    params = F.FAMILY.draw(np.random.default_rng(3))
-    while F.FAMILY.reject(params):
-        params = F.FAMILY.draw(np.random.default_rng(4))
-    sol = F.FAMILY.solve(params)
+    params = F.draw(np.random.default_rng(3))
+    while F.reject(params):
+        params = F.draw(np.random.default_rng(4))
+    sol = F.solve(params)
     sc = sol.scaling
     wrong = dataclasses.replace(sol, scaling=dataclasses.replace(sc, T_star=sc.T_star * 1.01))
-    failed = {c.name for c in F.FAMILY.verify(params, wrong) if not c.passed}
+    failed = {c.name for c in F.verify(params, wrong) if not c.passed}
     assert {"T* vs a bisection on T", "binding joint touches its bound at t*"} <= failed
-    bad = dataclasses.replace(F.FAMILY, solve=lambda p: wrong)
+    bad = dataclasses.replace(Family.of(F), solve=lambda p: wrong)
     with pytest.raises(UnverifiedVariant):
         run(bad, 3, params=params)
 
 
 def test_params_are_checked():
-    good = F.FAMILY.draw(np.random.default_rng(0))
+    good = F.draw(np.random.default_rng(0))
     with pytest.raises(ValueError, match="kinds"):
         dataclasses.replace(good, kinds="PP")
     with pytest.raises(ValueError, match="law"):

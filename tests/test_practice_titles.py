@@ -3,8 +3,8 @@ import re
 
 import pytest
 
-from helpers.practice import pages
-from helpers.practice.variant import generate
+from helpers.publish import pages
+from helpers.exercises import generate
 
 PRACTICE = pages.PRACTICE_DIR
 

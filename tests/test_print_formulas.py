@@ -1,7 +1,7 @@
 """Every printed formula of the generated exams whole and legible (issue 19, item 5).
 
 The statement and solution pages of a few exam seeds are opened in Chromium with print styles at the A4
-text width (``helpers.practice.pdf.open_offline``, as the PDFs are printed) and every formula MathJax
+text width (``helpers.publish.pdf.open_offline``, as the PDFs are printed) and every formula MathJax
 typeset is measured (``formula_boxes``): none may stick out of the text column (on paper it is cut, as
 exam 2025's T_4 was after a "+") or be scaled below 85 % of the text size (T_3 was at 64 %). The seeds:
 2025, the exam of the issue; 2026, whose ex1 has link velocities too wide for a line; 2028, whose ex2
@@ -9,9 +9,9 @@ command needs the fit-to-column scaling. The book's pages are measured in tests/
 """
 import pytest
 
-from helpers.practice import exam as E
-from helpers.practice.pdf import browser, formula_boxes, open_offline
-from helpers.practice.render import MIN_MATH_SCALE
+from helpers.publish import exam as E
+from helpers.publish.pdf import browser, formula_boxes, open_offline
+from helpers.publish.render import MIN_MATH_SCALE
 
 SEEDS = (2025, 2026, 2028)
 

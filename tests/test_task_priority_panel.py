@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 from scipy.linalg import null_space
 
-from helpers.ui import task_priority_panel as P
+from helpers.panels import ex7_task_priority as P
 from helpers.ui.drawing import planar_joint_positions
 
 

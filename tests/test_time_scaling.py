@@ -8,7 +8,7 @@ import pytest
 import sympy as sp
 
 from helpers.control import time_scaling as ts
-from helpers.practice.families import fault as F
+from helpers.exercises import fault as F
 from helpers.robots.lagrange import RobotModel
 from helpers.robots.pinocchio_model import PinocchioBuilder
 

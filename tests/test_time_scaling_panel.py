@@ -3,8 +3,8 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from helpers.practice.families import fault
-from helpers.practice.families import time_scaling_panel as P
+from helpers.exercises import fault
+from helpers.panels import ex6_time_scaling as P
 from helpers.robots.pinocchio_model import PinocchioBuilder
 
 
@@ -22,7 +22,7 @@ def _rnea_profile(T: float, samples: int = 801) -> np.ndarray:
 
 
 def test_the_example_is_a_well_posed_draw_of_the_family():
-    assert P.F.FAMILY.reject(P.EXAMPLE) is None
+    assert P.F.reject(P.EXAMPLE) is None
     lo, hi, step = P.T_RANGE
     assert lo < P.EXAMPLE.T < hi and abs((P.EXAMPLE.T - lo) / step - round((P.EXAMPLE.T - lo) / step)) < 1e-9
 

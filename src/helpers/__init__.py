@@ -1,11 +1,18 @@
 """Tested mathematics for a Robotics 2 course, in layers (a lower layer never imports a higher one):
 
 - ``helpers.robots``: models and algorithms for any robot: DH geometry, moving frames, Lagrange and
-  Christoffel, the minimal parametrization, code generation, planar kinematics, elastic joints, a
-  catalog of robots and the Pinocchio cross-check;
+  Christoffel, the minimal parametrization, Newton-Euler, code generation, planar kinematics, elastic
+  joints, a catalog of robots and the Pinocchio cross-check;
 - ``helpers.control``: laws, simulators and residuals on top of the models;
-- ``helpers.ui``: panels, drawings and LaTeX display (matplotlib and ipywidgets live only here and above);
-- ``helpers.exams``: exams as data on top: ``helpers.exams.june2024``, the exam of June 12, 2024.
+- ``helpers.ui``: panels' machinery, drawings and LaTeX display (matplotlib and ipywidgets live only
+  here and above);
+- ``helpers.grading``: the answer model (answers, tolerances, mistakes) and the checker of typed
+  answers, beside ui and above the robot library only;
+- ``helpers.exams``: exams as data: ``helpers.exams.june2024``, the exam of June 12, 2024;
+- ``helpers.exercises``: the generated exercise families, one module per kind, and their registry;
+- ``helpers.publish``: exams, class sets, keys, grading, the Moodle bank, the practice pages, PDFs, and the
+  command line (``python -m helpers.practice``, whose name ``helpers.practice`` keeps);
+- ``helpers.panels``: each notebook's slider panel, in a module named after the notebook.
 
-The rule is checked by ``tests/test_layers.py`` (import-linter contract in ``.importlinter``).
+The rule is checked by ``tests/test_layers.py`` (import-linter contracts in ``.importlinter``).
 """

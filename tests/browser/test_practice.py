@@ -15,7 +15,7 @@ file). For each field of each page (book/practice/*.html of the built book):
   - perturbed answers (a coefficient changed, a term dropped; for a number or vector, a value outside
     the tolerance) give "not correct";
   - malformed input gives the "cannot read this" message, and hostile input a clean verdict;
-  - every message is exactly the one the Python checker (helpers.practice.check) gives for the same
+  - every message is exactly the one the Python checker (helpers.grading.check) gives for the same
     answer and text, so the notebook and the page agree;
 and each page makes no request to another host, logs no console error and loads math.js only there.
 What is the template's rather than the variant's is checked on the first page of each family
@@ -50,11 +50,13 @@ import sympy as sp
 
 import numpy as np
 
-from helpers.practice.check import check as py_check
-from helpers.practice.check import parse, spellings
-from helpers.practice.pages import answer_field, page_answer_json
-from helpers.practice.variant import (Answer, Mistake, Variant, expression_answer, generate, number_answer,
-                                      plain, vector_answer, with_mistakes)
+from helpers.grading.check import check as py_check
+from helpers.grading.check import parse, spellings
+from helpers.publish.pages import answer_field, page_answer_json
+from helpers.exercises import generate
+from helpers.exercises.variant import Variant
+from helpers.grading.answer import Answer, Mistake, expression_answer, number_answer, plain, vector_answer
+from helpers.grading.mistakes import with_mistakes
 from test_book_pages import LOAD_TIMEOUT_MS, fail_with_screenshot, open_page, served_problems
 from test_widths import WIDTHS, fits_its_column
 from webtest import BOOK_HTML, PRACTICE_TIMING as RECORD, one_practice_page_per_family
@@ -278,9 +280,9 @@ def malformed_texts(a: Answer) -> list[str]:
 
 @pytest.mark.skipif(not PAGES, reason=f"no practice pages in {PRACTICE}: build the book (make book)")
 def test_every_practice_page_is_checked():
-    """The pages checked below are the part's pages, one per family and seed of helpers.practice.pages.SEEDS
+    """The pages checked below are the part's pages, one per family and seed of helpers.publish.pages.SEEDS
     (so that no page goes unchecked, whichever worker of pytest-xdist checks which)."""
-    from helpers.practice.pages import SEEDS
+    from helpers.publish.pages import SEEDS
 
     assert PAGES == sorted(f"{family}-{seed}.html" for family, seeds in SEEDS.items() for seed in seeds)
 

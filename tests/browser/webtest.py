@@ -27,7 +27,7 @@ FAILURES = Path(os.environ.get("R2_BROWSER_FAILURES", ROOT / "_build" / "browser
 AXE_DIR = ROOT / "assets" / "node_modules" / "axe-core"
 
 # Debian's Chromium and its headless flags: one definition, shared with the exam printer.
-from helpers.practice.pdf import CHROMIUM_FLAGS, chromium_path  # noqa: E402
+from helpers.publish.pdf import CHROMIUM_FLAGS, chromium_path  # noqa: E402
 
 
 def axe_source() -> str:

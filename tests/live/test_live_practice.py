@@ -1,7 +1,7 @@
 """The practice notebook live in JupyterLab: "new variant" shows the next seed, and a typed answer
 gets the Python checker's verdict (one right, one wrong).
 
-The expected side is computed in the test process by the same code (helpers.practice.notebook), for
+The expected side is computed in the test process by the same code (helpers.panels.practice), for
 the family and seed that JupyterLab shows.
 """
 from __future__ import annotations
@@ -17,9 +17,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "browser"))
 from test_live_panels import ALL_RUN, CELL_ERRORS, KERNEL_IDLE, OPEN, OPEN_TIMEOUT_MS, RUN_ALL, RUN_TIMEOUT_MS  # noqa: E402
 from webtest import FAILURES, OwnHostOnly  # noqa: E402
 
-from helpers.practice.check import check  # noqa: E402
-from helpers.practice.notebook import make_variant, panel_title  # noqa: E402
-from helpers.practice.pages import answer_hint  # noqa: E402
+from helpers.grading.check import check  # noqa: E402
+from helpers.panels.practice import make_variant, panel_title  # noqa: E402
+from helpers.publish.pages import answer_hint  # noqa: E402
 
 NOTEBOOK = "practice.ipynb"
 ANSWER_TIMEOUT_MS = 20_000

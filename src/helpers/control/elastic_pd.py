@@ -10,12 +10,15 @@ skew-symmetric; the only equilibrium is x_e = (theta_d, theta_d, 0, 0). Under gr
 with the constant compensation g(q_d) and theta_d = q_d + K^{-1} g(q_d) keeps Vdot = -theta_dot^T
 K_D theta_dot for the function V_g (see ``lyapunov_gravity``).
 
-Every function here is symbolic (sympy); the simulator in ``elastic_sim`` lambdifies them.
+The proof's functions are symbolic (sympy; the simulator in ``elastic_sim`` lambdifies them); two are numeric:
+the stiffness a uniqueness condition asks for (``minimum_stiffness``) and the slowest decay rate of the
+linearized closed loop (``slowest_rate``).
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
 import sympy as sp
 
 from helpers.robots.dh import joint_symbols
@@ -194,3 +197,27 @@ def V_dot_residual_polynomial(robot: ElasticJointRobot, gains: PDGains, gravity_
              + sum((sp.diff(V, w) * a for w, a in zip(robot.theta_dot, thetadd)), sp.Integer(0))
              + (qd.T * r)[0])
     return sp.expand(V_dot - damping_power(robot, gains))
+
+
+def minimum_stiffness(alpha: float, K_P) -> float:
+    """The smallest k with lambda_min([[k I, -k I], [-k I, k I + K_P]]) >= alpha (K_P diagonal, min K_P > 2 alpha).
+
+    A is a direct sum of 2x2 blocks [[k, -k], [-k, k + k_Pi]] with smallest eigenvalue
+    (2k + k_Pi - sqrt(4k^2 + k_Pi^2))/2, increasing in k towards k_Pi/2; it equals alpha at
+    k = alpha (k_Pi - alpha)/(k_Pi - 2 alpha). The bound is the largest of these over the joints.
+    """
+    K_P = np.asarray(K_P, dtype=float)
+    if np.any(K_P <= 2 * alpha):
+        raise ValueError(f"K_P needs every entry > 2 alpha = {2 * alpha:.4g} for a stiffness bound, got {K_P}")
+    return float(np.max(alpha * (K_P - alpha) / (K_P - 2 * alpha)))
+
+
+def slowest_rate(loop, x_e, h: float = 1e-6) -> float:
+    """min over the eigenvalues lambda of df/dx(x_e) (central differences) of -Re(lambda): the slowest decay rate."""
+    x_e = np.asarray(x_e, dtype=float)
+    columns = []
+    for i in range(x_e.size):
+        e = np.zeros_like(x_e)
+        e[i] = h
+        columns.append((loop.rhs(0.0, x_e + e) - loop.rhs(0.0, x_e - e)) / (2 * h))
+    return float(np.min(-np.linalg.eigvals(np.stack(columns, axis=1)).real))

@@ -24,6 +24,13 @@ from helpers.robots.elastic import ElasticJointRobot
 from helpers.control.elastic_pd import PDGains, lyapunov, pd_torque, quadratic, simplify_rational, time_derivative_along
 from helpers.robots.lagrange import mass_matrix_time_derivative
 
+# The planar 2R of the notebook (SI units): link lengths, CoM distances, masses, inertias about the
+# CoM, joint stiffness and motor inertias.
+LINKS = dict(l1=0.5, l2=0.4, d1=0.25, d2=0.2, m1=2.0, m2=1.5, I1=0.04, I2=0.02)
+ELASTIC = dict(k1=50.0, k2=30.0, B_m1=0.2, B_m2=0.1)
+EXAMPLE = {**LINKS, **ELASTIC}
+GAINS = dict(K_P=(20.0, 15.0), K_D=(5.0, 3.0))
+
 
 def acceleration_symbols(robot: ElasticJointRobot):
     """Free symbols qdd_i and thetaddot_i for the accelerations (line L1 holds for any motion)."""

@@ -15,8 +15,9 @@ import numpy as np
 import sympy as sp
 
 from helpers.control import time_scaling as ts
-from helpers.practice.families import fault
-from helpers.practice.families import time_scaling as F
+from helpers.exercises import fault
+from helpers.robots import planar_pair as pair
+from helpers.exercises import time_scaling as F
 from helpers.robots import checks
 from helpers.ui.panel import Panel, persistent_draw
 
@@ -37,7 +38,7 @@ def profile(params: F.Params = EXAMPLE) -> tuple[np.ndarray, np.ndarray, np.ndar
 
 @lru_cache(maxsize=4)
 def scaling(params: F.Params = EXAMPLE) -> ts.Scaling:
-    return F.FAMILY.solve(params).scaling
+    return F.solve(params).scaling
 
 
 # ---------------------------------------------------------------------------------------------------
@@ -46,7 +47,7 @@ def scaling(params: F.Params = EXAMPLE) -> ts.Scaling:
 def derivation(params: F.Params = EXAMPLE) -> dict:
     """The symbolic steps: the model's c is quadratic in qd (c(q, qd/T) = c(q, qd)/T^2, checked by sympy),
     and tau(s; T) per joint for the cubic law, with a(s) left as M q'' + c."""
-    model = fault.model(params.kinds, params.gravity)
+    model = pair.model(params.kinds, params.gravity)
     T = sp.Symbol("T", positive=True)
     scaled = model.c.subs({qd: qd / T for qd in model.qd}, simultaneous=True)
     residue = (scaled - model.c / T**2).applyfunc(sp.expand)
@@ -56,7 +57,7 @@ def derivation(params: F.Params = EXAMPLE) -> dict:
 
 def worked(params: F.Params = EXAMPLE) -> dict:
     """The numbers of the solution (the family's answers) and the durations of the typical mistakes."""
-    sol = F.FAMILY.solve(params)
+    sol = F.solve(params)
     dyn, path = F.dynamics(params), params.path
     return {"tau(0)": sol.tau_nominal[0], "tau(T/4)": sol.tau_nominal[1], "tau(T/2)": sol.tau_nominal[2],
             "T_i": sol.scaling.T_joint, "s_i": sol.scaling.s_joint, "T*": sol.scaling.T_star,
@@ -68,8 +69,8 @@ def worked(params: F.Params = EXAMPLE) -> dict:
 
 def independent_check(params: F.Params = EXAMPLE) -> list:
     """The family's verification of this instance: Pinocchio RNEA, a bisection on T, the bound touched at T*."""
-    sol = F.FAMILY.solve(params)
-    return F.FAMILY.verify(params, sol)
+    sol = F.solve(params)
+    return F.verify(params, sol)
 
 
 # ---------------------------------------------------------------------------------------------------
@@ -107,7 +108,7 @@ COLORS = ("#1f4e79", "#b03a2e")
 def _build(fig, result: PanelResult) -> dict:
     axes = tuple(fig.subplots(2, 1, sharex=True))
     lines, marks = [], []
-    units = F._units(EXAMPLE.kinds)
+    units = F.units_of(EXAMPLE.kinds)
     for i, (ax, color) in enumerate(zip(axes, COLORS)):
         lines.append(ax.plot([], [], color=color, label=f"$\\tau_{i + 1}(t)$")[0])
         for sign in (1, -1):

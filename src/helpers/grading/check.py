@@ -50,7 +50,7 @@ from typing import Mapping, Sequence
 
 import sympy as sp
 
-from helpers.practice.variant import Answer
+from helpers.grading.answer import Answer
 
 #: Longest answer read, in characters, and deepest nesting of brackets and operators.
 MAX_LENGTH = 2000

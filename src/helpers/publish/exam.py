@@ -1,7 +1,7 @@
 """A whole generated exam, for instructors: by default four exercises (families ``ex1`` ... ``ex4``, one
 variant each), or any registered families (``families.MODULES``) given by ``--families``, written as a
 statement page, a solution page, their figures and ``answers.json``, then printed to PDF
-(``helpers.practice.pdf``).
+(``helpers.publish.pdf``).
 
 Seeds. The exercise of family ``exN`` in the exam with seed S has the seed
 
@@ -10,7 +10,7 @@ Seeds. The exercise of family ``exN`` in the exam with seed S has the seed
 (a key that is not of the form ``exN`` has the spawn key ``(zlib.crc32(key),)``). The seed follows from
 the exam seed and the family alone, not from the exercise's position: ``--families ex1,ex5`` gives
 the same ex1 as the default exam of that seed, the order of ``--families`` changes only the
-numbering, and a bank of questions (``helpers.practice.moodle``) built from exam seeds holds exactly
+numbering, and a bank of questions (``helpers.publish.moodle``) built from exam seeds holds exactly
 the exercises of those exams. For the default four the spawn key of ``exN`` is its position
 ``i = N - 1``, so this is the rule that exams have always followed,
 
@@ -45,10 +45,12 @@ from typing import Sequence
 
 import numpy as np
 
-from helpers.practice.render import html_page, markdown_html
-from helpers.practice.variant import Answer, Variant, generate, seed_value
+from helpers.publish.render import html_page, markdown_html
+from helpers.exercises import generate
+from helpers.exercises.variant import Variant, seed_value
+from helpers.grading.answer import Answer
 
-#: The exam's exercises, in order: the family keys of ``helpers.practice.families``.
+#: The exam's exercises, in order: the family keys of ``helpers.exercises``.
 EXAM_FAMILIES = ("ex1", "ex2", "ex3", "ex4")
 SEED_RULE = ("exercise i (0-based, in the order of 'exercises') has seed "
              "numpy.random.SeedSequence(exam_seed, spawn_key=(i,)).generate_state(1, numpy.uint32)[0]")
@@ -87,7 +89,7 @@ def family_seed(exam_seed, family: str) -> int:
 
 def parse_families(text: str) -> tuple[str, ...]:
     """``"ex1,ex5"`` as a tuple of registered family keys (``ValueError`` naming what is wrong)."""
-    from helpers.practice.families import MODULES
+    from helpers.exercises import MODULES
 
     names = tuple(name.strip() for name in str(text).split(","))
     if not any(names) or not all(names):
@@ -338,7 +340,7 @@ def write(exam: Exam, out, pdf: bool = True) -> dict[str, Path]:
     paths["answers"] = out / "answers.json"
     paths["answers"].write_text(dumps(answers_document(exam)), encoding="utf-8")
     if pdf:
-        from helpers.practice.pdf import print_pdfs
+        from helpers.publish.pdf import print_pdfs
 
         pdfs = print_pdfs([paths["statement"], paths["solution"]])
         paths.update({f"{name}_pdf": p for name, p in zip(("statement", "solution"), pdfs)})

@@ -30,8 +30,10 @@ from helpers.control.pointing import PointingTask, qd_feedback, qd_projected_gra
 from helpers.control.pointing_sim import linear_target, simulate_pointing
 from helpers.control.position_sim import simulate_position
 from helpers.control.position_task import PositionTask, qd_position_feedback, qd_position_projected_gradient
-from helpers.practice.families._markdown import column, matrix, num, pi_multiple, pi_row, row
-from helpers.practice.variant import Check, Variant, number_answer, vector_answer, with_mistakes
+from helpers.exercises.wording import column, matrix, num, pi_multiple, pi_row, row
+from helpers.exercises.variant import Variant
+from helpers.grading.answer import Check, number_answer, vector_answer
+from helpers.grading.mistakes import with_mistakes
 from helpers.robots.planar import planar_arm
 from helpers.ui.drawing import planar_joint_positions
 
@@ -181,158 +183,159 @@ def _difference(params: Params, a, b):
 # ---------------------------------------------------------------------------------------------------
 # The family
 # ---------------------------------------------------------------------------------------------------
-class RedundancyFamily:
-    key = "ex2"
-    title = "Redundancy resolution of a planar arm with a moving target"
+KEY = "ex2"
+TITLE = "Redundancy resolution of a planar arm with a moving target"
 
-    def draw(self, rng: np.random.Generator) -> Params:
-        n = int(rng.integers(3, 6))
-        lengths = tuple(float(x) / 10 for x in rng.integers(5, 16, n))
-        step = np.pi / 12                                 # ranges and q on a 15 degree grid
-        mid = rng.integers(-6, 7, n)
-        half = rng.choice([2, 3, 4, 6], n)
-        q_min, q_max = (mid - half) * step, (mid + half) * step
-        q = tuple(float(step * rng.integers(lo, hi + 1)) for lo, hi in zip(mid - half, mid + half))
-        task = str(rng.choice(["pointing", "position"]))
-        p = planar_joint_positions(q, lengths)[-1]
-        phi = rng.uniform(-np.pi, np.pi)
-        if task == "pointing":
-            r = rng.uniform(1.0, 2.5)
-            pd_t = tuple(float(x) / 10 for x in rng.integers(-10, 11, 2))
-        else:
-            r = rng.uniform(0.3, 1.0)
-            pd_t = tuple(float(x) / 10 for x in rng.integers(-3, 4, 2))
-        p_t = tuple(round(float(x), 1) + 0.0 for x in p + r * np.array([np.cos(phi), np.sin(phi)]))
-        k = float(rng.integers(2, 21)) / 10
-        beta = float(rng.integers(1, 21))
-        return Params(n, lengths, tuple(map(float, q_min)), tuple(map(float, q_max)), q, task, p_t, pd_t, k, beta)
 
-    def reject(self, params: Params) -> str | None:
-        if params.task not in ("pointing", "position"):
-            return f"unknown task {params.task!r}"
-        if not (params.k > 0 and params.beta >= 0):
-            return f"gains need k > 0 and beta >= 0, got k = {params.k}, beta = {params.beta}"
-        if params.task == "pointing" and not np.any(params.pd_t):
-            return "a pointing target at rest"
-        q, p_t = np.array(params.q), np.array(params.p_t)
-        if np.any(q < np.array(params.q_min) - 1e-12) or np.any(q > np.array(params.q_max) + 1e-12):
-            return "q outside its joint ranges"
-        distance = float(np.hypot(*(p_t - geometry_p(params, q))))
-        if distance < MIN_TARGET_DISTANCE:
-            return f"the target is {distance:.2f} m from the end effector (< {MIN_TARGET_DISTANCE} m)"
-        pd_t, p_0 = np.array(params.pd_t), geometry_p(params, q)
-        speed2 = float(pd_t @ pd_t)
-        t_closest = float(np.clip((p_0 - p_t) @ pd_t / speed2, 0.0, params.t_final)) if speed2 > 0 else 0.0
-        passing = float(np.hypot(*(p_t + pd_t * t_closest - p_0)))
-        if params.task == "pointing" and passing < 2 * MIN_TARGET_DISTANCE:
-            return f"the target passes {passing:.2f} m from the initial end-effector position (< {2 * MIN_TARGET_DISTANCE} m)"
-        reach = MAX_REACH_FRACTION * sum(params.lengths)
-        if params.task == "position":
-            ends = (p_t, p_t + np.array(params.pd_t) * params.t_final)
-            if max(np.hypot(*x) for x in ends) > reach:
-                return f"the target leaves {MAX_REACH_FRACTION:.0%} of the reach"
-        # Cheap checks on numpy geometry first: the sympy-derived task is built only for a draw that passes them.
-        J = geometry_jacobian(params, q, p_t)
-        if sigma_min(J) < MIN_SINGULAR_VALUE:
-            return f"near a singularity: smallest singular value of the task Jacobian {sigma_min(J):.3f}"
-        if params.task == "pointing" and params.wrap and abs(geometry_error(params, q, p_t)) > np.pi - 0.1:
-            return "the pointing error is within 0.1 rad of +-pi (its wrapped value is ambiguous)"
-        task = task_of(params)
-        try:
-            run = closed_loop(params)
-        except ValueError as err:
-            return f"the closed loop fails: {err}"
-        worst = min(sigma_min(_jacobian(task, params, qi, pi)) for qi, pi in zip(run.q, run.p_t))
-        if worst < RUN_RELAXATION * MIN_SINGULAR_VALUE:
-            return f"the closed loop passes near a singularity (smallest singular value {worst:.3f})"
-        if params.task == "position" and max(np.hypot(*x) for x in run.p_t) > reach:
-            return "the target leaves the reach during the run"
-        return None
+def draw(rng: np.random.Generator) -> Params:
+    n = int(rng.integers(3, 6))
+    lengths = tuple(float(x) / 10 for x in rng.integers(5, 16, n))
+    step = np.pi / 12                                 # ranges and q on a 15 degree grid
+    mid = rng.integers(-6, 7, n)
+    half = rng.choice([2, 3, 4, 6], n)
+    q_min, q_max = (mid - half) * step, (mid + half) * step
+    q = tuple(float(step * rng.integers(lo, hi + 1)) for lo, hi in zip(mid - half, mid + half))
+    task = str(rng.choice(["pointing", "position"]))
+    p = planar_joint_positions(q, lengths)[-1]
+    phi = rng.uniform(-np.pi, np.pi)
+    if task == "pointing":
+        r = rng.uniform(1.0, 2.5)
+        pd_t = tuple(float(x) / 10 for x in rng.integers(-10, 11, 2))
+    else:
+        r = rng.uniform(0.3, 1.0)
+        pd_t = tuple(float(x) / 10 for x in rng.integers(-3, 4, 2))
+    p_t = tuple(round(float(x), 1) + 0.0 for x in p + r * np.array([np.cos(phi), np.sin(phi)]))
+    k = float(rng.integers(2, 21)) / 10
+    beta = float(rng.integers(1, 21))
+    return Params(n, lengths, tuple(map(float, q_min)), tuple(map(float, q_max)), q, task, p_t, pd_t, k, beta)
 
-    def solve(self, params: Params) -> Solution:
-        task, ranges = task_of(params), params.ranges
-        q, p_t, pd_t = np.array(params.q), np.array(params.p_t), np.array(params.pd_t)
-        arm = task.arm
-        e = _error(task, params, q, p_t)
-        qd_H, qd = _commands(task, params, q, p_t, pd_t)
-        sol = Solution(arm.p(q), ranges.H(q), ranges.grad_H(q), _jacobian(task, params, q, p_t), e, qd_H, qd)
-        if params.task == "pointing":
-            sol.alpha, sol.alpha_d, sol.J_alpha_d = arm.alpha(q), task.alpha_d(q, p_t), task.J_alpha_d(q, p_t)
-        return sol
 
-    def verify(self, params: Params, solution: Solution) -> list[Check]:
-        q, p_t, pd_t = np.array(params.q), np.array(params.p_t), np.array(params.pd_t)
-        checks = []
-        # p and e from numpy geometry.
-        gap = max(np.max(np.abs(solution.p - geometry_p(params, q))),
-                  np.max(np.abs(_difference(params, solution.e, geometry_error(params, q, p_t)))))
-        checks.append(Check("p and e vs numpy geometry", bool(gap <= 1e-12), f"max difference {gap:.1e} (bound 1e-12)", float(gap), 1e-12))
-        # The task Jacobian by central differences of the geometric error: J_r = de_r/dq, J_p = -de/dq.
-        J_fd = geometry_jacobian(params, q, p_t)
-        gap = float(np.max(np.abs(J_fd - solution.J)))
-        checks.append(Check("task Jacobian vs central differences", gap <= FD_TOL,
-                            f"max |J - J_fd| = {gap:.1e} (bound {FD_TOL:.0e})", gap, FD_TOL))
-        # The error rates of both commands at t = 0: e_dot = 0 without feedback, -k e with it.
-        rates = []
-        for qd, expected in ((solution.qd_H, 0.0 * np.asarray(solution.e)), (solution.qd, -params.k * np.asarray(solution.e))):
-            e_plus = geometry_error(params, q + FD_STEP * qd, p_t + FD_STEP * pd_t)
-            e_minus = geometry_error(params, q - FD_STEP * qd, p_t - FD_STEP * pd_t)
-            rates.append(float(np.max(np.abs(_difference(params, e_plus, e_minus) / (2 * FD_STEP) - expected))))
-        gap = max(rates)
-        checks.append(Check("e_dot(0) = 0 under (9), -k e(0) under (10) (finite differences)", gap <= FD_TOL,
-                            f"max deviation {gap:.1e} (bound {FD_TOL:.0e})", gap, FD_TOL))
-        # The closed loop: e(t) re-measured from geometry follows e(0) e^{-kt}.
+def reject(params: Params) -> str | None:
+    if params.task not in ("pointing", "position"):
+        return f"unknown task {params.task!r}"
+    if not (params.k > 0 and params.beta >= 0):
+        return f"gains need k > 0 and beta >= 0, got k = {params.k}, beta = {params.beta}"
+    if params.task == "pointing" and not np.any(params.pd_t):
+        return "a pointing target at rest"
+    q, p_t = np.array(params.q), np.array(params.p_t)
+    if np.any(q < np.array(params.q_min) - 1e-12) or np.any(q > np.array(params.q_max) + 1e-12):
+        return "q outside its joint ranges"
+    distance = float(np.hypot(*(p_t - geometry_p(params, q))))
+    if distance < MIN_TARGET_DISTANCE:
+        return f"the target is {distance:.2f} m from the end effector (< {MIN_TARGET_DISTANCE} m)"
+    pd_t, p_0 = np.array(params.pd_t), geometry_p(params, q)
+    speed2 = float(pd_t @ pd_t)
+    t_closest = float(np.clip((p_0 - p_t) @ pd_t / speed2, 0.0, params.t_final)) if speed2 > 0 else 0.0
+    passing = float(np.hypot(*(p_t + pd_t * t_closest - p_0)))
+    if params.task == "pointing" and passing < 2 * MIN_TARGET_DISTANCE:
+        return f"the target passes {passing:.2f} m from the initial end-effector position (< {2 * MIN_TARGET_DISTANCE} m)"
+    reach = MAX_REACH_FRACTION * sum(params.lengths)
+    if params.task == "position":
+        ends = (p_t, p_t + np.array(params.pd_t) * params.t_final)
+        if max(np.hypot(*x) for x in ends) > reach:
+            return f"the target leaves {MAX_REACH_FRACTION:.0%} of the reach"
+    # Cheap checks on numpy geometry first: the sympy-derived task is built only for a draw that passes them.
+    J = geometry_jacobian(params, q, p_t)
+    if sigma_min(J) < MIN_SINGULAR_VALUE:
+        return f"near a singularity: smallest singular value of the task Jacobian {sigma_min(J):.3f}"
+    if params.task == "pointing" and params.wrap and abs(geometry_error(params, q, p_t)) > np.pi - 0.1:
+        return "the pointing error is within 0.1 rad of +-pi (its wrapped value is ambiguous)"
+    task = task_of(params)
+    try:
         run = closed_loop(params)
-        measured = np.array([geometry_error(params, qi, pi) for qi, pi in zip(run.q, run.p_t)])
-        if params.task == "pointing":
-            measured = solution.e + np.concatenate([[0.0], np.cumsum(_difference(params, measured[1:], measured[:-1]))])
-        e0 = np.asarray(solution.e, dtype=float)
-        expected = e0[None, ...] * np.exp(-params.k * run.t).reshape(-1, *([1] * e0.ndim))
-        gap = float(np.max(np.abs(measured.reshape(expected.shape) - expected)))
-        bound = RUN_TOL * max(1.0, float(np.max(np.abs(e0))))
-        checks.append(Check("closed loop: e(t) = e(0) exp(-k t)", gap <= bound,
-                            f"solve_ivp over {params.t_final:.2f} s ({run.t.size} samples): max |e(t) - e(0) e^(-kt)| "
-                            f"= {gap:.1e} (bound {bound:.0e})", gap, bound))
-        return checks
-
-    def variant(self, seed: int, params: Params, solution: Solution, checks) -> Variant:
-        pointing = params.task == "pointing"
-        data = {
-            "n": params.n,
-            "link_lengths": [round(x, 12) for x in params.lengths],
-            "q": [round(x, 12) for x in params.q],
-            "q_min": [round(x, 12) for x in params.q_min],
-            "q_max": [round(x, 12) for x in params.q_max],
-            "task": params.task,
-            "p_t": [round(x, 12) for x in params.p_t],
-            "pd_t": [round(x, 12) for x in params.pd_t],
-            "k": round(params.k, 12),
-            "beta": round(params.beta, 12),
-        }
-        if pointing:
-            data["error_wrapped"] = params.wrap
-        J_label = r"\boldsymbol J_r(\boldsymbol q)" if pointing else r"\boldsymbol J_p(\boldsymbol q)"
-        wrong = mistakes(params, solution)
-        answers = [
-            vector_answer("p", r"\boldsymbol p(\boldsymbol q)", solution.p, "m"),
-            vector_answer("grad_H", r"\nabla H(\boldsymbol q)", solution.grad_H, "1/rad"),
-            with_mistakes(vector_answer("J", J_label, solution.J, "" if pointing else "m", matrix=not pointing,
-                                        note="" if pointing else "row by row: (J_11, ..., J_1n; J_21, ..., J_2n)"),
-                          *wrong["J"]),
-            with_mistakes(number_answer("e_r", r"e_r = \alpha_d - \alpha", solution.e, "rad") if pointing
-                          else vector_answer("e", r"\boldsymbol e = \boldsymbol p_t - \boldsymbol p", solution.e, "m"),
-                          *wrong["e"]),
-            with_mistakes(vector_answer("qd_H", r"\dot{\boldsymbol q}_H", solution.qd_H, "rad/s",
-                                        note="the command without feedback"), *wrong["qd_H"]),
-            with_mistakes(vector_answer("qd", r"\dot{\boldsymbol q}", solution.qd, "rad/s",
-                                        note="the command with feedback gain k"), *wrong["qd"]),
-        ]
-        data["figure_alt"] = figure_of(params).alt
-        return Variant(self.key, seed, variant_title(params), data, statement(params), solution_text(params, solution),
-                       tuple(answers), tuple(checks), draw_figure=figure_of(params))
+    except ValueError as err:
+        return f"the closed loop fails: {err}"
+    worst = min(sigma_min(_jacobian(task, params, qi, pi)) for qi, pi in zip(run.q, run.p_t))
+    if worst < RUN_RELAXATION * MIN_SINGULAR_VALUE:
+        return f"the closed loop passes near a singularity (smallest singular value {worst:.3f})"
+    if params.task == "position" and max(np.hypot(*x) for x in run.p_t) > reach:
+        return "the target leaves the reach during the run"
+    return None
 
 
-FAMILY = RedundancyFamily()
+def solve(params: Params) -> Solution:
+    task, ranges = task_of(params), params.ranges
+    q, p_t, pd_t = np.array(params.q), np.array(params.p_t), np.array(params.pd_t)
+    arm = task.arm
+    e = _error(task, params, q, p_t)
+    qd_H, qd = _commands(task, params, q, p_t, pd_t)
+    sol = Solution(arm.p(q), ranges.H(q), ranges.grad_H(q), _jacobian(task, params, q, p_t), e, qd_H, qd)
+    if params.task == "pointing":
+        sol.alpha, sol.alpha_d, sol.J_alpha_d = arm.alpha(q), task.alpha_d(q, p_t), task.J_alpha_d(q, p_t)
+    return sol
+
+
+def verify(params: Params, solution: Solution) -> list[Check]:
+    q, p_t, pd_t = np.array(params.q), np.array(params.p_t), np.array(params.pd_t)
+    checks = []
+    # p and e from numpy geometry.
+    gap = max(np.max(np.abs(solution.p - geometry_p(params, q))),
+              np.max(np.abs(_difference(params, solution.e, geometry_error(params, q, p_t)))))
+    checks.append(Check("p and e vs numpy geometry", bool(gap <= 1e-12), f"max difference {gap:.1e} (bound 1e-12)", float(gap), 1e-12))
+    # The task Jacobian by central differences of the geometric error: J_r = de_r/dq, J_p = -de/dq.
+    J_fd = geometry_jacobian(params, q, p_t)
+    gap = float(np.max(np.abs(J_fd - solution.J)))
+    checks.append(Check("task Jacobian vs central differences", gap <= FD_TOL,
+                        f"max |J - J_fd| = {gap:.1e} (bound {FD_TOL:.0e})", gap, FD_TOL))
+    # The error rates of both commands at t = 0: e_dot = 0 without feedback, -k e with it.
+    rates = []
+    for qd, expected in ((solution.qd_H, 0.0 * np.asarray(solution.e)), (solution.qd, -params.k * np.asarray(solution.e))):
+        e_plus = geometry_error(params, q + FD_STEP * qd, p_t + FD_STEP * pd_t)
+        e_minus = geometry_error(params, q - FD_STEP * qd, p_t - FD_STEP * pd_t)
+        rates.append(float(np.max(np.abs(_difference(params, e_plus, e_minus) / (2 * FD_STEP) - expected))))
+    gap = max(rates)
+    checks.append(Check("e_dot(0) = 0 under (9), -k e(0) under (10) (finite differences)", gap <= FD_TOL,
+                        f"max deviation {gap:.1e} (bound {FD_TOL:.0e})", gap, FD_TOL))
+    # The closed loop: e(t) re-measured from geometry follows e(0) e^{-kt}.
+    run = closed_loop(params)
+    measured = np.array([geometry_error(params, qi, pi) for qi, pi in zip(run.q, run.p_t)])
+    if params.task == "pointing":
+        measured = solution.e + np.concatenate([[0.0], np.cumsum(_difference(params, measured[1:], measured[:-1]))])
+    e0 = np.asarray(solution.e, dtype=float)
+    expected = e0[None, ...] * np.exp(-params.k * run.t).reshape(-1, *([1] * e0.ndim))
+    gap = float(np.max(np.abs(measured.reshape(expected.shape) - expected)))
+    bound = RUN_TOL * max(1.0, float(np.max(np.abs(e0))))
+    checks.append(Check("closed loop: e(t) = e(0) exp(-k t)", gap <= bound,
+                        f"solve_ivp over {params.t_final:.2f} s ({run.t.size} samples): max |e(t) - e(0) e^(-kt)| "
+                        f"= {gap:.1e} (bound {bound:.0e})", gap, bound))
+    return checks
+
+
+def variant(seed: int, params: Params, solution: Solution, checks) -> Variant:
+    pointing = params.task == "pointing"
+    data = {
+        "n": params.n,
+        "link_lengths": [round(x, 12) for x in params.lengths],
+        "q": [round(x, 12) for x in params.q],
+        "q_min": [round(x, 12) for x in params.q_min],
+        "q_max": [round(x, 12) for x in params.q_max],
+        "task": params.task,
+        "p_t": [round(x, 12) for x in params.p_t],
+        "pd_t": [round(x, 12) for x in params.pd_t],
+        "k": round(params.k, 12),
+        "beta": round(params.beta, 12),
+    }
+    if pointing:
+        data["error_wrapped"] = params.wrap
+    J_label = r"\boldsymbol J_r(\boldsymbol q)" if pointing else r"\boldsymbol J_p(\boldsymbol q)"
+    wrong = mistakes(params, solution)
+    answers = [
+        vector_answer("p", r"\boldsymbol p(\boldsymbol q)", solution.p, "m"),
+        vector_answer("grad_H", r"\nabla H(\boldsymbol q)", solution.grad_H, "1/rad"),
+        with_mistakes(vector_answer("J", J_label, solution.J, "" if pointing else "m", matrix=not pointing,
+                                    note="" if pointing else "row by row: (J_11, ..., J_1n; J_21, ..., J_2n)"),
+                      *wrong["J"]),
+        with_mistakes(number_answer("e_r", r"e_r = \alpha_d - \alpha", solution.e, "rad") if pointing
+                      else vector_answer("e", r"\boldsymbol e = \boldsymbol p_t - \boldsymbol p", solution.e, "m"),
+                      *wrong["e"]),
+        with_mistakes(vector_answer("qd_H", r"\dot{\boldsymbol q}_H", solution.qd_H, "rad/s",
+                                    note="the command without feedback"), *wrong["qd_H"]),
+        with_mistakes(vector_answer("qd", r"\dot{\boldsymbol q}", solution.qd, "rad/s",
+                                    note="the command with feedback gain k"), *wrong["qd"]),
+    ]
+    data["figure_alt"] = figure_of(params).alt
+    return Variant(KEY, seed, variant_title(params), data, statement(params), solution_text(params, solution),
+                   tuple(answers), tuple(checks), draw_figure=figure_of(params))
 
 
 # ---------------------------------------------------------------------------------------------------

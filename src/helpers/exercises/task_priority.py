@@ -40,8 +40,10 @@ import numpy as np
 from scipy.linalg import null_space
 
 from helpers.control import task_priority as tp
-from helpers.practice.families._markdown import column, matrix, num, pi_multiple, pi_row, row
-from helpers.practice.variant import Check, Variant, number_answer, vector_answer, with_mistakes
+from helpers.exercises.wording import column, matrix, num, pi_multiple, pi_row, row
+from helpers.exercises.variant import Variant
+from helpers.grading.answer import Check, number_answer, vector_answer
+from helpers.grading.mistakes import with_mistakes
 from helpers.ui.drawing import planar_joint_positions
 
 KEY = "ex7"
@@ -157,149 +159,146 @@ def _snap(v) -> np.ndarray:
 # ---------------------------------------------------------------------------------------------------
 # The family
 # ---------------------------------------------------------------------------------------------------
-class TaskPriorityFamily:
-    key = KEY
-    title = TITLE
-
-    def draw(self, rng: np.random.Generator) -> Params:
-        n = int(rng.integers(3, 6))
-        lengths = tuple(float(x) / 10 for x in rng.integers(5, 16, n))
-        secondary = str(rng.choice(["point", "orientation"]))
-        frame = point_frame(n) if secondary == "point" else None
-        steps = np.concatenate([[rng.integers(-6, 7)], rng.choice([-1, 1], n - 1) * rng.integers(1, 9, n - 1)])
-        can_be_singular = secondary == "orientation" or n >= 4
-        if can_be_singular and rng.random() < P_SINGULAR:
-            if secondary == "orientation":
-                steps[1:n - 1] = 0           # q_2 = ... = q_{n-1} = 0: the chain to the wrist stretched
-            else:
-                steps[n - 1] = 0             # q_n = 0: the two links after the point aligned
-        q = tuple(float(STEP * s) + 0.0 for s in steps)
-        p, x2 = geometry_x(Params(n, lengths, q, secondary, frame, (0, 0), (0, 0), (0,), 1.0), q)
-        offset = rng.uniform(0.1, 0.4) * np.array([np.cos(phi := rng.uniform(-np.pi, np.pi)), np.sin(phi)])
-        p_d = tuple(round(float(x), 1) + 0.0 for x in p + offset)
-        pd_d = tuple(float(x) / 10 + 0.0 for x in rng.integers(-3, 4, 2))
-        if secondary == "point":
-            offset = rng.uniform(0.1, 0.4) * np.array([np.cos(phi := rng.uniform(-np.pi, np.pi)), np.sin(phi)])
-            x2_d = tuple(round(float(x), 1) + 0.0 for x in x2 + offset)
+def draw(rng: np.random.Generator) -> Params:
+    n = int(rng.integers(3, 6))
+    lengths = tuple(float(x) / 10 for x in rng.integers(5, 16, n))
+    secondary = str(rng.choice(["point", "orientation"]))
+    frame = point_frame(n) if secondary == "point" else None
+    steps = np.concatenate([[rng.integers(-6, 7)], rng.choice([-1, 1], n - 1) * rng.integers(1, 9, n - 1)])
+    can_be_singular = secondary == "orientation" or n >= 4
+    if can_be_singular and rng.random() < P_SINGULAR:
+        if secondary == "orientation":
+            steps[1:n - 1] = 0           # q_2 = ... = q_{n-1} = 0: the chain to the wrist stretched
         else:
-            x2_d = (float(x2[0] + STEP * rng.choice([-1, 1]) * rng.integers(1, 5)),)
-        k = float(rng.integers(1, 6))
-        return Params(n, lengths, q, secondary, frame, p_d, pd_d, x2_d, k)
+            steps[n - 1] = 0             # q_n = 0: the two links after the point aligned
+    q = tuple(float(STEP * s) + 0.0 for s in steps)
+    p, x2 = geometry_x(Params(n, lengths, q, secondary, frame, (0, 0), (0, 0), (0,), 1.0), q)
+    offset = rng.uniform(0.1, 0.4) * np.array([np.cos(phi := rng.uniform(-np.pi, np.pi)), np.sin(phi)])
+    p_d = tuple(round(float(x), 1) + 0.0 for x in p + offset)
+    pd_d = tuple(float(x) / 10 + 0.0 for x in rng.integers(-3, 4, 2))
+    if secondary == "point":
+        offset = rng.uniform(0.1, 0.4) * np.array([np.cos(phi := rng.uniform(-np.pi, np.pi)), np.sin(phi)])
+        x2_d = tuple(round(float(x), 1) + 0.0 for x in x2 + offset)
+    else:
+        x2_d = (float(x2[0] + STEP * rng.choice([-1, 1]) * rng.integers(1, 5)),)
+    k = float(rng.integers(1, 6))
+    return Params(n, lengths, q, secondary, frame, p_d, pd_d, x2_d, k)
 
-    def reject(self, params: Params) -> str | None:
-        if params.secondary not in tp.SECONDARY:
-            return f"unknown secondary task {params.secondary!r}"
-        if not params.k > 0:
-            return f"the gain needs k > 0, got {params.k}"
-        q = np.array(params.q)
-        p, _ = geometry_x(params, q)
-        error = float(np.hypot(*(np.array(params.p_d) - p)))
-        if error < MIN_ERROR:
-            return f"the primary error is {error:.3f} m (< {MIN_ERROR} m)"
-        reach = MAX_REACH_FRACTION * sum(params.lengths)
-        ends = (np.array(params.p_d), np.array(params.p_d) + T_FINAL * np.array(params.pd_d))
-        if max(np.hypot(*x) for x in ends) > reach:
-            return f"the reference leaves {MAX_REACH_FRACTION:.0%} of the reach"
-        J1, J2 = geometry_jacobians(params, q)
-        if _sigma_min(J1) < MIN_SINGULAR_VALUE:
-            return f"near a singularity of the primary task: smallest singular value of J1 {_sigma_min(J1):.3f}"
-        if params.secondary == "point" and _sigma_min(J2) < MIN_SINGULAR_VALUE:
-            return f"near a singularity of the secondary task: smallest singular value of J2 {_sigma_min(J2):.3f}"
-        margin = tp.algorithmic_singularity_margin(J1, J2)
-        if tp.ALGORITHMIC_TOL < margin < SINGULAR_MARGIN:
-            return f"near an algorithmic singularity without being on one (sigma = {margin:.3f} of J2 P1)"
-        solution = self.solve(params)
-        if np.abs(solution.result.qd).max() > MAX_QD:
-            return f"a joint velocity of {np.abs(solution.result.qd).max():.1f} rad/s (> {MAX_QD})"
-        try:
-            run = closed_loop(params)
-        except ValueError as err:
-            return f"the closed loop fails: {err}"
-        worst = min(_sigma_min(params.tasks.J1(qi)) for qi in run.q)
-        if worst < RUN_SINGULAR_VALUE:
-            return f"the closed loop passes near a singularity of J1 (smallest singular value {worst:.3f})"
-        return None
 
-    def solve(self, params: Params) -> Solution:
-        tasks, q = params.tasks, np.array(params.q)
-        p, x2, J1, J2 = tasks.x1(q), tasks.x2(q), tasks.J1(q), tasks.J2(q)
-        xd1, xd2 = tasks.task_velocities(q, params.p_d, params.pd_d, params.x2_d, params.k)
-        result = tp.task_priority(J1, J2, xd1, xd2)
-        return Solution(p, x2, J1, J2, np.array(params.p_d) - p, np.array(params.x2_d) - x2, xd1, xd2, result)
-
-    def verify(self, params: Params, s: Solution) -> list[Check]:
-        q = np.array(params.q)
-        checks = []
-        p, x2 = geometry_x(params, q)
-        J1, J2 = geometry_jacobians(params, q)
-        gap = float(max(np.abs(s.J1 - J1).max(), np.abs(s.J2 - J2).max()))
-        checks.append(Check("J1 and J2 vs central differences of the geometry", bool(gap <= FD_TOL),
-                            f"max |J - J_fd| <= {decade(gap):.0e} (bound {FD_TOL:.0e})", decade(gap), FD_TOL))
-        # The primary task velocity from geometry, realized by qd.
-        xd1 = np.array(params.pd_d) + params.k * (np.array(params.p_d) - p)
-        xd2 = params.k * (np.array(params.x2_d) - x2)
-        gap = float(max(np.abs(J1 @ s.result.qd - xd1).max(), np.abs(s.xd1 - xd1).max(), np.abs(s.xd2 - xd2).max()))
-        checks.append(Check("primary task realized exactly: J1 qd = xd1", bool(gap <= EXACT_TOL),
-                            f"max |J1 qd - xd1| (J1 and xd1 from geometry) <= {decade(gap):.0e} (bound {EXACT_TOL:.0e})",
-                            decade(gap), EXACT_TOL))
-        # The least-squares minimum of the secondary error over qd = qd_0 + N z, N a basis of null(J1).
-        N = null_space(J1)
-        qd0 = np.linalg.lstsq(J1, xd1, rcond=None)[0]
-        A = J2 @ N                 # singular values <= 1e-6 (absolute) are zero, as in the library's RANK_TOL
-        sigma_max = float(np.linalg.norm(A, 2))
-        z = (np.linalg.lstsq(A, xd2 - J2 @ qd0, rcond=1e-6 / sigma_max)[0] if sigma_max > 1e-6
-             else np.zeros(N.shape[1]))
-        qd_ls = qd0 + N @ z
-        r_ls = xd2 - J2 @ qd_ls
-        gap = float(max(np.abs(qd_ls - s.result.qd).max(), abs(np.linalg.norm(r_ls) - s.result.residual_norm),
-                        np.abs(r_ls - s.result.residual).max()))
-        checks.append(Check("qd and r2 = the least-squares minimum over null(J1) (lstsq on scipy's null-space basis)",
-                            bool(gap <= EXACT_TOL), f"max difference <= {decade(gap):.0e} (bound {EXACT_TOL:.0e}); "
-                            f"min ||xd2 - J2 qd|| = {np.linalg.norm(r_ls):.6f}", decade(gap), EXACT_TOL))
-        # Rank of J2 P1 = rank of the stacked Jacobian - rank J1 (another algorithm: matrix_rank).
-        stacked = int(np.linalg.matrix_rank(np.vstack([J1, J2]), tol=1e-4))
-        rank = stacked - int(np.linalg.matrix_rank(J1, tol=1e-4))
-        singular = stacked < min(params.n, 2 + params.m2)
-        agree = bool(rank == s.result.rank and singular == s.result.singular)
-        checks.append(Check("rank of J2 P1 and algorithmic singularity vs the stacked Jacobian's rank", agree,
-                            f"rank (J1; J2) = {stacked} of at most {min(params.n, 2 + params.m2)}, so rank J2 P1 = {rank}, "
-                            f"{'singular' if singular else 'regular'}; the library: rank {s.result.rank}, "
-                            f"{'singular' if s.result.singular else 'regular'}", float(not agree), 0.0))
-        # The closed loop: the primary error, re-measured from geometry, follows e1(0) e^{-kt}.
+def reject(params: Params) -> str | None:
+    if params.secondary not in tp.SECONDARY:
+        return f"unknown secondary task {params.secondary!r}"
+    if not params.k > 0:
+        return f"the gain needs k > 0, got {params.k}"
+    q = np.array(params.q)
+    p, _ = geometry_x(params, q)
+    error = float(np.hypot(*(np.array(params.p_d) - p)))
+    if error < MIN_ERROR:
+        return f"the primary error is {error:.3f} m (< {MIN_ERROR} m)"
+    reach = MAX_REACH_FRACTION * sum(params.lengths)
+    ends = (np.array(params.p_d), np.array(params.p_d) + T_FINAL * np.array(params.pd_d))
+    if max(np.hypot(*x) for x in ends) > reach:
+        return f"the reference leaves {MAX_REACH_FRACTION:.0%} of the reach"
+    J1, J2 = geometry_jacobians(params, q)
+    if _sigma_min(J1) < MIN_SINGULAR_VALUE:
+        return f"near a singularity of the primary task: smallest singular value of J1 {_sigma_min(J1):.3f}"
+    if params.secondary == "point" and _sigma_min(J2) < MIN_SINGULAR_VALUE:
+        return f"near a singularity of the secondary task: smallest singular value of J2 {_sigma_min(J2):.3f}"
+    margin = tp.algorithmic_singularity_margin(J1, J2)
+    if tp.ALGORITHMIC_TOL < margin < SINGULAR_MARGIN:
+        return f"near an algorithmic singularity without being on one (sigma = {margin:.3f} of J2 P1)"
+    solution = solve(params)
+    if np.abs(solution.result.qd).max() > MAX_QD:
+        return f"a joint velocity of {np.abs(solution.result.qd).max():.1f} rad/s (> {MAX_QD})"
+    try:
         run = closed_loop(params)
-        measured = run.p_d - np.array([geometry_x(params, qi)[0] for qi in run.q])
-        expected = s.e1[None, :] * np.exp(-params.k * run.t)[:, None]
-        gap = float(np.abs(measured - expected).max())
-        checks.append(Check("closed loop: e1(t) = e1(0) exp(-k t)", bool(gap <= RUN_TOL),
-                            f"solve_ivp over {T_FINAL:g} s ({run.t.size} samples, secondary term damped with "
-                            f"lambda = {SIM_DAMPING:g}): max |e1(t) - e1(0) e^(-kt)| <= {decade(gap):.0e} (bound {RUN_TOL:.0e})",
-                            decade(gap), RUN_TOL))
-        return checks
-
-    def variant(self, seed: int, params: Params, s: Solution, checks) -> Variant:
-        n, point = params.n, params.secondary == "point"
-        data = {
-            "n": n,
-            "link_lengths": [round(x, 12) for x in params.lengths],
-            "q": [round(x, 12) for x in params.q],
-            "primary": "end-effector position p(q) in the base frame",
-            "secondary": params.secondary,
-            "secondary_frame": params.frame,
-            "p_d": list(params.p_d),
-            "pd_d": list(params.pd_d),
-            "x2_d": [round(x, 12) for x in params.x2_d],
-            "k": params.k,
-            "pseudoinverse": f"Moore-Penrose; singular values <= {tp.RANK_TOL:g} taken as zero",
-            "algorithmic_singularity_tol": tp.ALGORITHMIC_TOL,
-            "residual_norm": "Euclidean",
-            "figure_alt": figure_alt(params),
-        }
-        answers = answers_of(params, s)
-        return Variant(self.key, seed, title_of(params), data, statement(params), solution_text(params, s),
-                       tuple(answers), tuple(checks), draw_figure=figure_of(params))
+    except ValueError as err:
+        return f"the closed loop fails: {err}"
+    worst = min(_sigma_min(params.tasks.J1(qi)) for qi in run.q)
+    if worst < RUN_SINGULAR_VALUE:
+        return f"the closed loop passes near a singularity of J1 (smallest singular value {worst:.3f})"
+    return None
 
 
-FAMILY = TaskPriorityFamily()
+def solve(params: Params) -> Solution:
+    tasks, q = params.tasks, np.array(params.q)
+    p, x2, J1, J2 = tasks.x1(q), tasks.x2(q), tasks.J1(q), tasks.J2(q)
+    xd1, xd2 = tasks.task_velocities(q, params.p_d, params.pd_d, params.x2_d, params.k)
+    result = tp.task_priority(J1, J2, xd1, xd2)
+    return Solution(p, x2, J1, J2, np.array(params.p_d) - p, np.array(params.x2_d) - x2, xd1, xd2, result)
+
+
+def verify(params: Params, s: Solution) -> list[Check]:
+    q = np.array(params.q)
+    checks = []
+    p, x2 = geometry_x(params, q)
+    J1, J2 = geometry_jacobians(params, q)
+    gap = float(max(np.abs(s.J1 - J1).max(), np.abs(s.J2 - J2).max()))
+    checks.append(Check("J1 and J2 vs central differences of the geometry", bool(gap <= FD_TOL),
+                        f"max |J - J_fd| <= {decade(gap):.0e} (bound {FD_TOL:.0e})", decade(gap), FD_TOL))
+    # The primary task velocity from geometry, realized by qd.
+    xd1 = np.array(params.pd_d) + params.k * (np.array(params.p_d) - p)
+    xd2 = params.k * (np.array(params.x2_d) - x2)
+    gap = float(max(np.abs(J1 @ s.result.qd - xd1).max(), np.abs(s.xd1 - xd1).max(), np.abs(s.xd2 - xd2).max()))
+    checks.append(Check("primary task realized exactly: J1 qd = xd1", bool(gap <= EXACT_TOL),
+                        f"max |J1 qd - xd1| (J1 and xd1 from geometry) <= {decade(gap):.0e} (bound {EXACT_TOL:.0e})",
+                        decade(gap), EXACT_TOL))
+    # The least-squares minimum of the secondary error over qd = qd_0 + N z, N a basis of null(J1).
+    N = null_space(J1)
+    qd0 = np.linalg.lstsq(J1, xd1, rcond=None)[0]
+    A = J2 @ N                 # singular values <= 1e-6 (absolute) are zero, as in the library's RANK_TOL
+    sigma_max = float(np.linalg.norm(A, 2))
+    z = (np.linalg.lstsq(A, xd2 - J2 @ qd0, rcond=1e-6 / sigma_max)[0] if sigma_max > 1e-6
+         else np.zeros(N.shape[1]))
+    qd_ls = qd0 + N @ z
+    r_ls = xd2 - J2 @ qd_ls
+    gap = float(max(np.abs(qd_ls - s.result.qd).max(), abs(np.linalg.norm(r_ls) - s.result.residual_norm),
+                    np.abs(r_ls - s.result.residual).max()))
+    checks.append(Check("qd and r2 = the least-squares minimum over null(J1) (lstsq on scipy's null-space basis)",
+                        bool(gap <= EXACT_TOL), f"max difference <= {decade(gap):.0e} (bound {EXACT_TOL:.0e}); "
+                        f"min ||xd2 - J2 qd|| = {np.linalg.norm(r_ls):.6f}", decade(gap), EXACT_TOL))
+    # Rank of J2 P1 = rank of the stacked Jacobian - rank J1 (another algorithm: matrix_rank).
+    stacked = int(np.linalg.matrix_rank(np.vstack([J1, J2]), tol=1e-4))
+    rank = stacked - int(np.linalg.matrix_rank(J1, tol=1e-4))
+    singular = stacked < min(params.n, 2 + params.m2)
+    agree = bool(rank == s.result.rank and singular == s.result.singular)
+    checks.append(Check("rank of J2 P1 and algorithmic singularity vs the stacked Jacobian's rank", agree,
+                        f"rank (J1; J2) = {stacked} of at most {min(params.n, 2 + params.m2)}, so rank J2 P1 = {rank}, "
+                        f"{'singular' if singular else 'regular'}; the library: rank {s.result.rank}, "
+                        f"{'singular' if s.result.singular else 'regular'}", float(not agree), 0.0))
+    # The closed loop: the primary error, re-measured from geometry, follows e1(0) e^{-kt}.
+    run = closed_loop(params)
+    measured = run.p_d - np.array([geometry_x(params, qi)[0] for qi in run.q])
+    expected = s.e1[None, :] * np.exp(-params.k * run.t)[:, None]
+    gap = float(np.abs(measured - expected).max())
+    checks.append(Check("closed loop: e1(t) = e1(0) exp(-k t)", bool(gap <= RUN_TOL),
+                        f"solve_ivp over {T_FINAL:g} s ({run.t.size} samples, secondary term damped with "
+                        f"lambda = {SIM_DAMPING:g}): max |e1(t) - e1(0) e^(-kt)| <= {decade(gap):.0e} (bound {RUN_TOL:.0e})",
+                        decade(gap), RUN_TOL))
+    return checks
+
+
+def variant(seed: int, params: Params, s: Solution, checks) -> Variant:
+    n, point = params.n, params.secondary == "point"
+    data = {
+        "n": n,
+        "link_lengths": [round(x, 12) for x in params.lengths],
+        "q": [round(x, 12) for x in params.q],
+        "primary": "end-effector position p(q) in the base frame",
+        "secondary": params.secondary,
+        "secondary_frame": params.frame,
+        "p_d": list(params.p_d),
+        "pd_d": list(params.pd_d),
+        "x2_d": [round(x, 12) for x in params.x2_d],
+        "k": params.k,
+        "pseudoinverse": f"Moore-Penrose; singular values <= {tp.RANK_TOL:g} taken as zero",
+        "algorithmic_singularity_tol": tp.ALGORITHMIC_TOL,
+        "residual_norm": "Euclidean",
+        "figure_alt": figure_alt(params),
+    }
+    answers = answers_of(params, s)
+    return Variant(KEY, seed, title_of(params), data, statement(params), solution_text(params, s),
+                   tuple(answers), tuple(checks), draw_figure=figure_of(params))
 
 
 def secondary_name(params: Params) -> str:

@@ -37,21 +37,21 @@ import numpy as np
 import pinocchio as pin
 import sympy as sp
 
-from helpers.practice.variant import (Answer, Check, Variant, expression_answer, number_answer, with_mistakes,
-                                      worst_at_points)
-from helpers.robots.dh import DHTable, dh_table
+from helpers.exercises.serial_robot import (ALPHA_TEXT, ASSUMPTIONS, G0, dh_markdown, display_form, inertia_latex,
+                                          latex_in, monomials, short_form)
+from helpers.exercises.wording import plain_text
+from helpers.exercises.variant import Variant
+from helpers.grading.answer import Answer, Check, expression_answer, number_answer, worst_at_points
+from helpers.grading.mistakes import with_mistakes
 from helpers.robots.known_parameters import count_with_known
 from helpers.robots.lagrange import coriolis_vector, gravity_vector, potential_energy_dh
-from helpers.robots.moving_frames import LinkInertia, LinkStep, inertia_from_steps, moving_frames, velocity_symbols
+from helpers.robots.moving_frames import LinkStep, inertia_from_steps, moving_frames, velocity_symbols
 from helpers.robots.parametrization import LinearParametrization, minimal_parametrization, rank_certificate
+from helpers.robots.serial_chain import ALPHA, INERTIAS, Joint, Robot, robot, structural_reason
 from helpers.robots.pinocchio_model import PinocchioBuilder, coefficient_count, crba_M, link_velocities
 
 KEY = "ex1"
 TITLE = "Dynamic model of a serial robot by moving frames"
-INERTIAS = ("cylinder", "principal", "generic")
-ALPHA = {-1: -sp.pi / 2, 0: sp.S.Zero, 1: sp.pi / 2}
-ALPHA_TEXT = {-1: "-pi/2", 0: "0", 1: "pi/2"}
-G0 = sp.Symbol("g0", positive=True)
 
 # Size bounds of an exam exercise (reject the draw beyond them)
 MAX_COEFFICIENTS = 12            # a minimal parametrization with at most this many rho
@@ -62,27 +62,6 @@ MAX_T_OPS = 250                  # T_i is asked when its expanded form is at mos
 MIN_EIGENVALUE_RATIO = 1e-6      # M must be positive definite: min/max eigenvalue at random points
 TOLERANCE = 1e-9                 # relative agreement with Pinocchio
 SAMPLE_SEED = 20240612           # the sample points of the expression answers (any fixed seed)
-
-
-@dataclass(frozen=True)
-class Joint:
-    """One DH row: joint kind, alpha_i = alpha pi/2, a_i (and d_i for R) a symbol or 0, theta_i = theta pi/2 for P."""
-
-    kind: str
-    alpha: int
-    a: bool
-    d: bool = False
-    theta: int = 0
-
-    def __post_init__(self):
-        if self.kind not in ("R", "P"):
-            raise ValueError(f"joint kind must be 'R' or 'P', got {self.kind!r}")
-        if self.alpha not in ALPHA:
-            raise ValueError(f"alpha must be -1, 0 or 1 (times pi/2), got {self.alpha!r}")
-        if self.kind == "P" and self.d:
-            raise ValueError("a prismatic joint has d_i = q_i: d must be False")
-        if self.theta not in (0, 1) or (self.kind == "R" and self.theta):
-            raise ValueError("theta must be 0 or 1 (times pi/2), and 0 for a revolute joint")
 
 
 @dataclass(frozen=True)
@@ -110,96 +89,8 @@ class Params:
 
 
 # ---------------------------------------------------------------------------------------------------
-# The robot of a draw: DH table and link inertias
-# ---------------------------------------------------------------------------------------------------
-@dataclass(frozen=True)
-class Robot:
-    table: DHTable
-    links: tuple[LinkInertia, ...]
-    params: tuple[sp.Symbol, ...]    # every link parameter (g0 apart), in the exam's order
-    lengths: tuple[sp.Symbol, ...]   # the DH symbols a_i, d_i
-
-
-def _link(i: int, joint: Joint, a, d, inertia: str) -> LinkInertia:
-    m = sp.Symbol(f"m{i}", positive=True)
-    if inertia == "generic":
-        r_c = sp.Matrix(sp.symbols(f"r_c{i}x r_c{i}y r_c{i}z", real=True))
-        names = {(0, 0): "xx", (1, 1): "yy", (2, 2): "zz", (0, 1): "xy", (0, 2): "xz", (1, 2): "yz"}
-        I = sp.Matrix(3, 3, lambda j, k: sp.Symbol(f"I_c{i}{names[(min(j, k), max(j, k))]}", **(
-            {"positive": True} if j == k else {"real": True})))
-        return LinkInertia(m, r_c, I)
-    d_c = sp.Symbol(f"d_c{i}", positive=True)
-    if joint.a:
-        axis, r_c = 0, sp.Matrix([d_c - a, 0, 0])
-    else:
-        u = sp.Matrix([0, sp.sin(ALPHA[joint.alpha]), sp.cos(ALPHA[joint.alpha])])
-        axis = 1 if joint.alpha else 2
-        r_c = (d_c - d) * u if (joint.kind == "R" and joint.d) else -d_c * u
-    letters = "xyz"
-    if inertia == "cylinder":
-        across = "z" if axis == 0 else "x"
-        diag = [sp.Symbol(f"I_c{i}{letters[k] if k == axis else across}", positive=True) for k in range(3)]
-    else:
-        diag = [sp.Symbol(f"I_c{i}{letters[k]}", positive=True) for k in range(3)]
-    return LinkInertia(m, r_c, sp.diag(*diag))
-
-
-@lru_cache(maxsize=256)
-def robot(params: Params) -> Robot:
-    """The DH table and link inertias of a draw (see the module docstring)."""
-    rows, links, lengths = [], [], []
-    for i, joint in enumerate(params.joints, start=1):
-        a = sp.Symbol(f"a{i}", positive=True) if joint.a else sp.S.Zero
-        d = sp.Symbol(f"d{i}", positive=True) if joint.d else sp.S.Zero
-        lengths += [s for s in (a, d) if s != 0]
-        if joint.kind == "R":
-            rows.append((ALPHA[joint.alpha], a, d, None))
-        else:
-            rows.append((ALPHA[joint.alpha], a, None, joint.theta * sp.pi / 2))
-        links.append(_link(i, joint, a, d, params.inertia))
-    table = dh_table(rows, params.kinds)
-    # the exam's order: masses, DH lengths, CoM distances, then each link's inertia (by name)
-    masses = [L.m for L in links]
-    inertial = []
-    for L in links:
-        inertial += sorted((L.r_c.free_symbols | L.I_c.free_symbols) - set(lengths), key=lambda s: s.name)
-    d_cs = [s for s in inertial if s.name.startswith("d_c")]
-    rest = [s for s in inertial if not s.name.startswith("d_c")]
-    return Robot(table, tuple(links), tuple(masses + lengths + d_cs + rest), tuple(lengths))
-
-
-# ---------------------------------------------------------------------------------------------------
 # The derivation (library calls only), shared by reject and solve
 # ---------------------------------------------------------------------------------------------------
-@lru_cache(maxsize=4096)
-def _short_primitive(expr: sp.Expr) -> sp.Expr:
-    from helpers.ui.latex import pretty
-
-    return pretty(expr)
-
-
-def _short(expr: sp.Expr) -> sp.Expr:
-    """A short display form of a parameter-free trigonometric polynomial (``ui.latex.pretty``), cached
-    on its primitive part (2 cos q3 and cos q3 share the work)."""
-    content, primitive = sp.sympify(expr).as_content_primitive()
-    return content * _short_primitive(primitive)
-
-
-def _monomials(expr, q) -> dict:
-    """{monomial in everything but q: [its q-dependent parts]} for an expression (expanded)."""
-    groups: dict = {}
-    for term in sp.Add.make_args(sp.expand(expr)):
-        independent, dependent = term.as_independent(*q, as_Add=False)
-        number, monomial = independent.as_coeff_Mul()
-        groups.setdefault(monomial, []).append(number * dependent)
-    return groups
-
-
-def display_form(expr, q) -> sp.Expr:
-    """The same expression grouped by its monomials in everything but q (parameters, qd, rho), the
-    factor that depends on q shortened by ``_short``: -a3 (c2 c3 - s2 s3) qd1 becomes -a3 c23 qd1."""
-    ordered = sorted(_monomials(expr, q).items(), key=lambda kv: sp.default_sort_key(kv[0]))
-    return sp.Add(*(monomial * _short(sp.Add(*parts)) for monomial, parts in ordered))
 
 
 @dataclass
@@ -272,11 +163,11 @@ def derive(params: Params) -> Solution:
     rho = sp.symbols(f"rho1:{C.par.n_coefficients + 1}", real=True)
     M_rho = sp.zeros(n, n)
     for (l, i, k), entry in C.G.items():
-        M_rho[i, k] += rho[l] * _short(entry)
+        M_rho[i, k] += rho[l] * short_form(entry)
         if k != i:
             M_rho[k, i] = M_rho[i, k]
     c_rho = coriolis_vector(M_rho, q, qd) if params.ask_c else None
-    if c_rho is not None and max(len(_monomials(c, q)) for c in c_rho) > MAX_C_TERMS:
+    if c_rho is not None and max(len(monomials(c, q)) for c in c_rho) > MAX_C_TERMS:
         c_rho = None  # too long to ask in an exam: this variant asks M (and g) only
     g = None
     if params.gravity:
@@ -302,18 +193,6 @@ def _draw_joint(rng: np.random.Generator, first: bool, n: int) -> Joint:
     return Joint("P", alpha, a, False, int(rng.integers(0, 2)))
 
 
-def structural_reason(params: Params) -> str | None:
-    """Degenerate kinematics that need no derivation to see."""
-    for i, (j, nxt) in enumerate(zip(params.joints, params.joints[1:]), start=1):
-        if j.kind == nxt.kind == "R" and j.alpha == 0 and not j.a:
-            return f"joints {i} and {i + 1} turn about the same axis"
-        if j.kind == nxt.kind == "P" and j.alpha == 0:
-            return f"joints {i} and {i + 1} slide along parallel axes"
-    if params.kinds == "P" * params.n:
-        return "a Cartesian robot: M is constant"
-    return None
-
-
 def _positive_definite_ratio(R: Robot, rng: np.random.Generator) -> float:
     builder = PinocchioBuilder(R.table, list(R.links), R.params)
     worst = math.inf
@@ -331,55 +210,48 @@ def _parameter_values(symbols, rng: np.random.Generator) -> list[float]:
     return [float(rng.uniform(0.5, 2.0)) if s.is_positive else float(rng.uniform(-0.3, 0.3)) for s in symbols]
 
 
-class DynamicsFamily:
-    key = KEY
-    title = TITLE
-
-    def draw(self, rng: np.random.Generator) -> Params:
-        n = int(rng.choice([2, 3, 3, 4]))
-        joints = tuple(_draw_joint(rng, i == 0, n) for i in range(n))
-        inertia = str(rng.choice(["cylinder", "principal", "generic"], p=[0.6, 0.3, 0.1]))
-        if inertia == "generic" and n > 2:
-            inertia = "cylinder"
-        gravity = bool(rng.random() < 0.5)
-        ask_c = bool(n <= 3 and rng.random() < 0.5)
-        return Params(joints, inertia, gravity, ask_c)
-
-    def reject(self, params: Params) -> str | None:
-        reason = structural_reason(params)
-        if reason:
-            return reason
-        sol = core(params)
-        s = sol.sizes
-        if not sol.M.free_symbols & set(sol.q):
-            return "M does not depend on q"
-        if s["coefficients"] > MAX_COEFFICIENTS:
-            return f"{s['coefficients']} dynamic coefficients (at most {MAX_COEFFICIENTS})"
-        if s["rho_terms"] > MAX_RHO_TERMS:
-            return f"an entry of M has {s['rho_terms']} terms in rho (at most {MAX_RHO_TERMS})"
-        if s["entry_ops"] > MAX_ENTRY_OPS:
-            return f"an entry of M has {s['entry_ops']} operations (at most {MAX_ENTRY_OPS})"
-        ratio = _positive_definite_ratio(sol.robot, np.random.default_rng(SAMPLE_SEED))
-        if not ratio > MIN_EIGENVALUE_RATIO:
-            return f"M(q) is (nearly) singular: min/max eigenvalue {ratio:.1e}"
-        return None
-
-    def solve(self, params: Params) -> Solution:
-        sol = derive(params)
-        if not sol.answers:
-            sol.answers, sol.asked_T = _answers(params, sol)
-        return sol
-
-    def verify(self, params: Params, solution: Solution) -> list[Check]:
-        return _verify(params, solution)
-
-    def variant(self, seed: int, params: Params, solution: Solution, checks) -> Variant:
-        return Variant(KEY, seed, variant_title(params, solution), data(params, solution), statement(params, solution),
-                       solution_text(params, solution, checks), solution.answers, tuple(checks),
-                       draw_figure=lambda fig: draw_figure(fig, params))
+def draw(rng: np.random.Generator) -> Params:
+    n = int(rng.choice([2, 3, 3, 4]))
+    joints = tuple(_draw_joint(rng, i == 0, n) for i in range(n))
+    inertia = str(rng.choice(["cylinder", "principal", "generic"], p=[0.6, 0.3, 0.1]))
+    if inertia == "generic" and n > 2:
+        inertia = "cylinder"
+    gravity = bool(rng.random() < 0.5)
+    ask_c = bool(n <= 3 and rng.random() < 0.5)
+    return Params(joints, inertia, gravity, ask_c)
 
 
-FAMILY = DynamicsFamily()
+def reject(params: Params) -> str | None:
+    reason = structural_reason(params)
+    if reason:
+        return reason
+    sol = core(params)
+    s = sol.sizes
+    if not sol.M.free_symbols & set(sol.q):
+        return "M does not depend on q"
+    if s["coefficients"] > MAX_COEFFICIENTS:
+        return f"{s['coefficients']} dynamic coefficients (at most {MAX_COEFFICIENTS})"
+    if s["rho_terms"] > MAX_RHO_TERMS:
+        return f"an entry of M has {s['rho_terms']} terms in rho (at most {MAX_RHO_TERMS})"
+    if s["entry_ops"] > MAX_ENTRY_OPS:
+        return f"an entry of M has {s['entry_ops']} operations (at most {MAX_ENTRY_OPS})"
+    ratio = _positive_definite_ratio(sol.robot, np.random.default_rng(SAMPLE_SEED))
+    if not ratio > MIN_EIGENVALUE_RATIO:
+        return f"M(q) is (nearly) singular: min/max eigenvalue {ratio:.1e}"
+    return None
+
+
+def solve(params: Params) -> Solution:
+    sol = derive(params)
+    if not sol.answers:
+        sol.answers, sol.asked_T = _answers(params, sol)
+    return sol
+
+
+def variant(seed: int, params: Params, solution: Solution, checks) -> Variant:
+    return Variant(KEY, seed, variant_title(params, solution), data(params, solution), statement(params, solution),
+                   solution_text(params, solution, checks), solution.answers, tuple(checks),
+                   draw_figure=lambda fig: draw_figure(fig, params))
 
 
 # ---------------------------------------------------------------------------------------------------
@@ -522,7 +394,7 @@ class _Reference:
         return float(links[int(link) - 1][key]["xyz".index(axis)])
 
 
-def _verify(params: Params, sol: Solution) -> list[Check]:
+def verify(params: Params, sol: Solution) -> list[Check]:
     ref = _Reference(sol)
     rng = np.random.default_rng(SAMPLE_SEED + 2)
     n, checks = params.n, []
@@ -570,18 +442,14 @@ def _verify(params: Params, sol: Solution) -> list[Check]:
 # ---------------------------------------------------------------------------------------------------
 # Data and figure
 # ---------------------------------------------------------------------------------------------------
-def _text(expr) -> str:
-    return str(sp.sympify(expr)).replace("**", "^")
-
-
 def data(params: Params, sol: Solution) -> dict:
     """The statement data, JSON-able: the DH table (symbolic lengths as names), joint types, inertias, gravity."""
     R = robot(params)
     rows = []
     for row, joint in zip(R.table.rows, params.joints):
-        rows.append({"alpha": ALPHA_TEXT[joint.alpha], "a": _text(row.a), "d": _text(row.d),
-                     "theta": _text(row.theta), "joint": row.joint})
-    links = [{"m": _text(L.m), "r_c": [_text(x) for x in L.r_c], "I_c": [[_text(x) for x in row] for row in L.I_c.tolist()]}
+        rows.append({"alpha": ALPHA_TEXT[joint.alpha], "a": plain_text(row.a), "d": plain_text(row.d),
+                     "theta": plain_text(row.theta), "joint": row.joint})
+    links = [{"m": plain_text(L.m), "r_c": [plain_text(x) for x in L.r_c], "I_c": [[plain_text(x) for x in row] for row in L.I_c.tolist()]}
              for L in R.links]
     return {"n": params.n, "joints": params.kinds, "dh": rows, "inertia": params.inertia, "links": links,
             "gravity": ["0", "0", "-g0"] if params.gravity else None,
@@ -657,15 +525,6 @@ def june2024_params() -> Params:
 # ---------------------------------------------------------------------------------------------------
 # Statement and solution (Markdown, the book's notation)
 # ---------------------------------------------------------------------------------------------------
-ASSUMPTIONS = {
-    "cylinder": "each link is a body of revolution about its axis ($x_i$ when $a_i \\neq 0$, otherwise "
-                "$z_{i-1}$): its centre of mass $c_i$ lies on that axis, at distance $d_{ci}$ from the joint, "
-                "and its principal axes of inertia are along frame $i$, two of the moments being equal",
-    "principal": "the centre of mass $c_i$ of each link lies on the link's axis ($x_i$ when $a_i \\neq 0$, "
-                 "otherwise $z_{i-1}$), at distance $d_{ci}$ from the joint, and the principal axes of "
-                 "inertia are along frame $i$",
-    "generic": "the links are generic rigid bodies: the centre of mass and the inertia tensor are arbitrary",
-}
 
 
 def long_sum_latex(lhs: str, expr, q) -> str:
@@ -690,27 +549,6 @@ def _vectors(named, q) -> str:
     return text
 
 
-def _l(expr, q) -> str:
-    from helpers.ui.latex import latex
-
-    return latex(expr, q)
-
-
-def _inertia_latex(I: sp.Matrix, q) -> str:
-    if I.is_diagonal():
-        return r"\mathrm{diag}\left(" + ", ".join(_l(I[k, k], q) for k in range(3)) + r"\right)"
-    return _l(I, q)
-
-
-def _dh_markdown(R: Robot) -> str:
-    q = R.table.q
-    lines = [r"| $i$ | joint | $\alpha_i$ | $a_i$ | $d_i$ | $\theta_i$ |", "|:-:|:-:|:-:|:-:|:-:|:-:|"]
-    for i, row in enumerate(R.table.rows, start=1):
-        lines.append(f"| {i} | {'revolute' if row.joint == 'R' else 'prismatic'} | ${sp.latex(row.alpha, fold_short_frac=True)}$ | "
-                     f"${_l(row.a, q)}$ | ${_l(row.d, q)}$ | ${_l(row.theta, q)}$ |")
-    return "\n".join(lines)
-
-
 def _asked_T_text(sol: Solution, n: int) -> str:
     vectors = f"the three components of ${{}}^{{{n}}}\\boldsymbol\\omega_{{{n}}}$ and ${{}}^{{{n}}}\\boldsymbol v_{{c{n}}}$"
     if not sol.asked_T:
@@ -721,7 +559,7 @@ def _asked_T_text(sol: Solution, n: int) -> str:
 
 def _lengths_belong(R: Robot, q) -> str:
     """'the DH lengths $a_{1}$, $d_{2}$ belong' (or 'length ... belongs', or none): they are part of rho."""
-    names = ", ".join(f"${_l(x, q)}$" for x in R.lengths)
+    names = ", ".join(f"${latex_in(x, q)}$" for x in R.lengths)
     if not R.lengths:
         return r"the DH lengths $a_i$, $d_i$ (none here) would belong"
     return f"the DH length {names} belongs" if len(R.lengths) == 1 else f"the DH lengths {names} belong"
@@ -730,8 +568,8 @@ def _lengths_belong(R: Robot, q) -> str:
 def statement(params: Params, sol: Solution) -> str:
     R, q, n = sol.robot, sol.q, params.n
     links = "\n".join(
-        rf"- link {i}: mass $m_{{{i}}}$, ${{}}^{{{i}}}\boldsymbol r_{{c{i}}} = {_l(L.r_c, q)}$, "
-        rf"${{}}^{{{i}}}\boldsymbol I_{{c{i}}} = {_inertia_latex(L.I_c, q)}$"
+        rf"- link {i}: mass $m_{{{i}}}$, ${{}}^{{{i}}}\boldsymbol r_{{c{i}}} = {latex_in(L.r_c, q)}$, "
+        rf"${{}}^{{{i}}}\boldsymbol I_{{c{i}}} = {inertia_latex(L.I_c, q)}$"
         for i, L in enumerate(R.links, start=1))
     gravity = (r"Gravity acts along $-\boldsymbol z_0$: $\boldsymbol g_0 = (0, 0, -g_0)^T$ in frame 0."
                if params.gravity else "")
@@ -751,7 +589,7 @@ def statement(params: Params, sol: Solution) -> str:
         items.append(r"Give the gravity term $\boldsymbol g(\boldsymbol q)$.")
     asked = "\n".join(f"{k}. {item}" for k, item in enumerate(items, start=1))
     return (f"The {n}-joint robot ({params.kinds}) has the Denavit-Hartenberg table (standard convention, "
-            f"joint variables $q_i$):\n\n{_dh_markdown(R)}\n\n"
+            f"joint variables $q_i$):\n\n{dh_markdown(R)}\n\n"
             f"Inertial data, in frame $i$: {ASSUMPTIONS[params.inertia]}.\n\n{links}\n\n{gravity}\n\n"
             f"Asked:\n\n{asked}\n")
 
@@ -776,7 +614,7 @@ def solution_text(params: Params, sol: Solution, checks=()) -> str:
         else:
             line += ("" if after else " ") + f"($T_{{{i}}}$ from the formula above: too long to write out here)"
         out.append(line)
-    rho_defs = "\n".join(f"- $\\rho_{{{l + 1}}} = {_l(value, q)}$" for l, value in enumerate(sol.par.rho))
+    rho_defs = "\n".join(f"- $\\rho_{{{l + 1}}} = {latex_in(value, q)}$" for l, value in enumerate(sol.par.rho))
     entries = "\n".join(f"$$ {long_sum_latex(f'M_{{{i + 1}{k + 1}}}', sol.M_rho[i, k], q)} $$"
                         for i in range(n) for k in range(i, n))
     out.append(f"\n**Inertia matrix.** $\\boldsymbol M(\\boldsymbol q)$ is the Hessian of $T = \\sum_i T_i$ in "
@@ -785,7 +623,7 @@ def solution_text(params: Params, sol: Solution, checks=()) -> str:
     for l, r in enumerate(sol.rho):
         for i in range(n):
             Y[i, l] = sp.Add(*(sol.M_rho[i, k].coeff(r) * sol.par.qdd[k] for k in range(n)))
-    Y_entries = ", ".join(f"$Y_{{{i + 1},{l + 1}}} = {_l(Y[i, l], q)}$" for i in range(n)
+    Y_entries = ", ".join(f"$Y_{{{i + 1},{l + 1}}} = {latex_in(Y[i, l], q)}$" for i in range(n)
                           for l in range(sol.par.n_coefficients) if Y[i, l] != 0)
     out.append(f"**Minimal parametrization.** $\\boldsymbol M(\\boldsymbol q)\\ddot{{\\boldsymbol q}} = "
                f"\\boldsymbol Y(\\boldsymbol q, \\ddot{{\\boldsymbol q}})\\boldsymbol\\rho$ with "

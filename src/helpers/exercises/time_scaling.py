@@ -31,9 +31,12 @@ import numpy as np
 import pinocchio as pin
 
 from helpers.control import time_scaling as ts
-from helpers.practice.families import fault
-from helpers.practice.families._markdown import num, row
-from helpers.practice.variant import Check, FamilyOf, Variant, number_answer, vector_answer, with_mistakes
+from helpers.exercises.planar_pair import figure_points, latex_pair
+from helpers.exercises.wording import num, plain_text, row
+from helpers.exercises.variant import Variant
+from helpers.grading.answer import Check, number_answer, vector_answer
+from helpers.grading.mistakes import with_mistakes
+from helpers.robots import planar_pair as pair
 from helpers.robots.pinocchio_model import PinocchioBuilder
 
 KEY = "ex6"
@@ -55,7 +58,7 @@ BELOW = 1 - 1e-3                   # and T/T* at which one must be
 class Params:
     kinds: str
     gravity: str | None               # "-y0" or None (a horizontal plane)
-    values: tuple[float, ...]         # link parameters in the order of fault.structure(kinds).params
+    values: tuple[float, ...]         # link parameters in the order of pair.structure(kinds).params
     q_start: tuple[float, float]
     q_end: tuple[float, float]
     law: str                          # "cubic" or "quintic"
@@ -73,7 +76,7 @@ class Params:
             raise ValueError(f"T must be > 0, got {self.T!r}")
 
     def value_dict(self) -> dict:
-        return {**dict(zip(fault.structure(self.kinds).params, self.values)), fault.G0: self.g0}
+        return {**dict(zip(pair.structure(self.kinds).params, self.values)), pair.G0: self.g0}
 
     @property
     def path(self) -> ts.RestToRest:
@@ -81,15 +84,15 @@ class Params:
 
 
 def dynamics(params: Params) -> ts.Dynamics:
-    return ts.Dynamics.of(fault.model(params.kinds, params.gravity), params.value_dict())
+    return ts.Dynamics.of(pair.model(params.kinds, params.gravity), params.value_dict())
 
 
-def _units(kinds: str) -> tuple[str, str]:
+def units_of(kinds: str) -> tuple[str, str]:
     return tuple("N m" if k == "R" else "N" for k in kinds)
 
 
 def _vector_unit(kinds: str) -> str:
-    u = _units(kinds)
+    u = units_of(kinds)
     return u[0] if u[0] == u[1] else f"({u[0]}, {u[1]})"
 
 
@@ -101,24 +104,24 @@ def _sig2(x: float) -> float:
     return float(f"{x:.2g}")
 
 
-def _draw(rng: np.random.Generator) -> Params:
+def draw(rng: np.random.Generator) -> Params:
     kinds = str(rng.choice(STRUCTURES, p=[0.6, 0.4]))
-    S = fault.structure(kinds)
+    S = pair.structure(kinds)
     gravity = GRAVITY if rng.random() < 0.65 else None
-    lengths = {fault.l1: _r(rng.uniform(0.4, 1.0)), fault.l2: _r(rng.uniform(0.4, 1.0))}
+    lengths = {pair.l1: _r(rng.uniform(0.4, 1.0)), pair.l2: _r(rng.uniform(0.4, 1.0))}
     if kinds == "RP":  # the extents of the links for their centres of mass and inertias
-        lengths = {fault.l1: _r(rng.uniform(0.4, 0.8)), fault.l2: _r(rng.uniform(0.3, 0.6))}
+        lengths = {pair.l1: _r(rng.uniform(0.4, 0.8)), pair.l2: _r(rng.uniform(0.3, 0.6))}
     values: list[float] = []
     for p in S.params:
         if p in lengths:
             values.append(lengths[p])
-        elif p in (fault.m1, fault.m2):
-            values.append(_r(rng.uniform(2.0, 8.0) if p == fault.m1 else rng.uniform(0.5, 4.0)))
-        elif p in (fault.d_c1, fault.d_c2):
-            values.append(_r(rng.uniform(0.3, 0.7) * lengths[fault.l1 if p == fault.d_c1 else fault.l2]))
+        elif p in (pair.m1, pair.m2):
+            values.append(_r(rng.uniform(2.0, 8.0) if p == pair.m1 else rng.uniform(0.5, 4.0)))
+        elif p in (pair.d_c1, pair.d_c2):
+            values.append(_r(rng.uniform(0.3, 0.7) * lengths[pair.l1 if p == pair.d_c1 else pair.l2]))
         else:  # I_ci: a rod of the link's mass and extent, about its centre
-            mass = values[S.params.index(fault.m1 if p == fault.I_c1 else fault.m2)]
-            values.append(_r(mass * lengths[fault.l1 if p == fault.I_c1 else fault.l2] ** 2 / 12, 3))
+            mass = values[S.params.index(pair.m1 if p == pair.I_c1 else pair.m2)]
+            values.append(_r(mass * lengths[pair.l1 if p == pair.I_c1 else pair.l2] ** 2 / 12, 3))
     q_start = [_r(rng.uniform(-1.5, 1.5)), _r(rng.uniform(-1.5, 1.5))]
     q_end = [_r(q_start[i] + rng.choice([-1, 1]) * rng.uniform(0.5, 1.8)) for i in range(2)]
     if kinds == "RP":  # q2 is the extension of the arm beyond the axis of joint 1, in [0.3, 1.0] m
@@ -152,7 +155,7 @@ SAMPLES = (0.0, 0.25, 0.5)
 
 
 @lru_cache(maxsize=64)
-def _solve(params: Params) -> Solution:
+def solve(params: Params) -> Solution:
     dyn, path = dynamics(params), params.path
     scaling = ts.minimum_duration(dyn, path, params.tau_max)
     a, g = ts.torque_terms(dyn, path, SAMPLES)
@@ -163,7 +166,7 @@ def _solve(params: Params) -> Solution:
     return Solution(scaling, as_tuples(tau), as_tuples(a), as_tuples(g), bounds)
 
 
-def _reject(params: Params) -> str | None:
+def reject(params: Params) -> str | None:
     if np.allclose(params.q_start, params.q_end):
         return "q_end equals q_start: no motion"
     for i in range(2):
@@ -175,7 +178,7 @@ def _reject(params: Params) -> str | None:
         if ratio[i] >= 1:
             return (f"gravity alone meets or exceeds the bound of joint {i + 1} (max |g_{i + 1}| / tau_max,{i + 1} = "
                     f"{ratio[i]:.3f}): no duration helps")
-    sol = _solve(params)
+    sol = solve(params)
     sc = sol.scaling
     other = 1 - sc.joint
     if sc.T_joint[other] >= (1 - MARGIN) * sc.T_star:
@@ -263,10 +266,10 @@ class Reference:
     """Pinocchio's RNEA along the trajectory q(t) = q_start + (q_end - q_start) p(t/T) of duration T."""
 
     def __init__(self, params: Params):
-        S = fault.structure(params.kinds)
+        S = pair.structure(params.kinds)
         self.params = params
         self.model = PinocchioBuilder(S.table, list(S.links), S.params).model(list(params.values))
-        down = np.array(fault.UNIT_VECTORS[params.gravity], dtype=float) if params.gravity else np.zeros(3)
+        down = np.array(pair.UNIT_VECTORS[params.gravity], dtype=float) if params.gravity else np.zeros(3)
         self.model.gravity = pin.Motion(params.g0 * down, np.zeros(3))
         self.data = self.model.createData()
 
@@ -302,7 +305,7 @@ class Reference:
         return hi, steps
 
 
-def _verify(params: Params, sol: Solution) -> list[Check]:
+def verify(params: Params, sol: Solution) -> list[Check]:
     ref, sc, checks = Reference(params), sol.scaling, []
     tau_max = np.array(params.tau_max)
     # 1. the torque profile for the nominal T: answers and the library's dense profile vs RNEA
@@ -347,12 +350,9 @@ def _verify(params: Params, sol: Solution) -> list[Check]:
 # ---------------------------------------------------------------------------------------------------
 # The family
 # ---------------------------------------------------------------------------------------------------
-def _variant(seed: int, params: Params, solution: Solution, checks) -> Variant:
+def variant(seed: int, params: Params, solution: Solution, checks) -> Variant:
     return Variant(KEY, seed, title(params), data(params), statement(params), solution_text(params, solution, checks),
                    _answers(params, solution), tuple(checks), draw_figure=lambda fig: draw_figure(fig, params))
-
-
-FAMILY = FamilyOf(KEY, TITLE, _draw, _reject, _solve, _verify, _variant)
 
 
 def title(params: Params) -> str:
@@ -371,14 +371,14 @@ def figure_alt(params: Params) -> str:
 
 
 def data(params: Params) -> dict:
-    S = fault.structure(params.kinds)
-    units = _units(params.kinds)
-    rows = [{"alpha": fault._text(r.alpha), "a": fault._text(r.a), "d": fault._text(r.d), "theta": fault._text(r.theta),
+    S = pair.structure(params.kinds)
+    units = units_of(params.kinds)
+    rows = [{"alpha": plain_text(r.alpha), "a": plain_text(r.a), "d": plain_text(r.d), "theta": plain_text(r.theta),
              "joint": r.joint} for r in S.table.rows]
     return {"robot": params.kinds, "plane": "vertical" if params.gravity else "horizontal", "gravity": params.gravity,
             "g0": params.g0 if params.gravity else 0.0, "dh": rows,
-            "links": [{"m": fault._text(L.m), "r_c": [fault._text(x) for x in L.r_c],
-                       "I_c": [[fault._text(x) for x in r] for r in L.I_c.tolist()]} for L in S.links],
+            "links": [{"m": plain_text(L.m), "r_c": [plain_text(x) for x in L.r_c],
+                       "I_c": [[plain_text(x) for x in r] for r in L.I_c.tolist()]} for L in S.links],
             "values": {s.name: v for s, v in zip(S.params, params.values)},
             "trajectory": {"law": params.law, "p(s)": _law_text(params.law),
                            "q_start": list(params.q_start), "q_end": list(params.q_end), "T": params.T,
@@ -395,7 +395,7 @@ def draw_figure(fig, params: Params) -> None:
     ax = fig.add_subplot()
     limits = []
     for q, alpha in ((params.q_end, 0.3), (params.q_start, 1.0)):
-        pts = fault.figure_points(params, q)
+        pts = figure_points(params, q)
         artists = draw_two_joint_robot(ax, params.kinds, pts["base"], pts["joint2"], pts["tip"], pts["axes"],
                                        pts["coms"], pts["gravity"] if alpha == 1.0 else None, annotate=alpha == 1.0)
         for artist in artists:
@@ -413,13 +413,13 @@ def _law_text(law: str) -> str:
 
 
 def statement(params: Params) -> str:
-    S = fault.structure(params.kinds)
+    S = pair.structure(params.kinds)
     table = [r"| $i$ | joint | $\alpha_i$ | $a_i$ | $d_i$ | $\theta_i$ |", "|:-:|:-:|:-:|:-:|:-:|:-:|"]
     for i, r in enumerate(S.table.rows, start=1):
-        table.append(f"| {i} | {'revolute' if r.joint == 'R' else 'prismatic'} | ${fault._l(r.alpha)}$ | "
-                     f"${fault._l(r.a)}$ | ${fault._l(r.d)}$ | ${fault._l(r.theta)}$ |")
-    values = ", ".join(f"${fault._l(s)} = {v:g}$" for s, v in zip(S.params, params.values))
-    u1, u2 = _units(params.kinds)
+        table.append(f"| {i} | {'revolute' if r.joint == 'R' else 'prismatic'} | ${latex_pair(r.alpha)}$ | "
+                     f"${latex_pair(r.a)}$ | ${latex_pair(r.d)}$ | ${latex_pair(r.theta)}$ |")
+    values = ", ".join(f"${latex_pair(s)} = {v:g}$" for s, v in zip(S.params, params.values))
+    u1, u2 = units_of(params.kinds)
     if params.gravity:
         where = (r"in a vertical plane (the $x_0 y_0$ plane of frame 0): gravity acts along $-\boldsymbol y_0$ with "
                  rf"$g_0 = {params.g0:g}$ m/s²")

@@ -15,12 +15,12 @@ from dataclasses import dataclass
 import ipywidgets as widgets
 import numpy as np
 
-from helpers.practice.families import dynamics as D
-from helpers.practice.families import newton_euler as F
+from helpers.exercises import newton_euler as F
 from helpers.robots.newton_euler import NewtonEulerResult
+from helpers.robots.serial_chain import Chain, Joint, robot
 from helpers.ui.panel import Panel, persistent_draw
 
-JOINTS = (D.Joint("R", 1, a=False, d=True), D.Joint("R", 0, a=True))
+JOINTS = (Joint("R", 1, a=False, d=True), Joint("R", 0, a=True))
 #: masses (kg), d_1, a_2 (m), d_c1, d_c2 (m), I_c1x, I_c1y, I_c2x, I_c2z (kg m^2): in the order of robot(...).params
 VALUES = {"m1": 4.0, "m2": 2.5, "d1": 0.6, "a2": 0.8, "d_c1": 0.3, "d_c2": 0.4,
           "I_c1x": 0.12, "I_c1y": 0.02, "I_c2x": 0.01, "I_c2z": 0.13}
@@ -32,7 +32,7 @@ COLORS = {"f": "#d35400", "n": "#7d3c98"}
 
 def example() -> F.Params:
     """The worked instance as a draw of the family."""
-    R = D.robot(D.Params(JOINTS, "cylinder"))
+    R = robot(Chain(JOINTS, "cylinder"))
     values = tuple(VALUES[s.name] for s in R.params)
     return F.Params(JOINTS, "-z0", values, STATE["q"], STATE["qd"], STATE["qdd"])
 

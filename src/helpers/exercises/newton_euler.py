@@ -33,18 +33,22 @@ from functools import lru_cache
 import numpy as np
 import sympy as sp
 
-from helpers.practice.families import dynamics as D
-from helpers.practice.families._markdown import num, row
-from helpers.practice.variant import Answer, Check, Variant, expression_answer, number_answer, vector_answer, with_mistakes
+from helpers.exercises.serial_robot import ALPHA_TEXT, ASSUMPTIONS, G0, dh_markdown, display_form, inertia_latex, latex_in
+from helpers.exercises.wording import num, plain_text, row
+from helpers.exercises.variant import Variant
+from helpers.grading.answer import Answer, Check, expression_answer, number_answer, vector_answer
+from helpers.grading.mistakes import with_mistakes
 from helpers.robots.lagrange import RobotModel
 from helpers.robots.moving_frames import velocity_symbols
 from helpers.robots.newton_euler import NewtonEuler, NewtonEulerResult, acceleration_symbols, newton_euler_symbolic
 from helpers.robots.pinocchio_model import PinocchioBuilder
 from helpers.robots.pinocchio_recursion import rnea_vectors
+from helpers.robots import serial_chain
+from helpers.robots.serial_chain import Chain, Joint, Robot
 
 KEY = "ex5"
 TITLE = "Inverse dynamics by the recursive Newton-Euler algorithm"
-G0 = D.G0                                # the symbol g0 (positive)
+G0 = G0                                # the symbol g0 (positive)
 G0_VALUE = 9.81
 GRAVITIES = {"-z0": (0, 0, -1), "-y0": (0, -1, 0), "-x0": (-1, 0, 0)}
 TOLERANCE = 1e-9                         # relative agreement with Pinocchio and with the Lagrange model
@@ -59,7 +63,7 @@ RTOL, ATOL = 1e-3, 1e-3                  # numbers: 4 significant digits, and 1e
 class Params:
     """A draw: the joints (``dynamics.Joint``), gravity's direction, the numbers of the robot's symbols and the state."""
 
-    joints: tuple[D.Joint, ...]
+    joints: tuple[Joint, ...]
     gravity: str
     values: tuple[float, ...]            # for robot(...).params, in that order
     q: tuple[float, ...]
@@ -90,22 +94,22 @@ class Params:
         return all(j.alpha == 0 and j.kind == "R" for j in self.joints)
 
     @property
-    def robot_params(self) -> D.Params:
-        return D.Params(self.joints, "cylinder")
+    def chain(self) -> Chain:
+        return Chain(self.joints, "cylinder")
 
     @property
     def g_vector(self) -> np.ndarray:
         return self.g0 * np.array(GRAVITIES[self.gravity], dtype=float)
 
 
-def robot(params: Params) -> D.Robot:
-    """The DH table and links of the ex1 family for these joints, cylinder links."""
-    return D.robot(params.robot_params)
+def robot(params: Params) -> Robot:
+    """The DH table and links of these joints, cylinder links (``serial_chain.robot``)."""
+    return serial_chain.robot(params.chain)
 
 
 @lru_cache(maxsize=64)
-def numeric(joints: tuple[D.Joint, ...]) -> NewtonEuler:
-    R = D.robot(D.Params(joints, "cylinder"))
+def numeric(joints: tuple[Joint, ...]) -> NewtonEuler:
+    R = serial_chain.robot(Chain(joints, "cylinder"))
     return NewtonEuler(R.table, list(R.links), R.params)
 
 
@@ -116,16 +120,16 @@ def _r(x: float, digits: int = 2) -> float:
     return float(round(float(x), digits))
 
 
-def _draw_joint(rng: np.random.Generator, first: bool) -> D.Joint:
+def _draw_joint(rng: np.random.Generator, first: bool) -> Joint:
     kind = "R" if rng.random() < (0.85 if first else 0.7) else "P"
     alpha = int(rng.choice([-1, 0, 1], p=[0.25, 0.5, 0.25]))
     a = bool(rng.random() < 0.6)
     if kind == "R":
-        return D.Joint("R", alpha, a, bool(rng.random() < 0.3))
-    return D.Joint("P", alpha, a, False, int(rng.integers(0, 2)))
+        return Joint("R", alpha, a, bool(rng.random() < 0.3))
+    return Joint("P", alpha, a, False, int(rng.integers(0, 2)))
 
 
-def _values(R: D.Robot, rng: np.random.Generator) -> tuple[float, ...]:
+def _values(R: Robot, rng: np.random.Generator) -> tuple[float, ...]:
     """Numbers for the robot's symbols: masses 1-5 kg, lengths 0.3-1 m, d_ci inside its link, rod-like inertias."""
     lengths = {s: _r(rng.uniform(0.3, 1.0)) for s in R.lengths}
     out = {}
@@ -149,12 +153,12 @@ def _values(R: D.Robot, rng: np.random.Generator) -> tuple[float, ...]:
     return tuple(out[s] for s in R.params)
 
 
-def _draw(rng: np.random.Generator) -> Params:
+def draw(rng: np.random.Generator) -> Params:
     n = int(rng.choice([2, 3], p=[0.6, 0.4]))
     joints = tuple(_draw_joint(rng, i == 0) for i in range(n))
     planar = all(j.alpha == 0 and j.kind == "R" for j in joints)
     gravity = "-y0" if planar else str(rng.choice(["-z0", "-z0", "-y0", "-x0"]))
-    R = D.robot(D.Params(joints, "cylinder"))
+    R = serial_chain.robot(Chain(joints, "cylinder"))
     values = _values(R, rng)
     q = tuple(_r(rng.uniform(-math.pi, math.pi)) if j.kind == "R" else _r(rng.uniform(0.2, 1.0)) for j in joints)
     qd = tuple(_r(rng.choice([-1, 1]) * rng.uniform(0.3, 2.0)) for _ in joints)
@@ -176,11 +180,11 @@ class Solution:
 
 
 @lru_cache(maxsize=64)
-def symbolic(joints: tuple[D.Joint, ...], gravity: str, mistake: str | None = None) -> sp.Matrix:
+def symbolic(joints: tuple[Joint, ...], gravity: str, mistake: str | None = None) -> sp.Matrix:
     """tau(q, qd, qdd) of a two-joint robot, each entry in ``dynamics.display_form`` (cached per robot)."""
-    R = D.robot(D.Params(joints, "cylinder"))
+    R = serial_chain.robot(Chain(joints, "cylinder"))
     res = newton_euler_symbolic(R.table, list(R.links), G0 * sp.Matrix(GRAVITIES[gravity]), mistake=mistake)
-    return res.tau.applyfunc(lambda e: D.display_form(e, R.table.q))
+    return res.tau.applyfunc(lambda e: display_form(e, R.table.q))
 
 
 def _solve(params: Params) -> Solution:
@@ -277,12 +281,12 @@ def _answers(params: Params, sol: Solution) -> tuple[Answer, ...]:
 # Verification
 # ---------------------------------------------------------------------------------------------------
 @lru_cache(maxsize=64)
-def lagrange_model(joints: tuple[D.Joint, ...], gravity: str) -> RobotModel:
-    R = D.robot(D.Params(joints, "cylinder"))
+def lagrange_model(joints: tuple[Joint, ...], gravity: str) -> RobotModel:
+    R = serial_chain.robot(Chain(joints, "cylinder"))
     return RobotModel.from_dh(R.table, list(R.links), G0 * sp.Matrix(GRAVITIES[gravity]), params=list(R.params) + [G0])
 
 
-def _verify(params: Params, sol: Solution) -> list[Check]:
+def verify(params: Params, sol: Solution) -> list[Check]:
     R = robot(params)
     builder = PinocchioBuilder(R.table, list(R.links), R.params)
     model = lagrange_model(params.joints, params.gravity)
@@ -333,47 +337,36 @@ def _verify(params: Params, sol: Solution) -> list[Check]:
 # ---------------------------------------------------------------------------------------------------
 # The family
 # ---------------------------------------------------------------------------------------------------
-class NewtonEulerFamily:
-    key = KEY
-    title = TITLE
-
-    def draw(self, rng: np.random.Generator) -> Params:
-        return _draw(rng)
-
-    def reject(self, params: Params) -> str | None:
-        reason = D.structural_reason(params.robot_params)
-        if reason:
-            return reason
-        ne = numeric(params.joints)
-        args = (params.q, params.qd, params.qdd, params.values)
-        effect = float(np.abs(ne.tau(*args, params.g_vector) - ne.tau(*args, (0.0, 0.0, 0.0))).max())
-        if effect < MIN_GRAVITY_EFFECT:
-            return f"gravity along {params.gravity} hardly acts at this state (|tau_g| = {effect:.2g})"
-        effect = float(np.abs(ne.tau(*args, params.g_vector) - ne.tau(params.q, np.zeros(params.n), params.qdd, params.values,
-                                                                      params.g_vector)).max())
-        if effect < MIN_VELOCITY_EFFECT:
-            return f"no Coriolis or centrifugal torque at this state (|tau(qd) - tau(0)| = {effect:.2g}): the links move on the axes"
-        if params.n == 2:
-            ops = max(sp.count_ops(e) for e in symbolic(params.joints, params.gravity))
-            if ops > MAX_TAU_OPS:
-                return f"a symbolic tau_i has {ops} operations (at most {MAX_TAU_OPS})"
-        return None
-
-    def solve(self, params: Params) -> Solution:
-        sol = _solve(params)
-        sol.answers = _answers(params, sol)
-        return sol
-
-    def verify(self, params: Params, solution: Solution) -> list[Check]:
-        return _verify(params, solution)
-
-    def variant(self, seed: int, params: Params, solution: Solution, checks) -> Variant:
-        return Variant(KEY, seed, variant_title(params), data(params), statement(params, solution),
-                       solution_text(params, solution, checks), solution.answers, tuple(checks),
-                       draw_figure=lambda fig: draw_figure(fig, params))
+def reject(params: Params) -> str | None:
+    reason = serial_chain.structural_reason(params.chain)
+    if reason:
+        return reason
+    ne = numeric(params.joints)
+    args = (params.q, params.qd, params.qdd, params.values)
+    effect = float(np.abs(ne.tau(*args, params.g_vector) - ne.tau(*args, (0.0, 0.0, 0.0))).max())
+    if effect < MIN_GRAVITY_EFFECT:
+        return f"gravity along {params.gravity} hardly acts at this state (|tau_g| = {effect:.2g})"
+    effect = float(np.abs(ne.tau(*args, params.g_vector) - ne.tau(params.q, np.zeros(params.n), params.qdd, params.values,
+                                                                  params.g_vector)).max())
+    if effect < MIN_VELOCITY_EFFECT:
+        return f"no Coriolis or centrifugal torque at this state (|tau(qd) - tau(0)| = {effect:.2g}): the links move on the axes"
+    if params.n == 2:
+        ops = max(sp.count_ops(e) for e in symbolic(params.joints, params.gravity))
+        if ops > MAX_TAU_OPS:
+            return f"a symbolic tau_i has {ops} operations (at most {MAX_TAU_OPS})"
+    return None
 
 
-FAMILY = NewtonEulerFamily()
+def solve(params: Params) -> Solution:
+    sol = _solve(params)
+    sol.answers = _answers(params, sol)
+    return sol
+
+
+def variant(seed: int, params: Params, solution: Solution, checks) -> Variant:
+    return Variant(KEY, seed, variant_title(params), data(params), statement(params, solution),
+                   solution_text(params, solution, checks), solution.answers, tuple(checks),
+                   draw_figure=lambda fig: draw_figure(fig, params))
 
 
 # ---------------------------------------------------------------------------------------------------
@@ -397,9 +390,9 @@ def figure_alt(params: Params) -> str:
 
 def data(params: Params) -> dict:
     R = robot(params)
-    rows = [{"alpha": D.ALPHA_TEXT[j.alpha], "a": D._text(r.a), "d": D._text(r.d), "theta": D._text(r.theta), "joint": r.joint}
+    rows = [{"alpha": ALPHA_TEXT[j.alpha], "a": plain_text(r.a), "d": plain_text(r.d), "theta": plain_text(r.theta), "joint": r.joint}
             for r, j in zip(R.table.rows, params.joints)]
-    links = [{"m": D._text(L.m), "r_c": [D._text(x) for x in L.r_c], "I_c": [[D._text(x) for x in r] for r in L.I_c.tolist()]}
+    links = [{"m": plain_text(L.m), "r_c": [plain_text(x) for x in L.r_c], "I_c": [[plain_text(x) for x in r] for r in L.I_c.tolist()]}
              for L in R.links]
     return {"n": params.n, "joints": params.kinds, "dh": rows, "links": links,
             "values": {s.name: v for s, v in zip(R.params, params.values)},
@@ -460,8 +453,8 @@ def _state_text(params: Params) -> str:
 def statement(params: Params, sol: Solution) -> str:
     R, n = robot(params), params.n
     q = R.table.q
-    links = "\n".join(rf"- link {i}: mass $m_{{{i}}}$, ${{}}^{{{i}}}\boldsymbol r_{{c{i}}} = {D._l(L.r_c, q)}$, "
-                      rf"${{}}^{{{i}}}\boldsymbol I_{{c{i}}} = {D._inertia_latex(L.I_c, q)}$"
+    links = "\n".join(rf"- link {i}: mass $m_{{{i}}}$, ${{}}^{{{i}}}\boldsymbol r_{{c{i}}} = {latex_in(L.r_c, q)}$, "
+                      rf"${{}}^{{{i}}}\boldsymbol I_{{c{i}}} = {inertia_latex(L.I_c, q)}$"
                       for i, L in enumerate(R.links, start=1))
     g = _gravity_text(params.gravity)
     items = []
@@ -477,8 +470,8 @@ def statement(params: Params, sol: Solution) -> str:
     asked = "\n".join(f"{k}. {item}" for k, item in enumerate(items, start=1))
     shape = "planar" if params.planar else "spatial"
     return (f"The {n}-joint {shape} robot ({params.kinds}) of the figure has the Denavit-Hartenberg table (standard "
-            f"convention, joint variables $q_i$):\n\n{D._dh_markdown(R)}\n\n"
-            f"Inertial data, in frame $i$: {D.ASSUMPTIONS['cylinder']}.\n\n{links}\n\n"
+            f"convention, joint variables $q_i$):\n\n{dh_markdown(R)}\n\n"
+            f"Inertial data, in frame $i$: {ASSUMPTIONS['cylinder']}.\n\n{links}\n\n"
             f"Gravity acts along ${g}$: $\\boldsymbol g_0 = g_0\\,{row(GRAVITIES[params.gravity], 0)}^T$ in frame 0, "
             f"$g_0 = {params.g0:g}$ m/s². The numbers: {_numbers_text(params)}. The state: {_state_text(params)}.\n\n"
             f"Use the recursive Newton-Euler algorithm with the base at rest and gravity as an acceleration of the base, "
@@ -517,7 +510,7 @@ def solution_text(params: Params, sol: Solution, checks=()) -> str:
            "with ${}^0\\boldsymbol\\omega_0 = {}^0\\dot{\\boldsymbol\\omega}_0 = \\boldsymbol 0$, ${}^0\\boldsymbol a_0 = -\\boldsymbol g_0 = "
            f"{_vec(-params.g_vector)}$ and ${{}}^{{{n + 1}}}\\boldsymbol f_{{{n + 1}}} = {{}}^{{{n + 1}}}\\boldsymbol n_{{{n + 1}}} = \\boldsymbol 0$.\n"]
     if sol.tau_symbolic is not None:
-        taus = "\n".join(f"$$ \\tau_{{{i + 1}}} = {D._l(sol.tau_symbolic[i], q)} $$" for i in range(n))
+        taus = "\n".join(f"$$ \\tau_{{{i + 1}}} = {latex_in(sol.tau_symbolic[i], q)} $$" for i in range(n))
         out.append("**Symbolic torques.** Running the recursion on symbols and collecting:\n\n" + taus + "\n")
     lines = []
     for i in range(n):

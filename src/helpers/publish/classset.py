@@ -33,8 +33,8 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Sequence
 
-from helpers.practice import exam as E
-from helpers.practice.variant import seed_value
+from helpers.publish import exam as E
+from helpers.exercises.variant import seed_value
 
 KEY_FORMAT = "r2-key"
 KEY_VERSION = 1
@@ -136,7 +136,7 @@ def _one_exam(task: tuple[int, str, tuple[str, ...]]) -> tuple[int, dict | None,
 
 def _print(pages: list[str]) -> str | None:
     """Worker: print a share of the pages in one Chromium; the error, or None."""
-    from helpers.practice.pdf import print_pdfs
+    from helpers.publish.pdf import print_pdfs
 
     try:
         print_pdfs([Path(p) for p in pages])
@@ -153,13 +153,13 @@ def _pool(jobs: int) -> ProcessPoolExecutor:
 
 def preload(families: Sequence[str]) -> None:
     """Import the families' modules (sympy, the library) once, before the workers fork and share them."""
-    from helpers.practice.families import family
+    from helpers.exercises import family
 
     for name in families:
         family(name)
 
 
-def _map(function, tasks: list, jobs: int) -> list:
+def map_tasks(function, tasks: list, jobs: int) -> list:
     if jobs <= 1 or len(tasks) <= 1:
         return [function(t) for t in tasks]
     with _pool(min(jobs, len(tasks))) as pool:
@@ -176,14 +176,14 @@ def write_class_set(seeds: Sequence[int], out, families: Sequence[str] = E.EXAM_
     clear_previous(out)
     out.mkdir(parents=True, exist_ok=True)
     preload(families)
-    results = _map(_one_exam, [(seed, str(out / str(seed)), families) for seed in seeds], jobs)
+    results = map_tasks(_one_exam, [(seed, str(out / str(seed)), families) for seed in seeds], jobs)
     failed = [f"exam {seed}: {error}" for seed, _, error in results if error]
     if failed:
         raise RuntimeError(f"{len(failed)} of {len(seeds)} exams failed: " + "; ".join(failed))
     if pdf:
         pages = [str(out / str(seed) / f"{name}.html") for seed in seeds for name in ("statement", "solution")]
         shares = [pages[i::jobs] for i in range(min(jobs, len(pages)))]
-        errors = [e for e in _map(_print, shares, jobs) if e]
+        errors = [e for e in map_tasks(_print, shares, jobs) if e]
         if errors:
             raise RuntimeError("printing failed: " + "; ".join(errors))
     documents = [document for _, document, _ in results]

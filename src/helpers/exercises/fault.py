@@ -33,16 +33,18 @@ import sympy as sp
 
 from helpers.control.fault_sim import Fault, PDGravity, simulate_lsoda
 from helpers.control.residual import MomentumTerms, alpha, generalized_momentum, residual_from_momentum, residual_response
-from helpers.practice.variant import (Answer, Check, Variant, expression_answer, number_answer, plain, vector_answer,
-                                      with_mistakes, worst_at_points)
-from helpers.robots.dh import DHTable, dh_table
-from helpers.robots.lagrange import RobotModel, coriolis_matrix, gravity_vector, potential_energy_dh
-from helpers.robots.moving_frames import LinkInertia, inertia_from_steps, moving_frames, velocity_symbols
+from helpers.exercises.planar_pair import figure_points, latex_pair
+from helpers.exercises.variant import Variant
+from helpers.exercises.wording import plain_text
+from helpers.grading.answer import (Answer, Check, expression_answer, number_answer, plain, vector_answer, worst_at_points)
+from helpers.grading.mistakes import with_mistakes
+from helpers.robots.lagrange import RobotModel
 from helpers.robots.pinocchio_model import PinocchioBuilder, crba_M
+from helpers.robots.planar_pair import (G0, STRUCTURES, UNIT_VECTORS, I_c1, d_c1, d_c2, l1, l2, m1, m2, model,
+                                        structure)
 
 KEY = "ex4"
 TITLE = "Fault detection with the generalized-momentum residual"
-STRUCTURES = ("RR", "RP", "PR", "PP")
 SHAPES = ("step", "ramp")
 RATE = 1000.0                        # samples per second of the simulated controller
 SETTLE = 8.0                         # the run lasts until 8 time constants 1/k_j after the fault is complete
@@ -52,82 +54,7 @@ STEADY_BOUND = 2e-3                  # |r_j(t_final) - a| relative to |a|
 SAMPLE_SEED = 20240612
 ZETA = 0.7                           # damping ratio of each joint's PD loop at q_d (M_ii there)
 
-m1, m2 = sp.symbols("m1 m2", positive=True)
-l1, l2 = sp.symbols("l1 l2", positive=True)
-d_c1, d_c2 = sp.symbols("d_c1 d_c2", positive=True)
-I_c1, I_c2 = sp.symbols("I_c1 I_c2", positive=True)
-G0 = sp.Symbol("g0", positive=True)
 T_SYMBOL = sp.Symbol("t", positive=True)
-UNIT_VECTORS = {"+x0": (1, 0, 0), "-x0": (-1, 0, 0), "+y0": (0, 1, 0), "-y0": (0, -1, 0), "+z0": (0, 0, 1), "-z0": (0, 0, -1)}
-
-
-@dataclass(frozen=True)
-class Structure:
-    """A 2-DOF robot of a plane: DH rows, link inertias, the plane (two base axes) and its vertical directions."""
-
-    kinds: str
-    table: DHTable
-    links: tuple[LinkInertia, ...]
-    params: tuple[sp.Symbol, ...]     # the link parameters (g0 apart)
-    plane: tuple[int, int]            # the base axes spanning the plane of motion
-    gravities: tuple[str, ...]        # the directions gravity may have in a vertical plane
-    assumptions: str
-
-
-def _normal_inertia(I, axis: int) -> sp.Matrix:
-    """The inertia I about the axis ``axis`` of frame i (the normal to the plane): the only one that acts."""
-    return sp.diag(*[I if k == axis else 0 for k in range(3)])
-
-
-@lru_cache(maxsize=None)
-def structure(kinds: str) -> Structure:
-    """The DH table and links of each robot (see the module docstring; the PR is the exam's)."""
-    pi = sp.pi
-    if kinds == "RR":
-        table = dh_table([(0, l1, 0, None), (0, l2, 0, None)], "RR")
-        links = (LinkInertia(m1, sp.Matrix([d_c1 - l1, 0, 0]), _normal_inertia(I_c1, 2)),
-                 LinkInertia(m2, sp.Matrix([d_c2 - l2, 0, 0]), _normal_inertia(I_c2, 2)))
-        return Structure(kinds, table, links, (m1, m2, l1, l2, d_c1, d_c2, I_c1, I_c2), (0, 1), ("-y0",),
-                         "link $i$ has its centre of mass on $x_i$ at distance $d_{ci}$ from joint $i$, and the "
-                         "inertia $I_{ci}$ about the axis through it normal to the plane")
-    if kinds == "RP":
-        table = dh_table([(pi / 2, 0, 0, None), (0, 0, None, 0)], "RP")
-        links = (LinkInertia(m1, sp.Matrix([0, 0, d_c1]), _normal_inertia(I_c1, 1)),
-                 LinkInertia(m2, sp.Matrix([0, 0, -d_c2]), _normal_inertia(I_c2, 1)))
-        return Structure(kinds, table, links, (m1, m2, d_c1, d_c2, I_c1, I_c2), (0, 1), ("-y0",),
-                         "link 1 has its centre of mass on the sliding axis $z_1$ at distance $d_{c1}$ from joint 1, "
-                         "link 2 at distance $d_{c2}$ behind its end $O_2$; $I_{ci}$ is the inertia about the axis "
-                         "through the centre of mass normal to the plane")
-    if kinds == "PR":
-        table = dh_table([(-pi / 2, 0, None, 0), (0, l2, 0, None)], "PR")
-        links = (LinkInertia(m1, sp.zeros(3, 1), sp.zeros(3, 3)),
-                 LinkInertia(m2, sp.Matrix([d_c2 - l2, 0, 0]), _normal_inertia(I_c2, 2)))
-        return Structure(kinds, table, links, (m1, m2, l2, d_c2, I_c2), (0, 2), ("+z0", "-x0"),
-                         "link 1 translates (only its mass $m_1$ acts); link 2 has its centre of mass on $x_2$ at "
-                         "distance $d_{c2}$ from joint 2, and the inertia $I_{c2}$ about the axis through it normal "
-                         "to the plane")
-    if kinds == "PP":
-        table = dh_table([(pi / 2, 0, None, pi / 2), (0, 0, None, 0)], "PP")
-        links = (LinkInertia(m1, sp.zeros(3, 1), sp.zeros(3, 3)), LinkInertia(m2, sp.zeros(3, 1), sp.zeros(3, 3)))
-        return Structure(kinds, table, links, (m1, m2), (0, 2), ("+z0", "-x0"),
-                         "both links translate: only their masses $m_1$, $m_2$ act")
-    raise ValueError(f"structure must be one of {STRUCTURES}, got {kinds!r}")
-
-
-@lru_cache(maxsize=None)
-def model(kinds: str, gravity: str | None) -> RobotModel:
-    """M from the moving frames, c and S from its Christoffel symbols, g from U (gravity g0 along ``gravity``)."""
-    S = structure(kinds)
-    q = S.table.q
-    qd = velocity_symbols(q)
-    M = inertia_from_steps(moving_frames(S.table, list(S.links), qd), list(S.links), qd)
-    Sm = coriolis_matrix(M, q, qd)
-    c = (Sm * sp.Matrix(qd)).applyfunc(sp.expand)
-    if gravity is None:
-        g = sp.zeros(2, 1)
-    else:
-        g = gravity_vector(potential_energy_dh(S.table, list(S.links), G0 * sp.Matrix(UNIT_VECTORS[gravity])), q)
-    return RobotModel(q, qd, M, c, g, Sm, S.params + (G0,))
 
 
 @dataclass(frozen=True)
@@ -184,7 +111,7 @@ def _r(x: float, digits: int = 2) -> float:
     return float(round(float(x), digits))
 
 
-def _draw(rng: np.random.Generator) -> Params:
+def draw(rng: np.random.Generator) -> Params:
     kinds = str(rng.choice(STRUCTURES, p=[0.3, 0.25, 0.3, 0.15]))
     S = structure(kinds)
     gravity = str(rng.choice(S.gravities)) if rng.random() < 0.7 else None
@@ -399,7 +326,7 @@ def theory(params: Params, sol: Solution, t: np.ndarray) -> np.ndarray:
     return out
 
 
-def _verify(params: Params, sol: Solution) -> list[Check]:
+def verify(params: Params, sol: Solution) -> list[Check]:
     checks = []
     # 1. the model, p and alpha, at the answers' own sample points, against Pinocchio
     ref = _Reference(params)
@@ -448,62 +375,47 @@ def _verify(params: Params, sol: Solution) -> list[Check]:
 # ---------------------------------------------------------------------------------------------------
 # The family
 # ---------------------------------------------------------------------------------------------------
-class FaultFamily:
-    key = KEY
-    title = TITLE
-
-    def draw(self, rng: np.random.Generator) -> Params:
-        return _draw(rng)
-
-    def reject(self, params: Params) -> str | None:
-        if abs(params.size) < 0.1:
-            return f"fault size {params.size} too small to see"
-        mo = model(params.kinds, params.gravity)
-        M = mo.M_num(params.q_d, params.value_dict())
-        for i in range(2):  # a well damped loop: damping ratio of each joint at q_d in [0.3, 3]
-            zeta = params.Kd[i] / (2 * math.sqrt(params.Kp[i] * M[i, i]))
-            if not 0.3 <= zeta <= 3.0:
-                return f"joint {i + 1}: damping ratio {zeta:.2f} outside [0.3, 3]"
-        return None
-
-    def solve(self, params: Params) -> Solution:
-        mo = model(params.kinds, params.gravity)
-        response = residual_response(params.shape, T_SYMBOL, params.size, params.onset, params.k[params.joint],
-                                     params.rise if params.shape == "ramp" else None)
-        symbolic = residual_response(params.shape, T_SYMBOL)
-        sol = Solution(mo, generalized_momentum(mo), alpha(mo), response, symbolic)
-        sol.answers = _answers(params, sol)
-        return sol
-
-    def verify(self, params: Params, solution: Solution) -> list[Check]:
-        return _verify(params, solution)
-
-    def variant(self, seed: int, params: Params, solution: Solution, checks) -> Variant:
-        return Variant(KEY, seed, variant_title(params), data(params), statement(params, solution),
-                       solution_text(params, solution, checks), solution.answers, tuple(checks),
-                       draw_figure=lambda fig: draw_figure(fig, params))
+def reject(params: Params) -> str | None:
+    if abs(params.size) < 0.1:
+        return f"fault size {params.size} too small to see"
+    mo = model(params.kinds, params.gravity)
+    M = mo.M_num(params.q_d, params.value_dict())
+    for i in range(2):  # a well damped loop: damping ratio of each joint at q_d in [0.3, 3]
+        zeta = params.Kd[i] / (2 * math.sqrt(params.Kp[i] * M[i, i]))
+        if not 0.3 <= zeta <= 3.0:
+            return f"joint {i + 1}: damping ratio {zeta:.2f} outside [0.3, 3]"
+    return None
 
 
-FAMILY = FaultFamily()
+def solve(params: Params) -> Solution:
+    mo = model(params.kinds, params.gravity)
+    response = residual_response(params.shape, T_SYMBOL, params.size, params.onset, params.k[params.joint],
+                                 params.rise if params.shape == "ramp" else None)
+    symbolic = residual_response(params.shape, T_SYMBOL)
+    sol = Solution(mo, generalized_momentum(mo), alpha(mo), response, symbolic)
+    sol.answers = _answers(params, sol)
+    return sol
+
+
+def variant(seed: int, params: Params, solution: Solution, checks) -> Variant:
+    return Variant(KEY, seed, variant_title(params), data(params), statement(params, solution),
+                   solution_text(params, solution, checks), solution.answers, tuple(checks),
+                   draw_figure=lambda fig: draw_figure(fig, params))
 
 
 # ---------------------------------------------------------------------------------------------------
 # Data, figure, the June 2024 instance
 # ---------------------------------------------------------------------------------------------------
-def _text(expr) -> str:
-    return str(sp.sympify(expr)).replace("**", "^")
-
-
 def data(params: Params) -> dict:
     S = structure(params.kinds)
-    rows = [{"alpha": _text(row.alpha), "a": _text(row.a), "d": _text(row.d), "theta": _text(row.theta), "joint": row.joint}
+    rows = [{"alpha": plain_text(row.alpha), "a": plain_text(row.a), "d": plain_text(row.d), "theta": plain_text(row.theta), "joint": row.joint}
             for row in S.table.rows]
     fault = {"shape": params.shape, "joint": params.joint + 1, "size": params.size, "onset": params.onset}
     if params.shape == "ramp":
         fault["rise"] = params.rise
     return {"robot": params.kinds, "plane": "vertical" if params.gravity else "horizontal", "figure_alt": figure_alt(params),
             "gravity": params.gravity, "dh": rows,
-            "links": [{"m": _text(L.m), "r_c": [_text(x) for x in L.r_c], "I_c": [[_text(x) for x in row] for row in L.I_c.tolist()]}
+            "links": [{"m": plain_text(L.m), "r_c": [plain_text(x) for x in L.r_c], "I_c": [[plain_text(x) for x in row] for row in L.I_c.tolist()]}
                       for L in S.links],
             "control": {"law": "u = K_P (q_d - q) - K_D qd + g(q)", "K_P": list(params.Kp), "K_D": list(params.Kd),
                         "q_d": list(params.q_d), "q0": list(params.start), "qd0": [0.0, 0.0]},
@@ -529,28 +441,6 @@ def figure_alt(params: Params) -> str:
     return (f"The planar {params.kinds} robot at its set point q_d = ({q}), drawn in its plane: the links in blue, {joints}, "
             f"{'joint 1 on a hatched base' if params.kinds[0] == 'R' else 'the guide of joint 1 fixed to the base'}, the centres of mass as red dots, the joint labels q_1 and q_2, "
             f"{gravity}.")
-
-
-def figure_points(params: Params, q=None) -> dict:
-    """Drawing coordinates (right, up) of joint 1, joint 2, the tip, the CoMs and the joint axes, at q (default q_d)."""
-    from helpers.robots.dh import forward_kinematics
-
-    S = structure(params.kinds)
-    values = params.value_dict()
-    q = params.q_d if q is None else q
-    sub = {**{s: values[s] for s in S.params}, **dict(zip(S.table.q, q))}
-    frames = [sp.eye(4)] + forward_kinematics(S.table)
-    A = [np.array(F.subs(sub), dtype=float) for F in frames]
-    up = -np.array(UNIT_VECTORS[params.gravity], dtype=float) if params.gravity else np.eye(3)[S.plane[1]]
-    right = next(np.eye(3)[a] for a in S.plane if abs(np.eye(3)[a] @ up) < 0.5)
-    project = lambda v: np.array([right @ v, up @ v])  # noqa: E731
-    origin = [F[:3, 3] for F in A]
-    coms = [A[i + 1][:3, 3] + A[i + 1][:3, :3] @ np.array(sp.Matrix(L.r_c).subs(sub), dtype=float).ravel()
-            for i, L in enumerate(S.links)]
-    joint2 = origin[1]
-    return {"base": project(origin[0]), "joint2": project(joint2), "tip": project(origin[2]),
-            "axes": [project(A[0][:3, 2]), project(A[1][:3, 2])], "coms": [project(c) for c in coms],
-            "gravity": project(-up) if params.gravity else None}
 
 
 def draw_figure(fig, params: Params) -> None:
@@ -579,10 +469,6 @@ def june2024_params() -> Params:
 # ---------------------------------------------------------------------------------------------------
 # Statement and solution
 # ---------------------------------------------------------------------------------------------------
-def _l(expr) -> str:
-    from helpers.ui.latex import latex
-
-    return latex(expr, (sp.Symbol("q1", real=True), sp.Symbol("q2", real=True)))
 
 
 def _displays(*quantities) -> str:
@@ -591,7 +477,7 @@ def _displays(*quantities) -> str:
     from helpers.ui.latex import LINE_WIDTH, displays, tex_width
 
     q = (sp.Symbol("q1", real=True), sp.Symbol("q2", real=True))
-    whole = ",\\qquad ".join(f"{lhs} = {_l(A)}" for lhs, _, A in quantities)
+    whole = ",\\qquad ".join(f"{lhs} = {latex_pair(A)}" for lhs, _, A in quantities)
     if tex_width(whole) <= LINE_WIDTH:
         return f"$$ {whole} $$\n"
     return "".join(f"$$ {tex} $$\n\n" for lhs, name, A in quantities for tex in displays(lhs, name, A, q))
@@ -618,7 +504,7 @@ def statement(params: Params, sol: Solution) -> str:
     table = [r"| $i$ | joint | $\alpha_i$ | $a_i$ | $d_i$ | $\theta_i$ |", "|:-:|:-:|:-:|:-:|:-:|:-:|"]
     for i, row in enumerate(S.table.rows, start=1):
         table.append(f"| {i} | {'revolute' if row.joint == 'R' else 'prismatic'} | ${sp.latex(row.alpha)}$ | "
-                     f"${_l(row.a)}$ | ${_l(row.d)}$ | ${_l(row.theta)}$ |")
+                     f"${latex_pair(row.a)}$ | ${latex_pair(row.d)}$ | ${latex_pair(row.theta)}$ |")
     plane = "xy" if S.plane == (0, 1) else "xz"
     if params.gravity:
         where = (f"in a vertical plane (the ${plane[0]}_0 {plane[1]}_0$ plane of frame 0): gravity acts along "

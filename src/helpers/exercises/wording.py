@@ -1,4 +1,4 @@
-"""Small Markdown/LaTeX formatting shared by the redundancy (ex2) and elastic (ex3) families.
+"""Small Markdown/LaTeX formatting shared by the families.
 
 Numbers are printed with a fixed number of decimals (no "-0.0000"), so that the same data always
 gives the same text.
@@ -70,3 +70,8 @@ def wrap_plain(text: str, width: int = 88) -> str:
             line = f"{line} {piece}" if line else piece
     lines.append(line)
     return "\n".join(lines)
+
+
+def plain_text(expr) -> str:
+    """An expression as plain text for the statement data (``^`` for powers)."""
+    return str(sp.sympify(expr)).replace("**", "^")

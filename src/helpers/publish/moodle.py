@@ -46,9 +46,11 @@ from typing import Sequence
 
 import numpy as np
 
-from helpers.practice import exam as E
-from helpers.practice.render import markdown_html
-from helpers.practice.variant import Answer, Variant, generate
+from helpers.publish import exam as E
+from helpers.publish.render import markdown_html
+from helpers.exercises import generate
+from helpers.exercises.variant import Variant
+from helpers.grading.answer import Answer
 
 TOP = "$course$/top/Robotics 2 generated exercises"
 PENALTY = "0.3333333"
@@ -200,12 +202,12 @@ def _one(task: tuple[str, int]) -> tuple[str, str | None, str | None]:
 def bank_xml(seeds: Sequence[int], families: Sequence[str], jobs: int = 1) -> str:
     """The whole file: per family, its category and one question per seed (``RuntimeError`` naming
     every variant that failed)."""
-    from helpers.practice.classset import _map, preload
-    from helpers.practice.families import family as family_of
+    from helpers.publish.classset import map_tasks, preload
+    from helpers.exercises import family as family_of
 
     preload(families)
     tasks = [(f, s) for f in families for s in seeds]
-    results = _map(_one, tasks, jobs)
+    results = map_tasks(_one, tasks, jobs)
     failed = [error for _, _, error in results if error]
     if failed:
         raise RuntimeError(f"{len(failed)} of {len(tasks)} variants failed: " + "; ".join(failed))

@@ -12,7 +12,7 @@ order, others are ignored):
     text        what the student typed, in the syntax of the practice pages
 
 Each row is checked by exactly the function the practice pages' rules come from,
-``helpers.practice.check.check(answer, text)``: the text is parsed through its whitelist, never run.
+``helpers.grading.check.check(answer, text)``: the text is parsed through its whitelist, never run.
 A row that cannot be graded is kept with the verdict ``rejected`` and a message that names its row:
 a malformed row (a missing field, a seed or exercise that is not a whole number), an unknown exam
 seed, exercise or answer name, or a duplicate (the same student, exam, exercise and answer again:
@@ -45,8 +45,8 @@ from collections import Counter
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from helpers.practice.check import VERDICTS, check
-from helpers.practice.variant import Answer, Mistake
+from helpers.grading.check import VERDICTS, check
+from helpers.grading.answer import Answer, Mistake
 
 COLUMNS = ("student", "exam_seed", "exercise", "answer", "text")
 GRADED_COLUMNS = ("row", "student", "exam_seed", "exercise", "answer", "text", "verdict", "message")

@@ -41,9 +41,11 @@ import pinocchio as pin
 
 from helpers.control import impedance as imp
 from helpers.control.impedance_sim import Gains, fitted_double_root, simulate_contact
-from helpers.practice.check import reads_as_right
-from helpers.practice.families._markdown import column, matrix, num, row
-from helpers.practice.variant import Check, FamilyOf, Variant, number_answer, vector_answer, with_mistakes
+from helpers.grading.check import reads_as_right
+from helpers.exercises.wording import column, matrix, num, row
+from helpers.exercises.variant import Variant
+from helpers.grading.answer import Check, number_answer, vector_answer
+from helpers.grading.mistakes import with_mistakes
 from helpers.robots import two_link
 from helpers.robots.catalog import planar_2r
 from helpers.robots.pinocchio_model import PinocchioBuilder, crba_M
@@ -108,7 +110,7 @@ def _r(x, digits=2) -> float:
     return float(round(float(x), digits))
 
 
-def _draw(rng: np.random.Generator) -> Params:
+def draw(rng: np.random.Generator) -> Params:
     lengths = (_r(rng.uniform(0.5, 1.0)), _r(rng.uniform(0.4, 0.9)))
     masses = (_r(rng.uniform(2.0, 8.0), 1), _r(rng.uniform(1.0, 5.0), 1))
     com = tuple(_r(rng.uniform(0.35, 0.65) * l) for l in lengths)
@@ -150,7 +152,7 @@ def _draw(rng: np.random.Generator) -> Params:
                   tuple(float(x) for x in p_d), tuple(float(x) for x in p0), q, qd, tuple(_r(x, 1) for x in F))
 
 
-def _reject(params: Params) -> str | None:
+def reject(params: Params) -> str | None:
     reach = params.lengths[0] + params.lengths[1]
     wall = params.wall
     x_ss, _ = imp.steady_state(params.p_d, np.diag(params.k_d), wall)
@@ -217,7 +219,7 @@ def printed_model(a, q, qd) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return M, c, g
 
 
-def _solve(params: Params) -> Solution:
+def solve(params: Params) -> Solution:
     mo, values, L = two_link.model(), params.values, params.lengths
     q, qd = np.array(params.q), np.array(params.qd)
     J = two_link.jacobian(q, L)
@@ -306,7 +308,7 @@ def _fd_Jdot_qd(q, qd, lengths, h=FD_STEP) -> np.ndarray:
     return (_geometry(q + h * qd, lengths) - 2 * _geometry(q, lengths) + _geometry(q - h * qd, lengths)) / (h * h)
 
 
-def _verify(params: Params, sol: Solution) -> list[Check]:
+def verify(params: Params, sol: Solution) -> list[Check]:
     checks = []
     model = _pinocchio(params)
     data = model.createData()
@@ -603,7 +605,7 @@ def draw_figure(fig, params: Params) -> None:
     ax.legend(loc="best", fontsize=7, framealpha=0.9)
 
 
-def _variant(seed: int, params: Params, solution: Solution, checks) -> Variant:
+def variant(seed: int, params: Params, solution: Solution, checks) -> Variant:
     def figure(fig):
         draw_figure(fig, params)
 
@@ -613,4 +615,3 @@ def _variant(seed: int, params: Params, solution: Solution, checks) -> Variant:
                    draw_figure=figure)
 
 
-FAMILY = FamilyOf(KEY, TITLE, _draw, _reject, _solve, _verify, _variant)

@@ -23,10 +23,12 @@ import re
 from pathlib import Path
 from typing import Callable, Mapping, Sequence
 
-from helpers.practice.check import check as check_answer
-from helpers.practice.check import shorthand_examples, spellings
-from helpers.practice.families import MODULES
-from helpers.practice.variant import Answer, Variant, generate
+from helpers.grading.check import check as check_answer
+from helpers.grading.check import shorthand_examples, spellings
+from helpers.exercises import MODULES
+from helpers.exercises import generate
+from helpers.exercises.variant import Variant
+from helpers.grading.answer import Answer
 
 ROOT = Path(__file__).resolve().parents[3]
 PRACTICE_DIR = ROOT / "book" / "practice"
@@ -239,12 +241,12 @@ def variant_page(v: Variant, figure: str | None) -> str:
 
 
 def family_title(key: str, modules: Mapping[str, str]) -> str:
-    """The heading of a family on the index: the exam's name for it, else its module's ``FAMILY.title``."""
+    """The heading of a family on the index: the exam's name for it, else its module's ``TITLE``."""
     if key in FAMILY_NAMES:
         return FAMILY_NAMES[key]
     from importlib import import_module
     try:
-        return str(import_module(modules[key]).FAMILY.title)
+        return str(import_module(modules[key]).TITLE)
     except (KeyError, ImportError, AttributeError):
         return key
 

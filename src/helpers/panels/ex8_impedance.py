@@ -150,7 +150,7 @@ def _slider(description: str, value: float, bounds: tuple[float, float, float]) 
 def build_panel(data: dict | None = None) -> Panel:
     """The panel for a variant's data (default: ex8 seed 7), its sliders at that variant's normal gains."""
     if data is None:
-        from helpers.practice.variant import generate
+        from helpers.exercises import generate
 
         data = generate("ex8", SEED).data
     contact = Contact.from_data(data)
@@ -167,12 +167,13 @@ def build_panel(data: dict | None = None) -> Panel:
 def worked_instance(seed: int = SEED):
     """(params, solution, variant) of ex8 ``seed``: the draws as ``variant.run`` makes them (redrawn while
     rejected), solved by the family, and the verified variant of ``generate`` (which the tests compare)."""
-    from helpers.practice.families.impedance import FAMILY
-    from helpers.practice.variant import MAX_DRAWS, generate
+    from helpers.exercises import impedance as F
+    from helpers.exercises import generate
+    from helpers.exercises.variant import MAX_DRAWS
 
     rng = np.random.default_rng(seed)
     for _ in range(MAX_DRAWS):
-        params = FAMILY.draw(rng)
-        if FAMILY.reject(params) is None:
+        params = F.draw(rng)
+        if F.reject(params) is None:
             break
-    return params, FAMILY.solve(params), generate("ex8", seed)
+    return params, F.solve(params), generate("ex8", seed)

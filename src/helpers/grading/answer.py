@@ -1,5 +1,4 @@
-"""What a generated exercise is: its data, its solution, the answers asked of a student, and the
-record of its independent verification. One pipeline for every family (``generate``).
+"""The answer model: what a student is asked, with its tolerance, and the record of a check.
 
 An ``Answer`` is one quantity a student types:
 
@@ -15,26 +14,24 @@ A ``vector`` with a ``shape`` (rows, columns) is a matrix, its ``value`` read ro
 
 Each answer may carry ``mistakes``: typical wrong answers that the library computes (q̇_H typed for q̇,
 the sign of e flipped, Jᵀ for J, the PD equilibrium without gravity ...), each with the message that
-names it. A checker that finds a typed answer wrong compares it with each mistake under the answer's
-own tolerance, and shows the first one that matches. ``with_mistakes`` builds them and drops a
-mistake that coincides with the right answer (or with an earlier mistake) for that variant, so a
-message is never shown for an answer that is right.
+names it; ``helpers.grading.mistakes.with_mistakes`` builds them. A ``Check`` is one independent
+verification of a variant (what was compared, whether it passed, by how much).
 """
 from __future__ import annotations
 
-import json
 import math
-from dataclasses import asdict, dataclass, field, replace
-from typing import Any, Callable, Literal, Protocol, Sequence
+from dataclasses import asdict, dataclass
+from typing import Callable, Literal, Sequence
 
 import numpy as np
 import sympy as sp
 
+
 KINDS = ("number", "vector", "expression")
+
+
 #: How many sample points an expression answer stores.
 N_POINTS = 5
-#: How many draws a family may reject before ``generate`` gives up on a seed.
-MAX_DRAWS = 200
 
 
 @dataclass(frozen=True)
@@ -103,105 +100,6 @@ class Check:
     bound: float | None = None
 
 
-@dataclass
-class Variant:
-    family: str                    # "ex1" ... "ex4"
-    seed: int
-    title: str
-    data: dict[str, Any]           # statement data, JSON-able, SI units
-    statement: str                 # Markdown with $...$ / $$...$$ math (MyST-compatible), no solution in it
-    solution: str                  # Markdown: the worked solution
-    answers: tuple[Answer, ...]
-    checks: tuple[Check, ...]
-    draw_figure: Callable | None = field(default=None, repr=False, compare=False)  # draw_figure(fig) -> None
-
-    @property
-    def verified(self) -> bool:
-        return bool(self.checks) and all(c.passed for c in self.checks)
-
-    def to_json(self) -> dict:
-        return {"family": self.family, "seed": self.seed, "title": self.title, "data": self.data,
-                "answers": [a.to_json() for a in self.answers],
-                "checks": [asdict(c) for c in self.checks]}
-
-    def dumps(self) -> str:
-        """Canonical JSON text (sorted keys, fixed float format): the same seed gives the same bytes."""
-        return json.dumps(self.to_json(), sort_keys=True, indent=1, ensure_ascii=False) + "\n"
-
-
-class Family(Protocol):
-    key: str                       # "ex1" ...
-    title: str
-
-    def draw(self, rng: np.random.Generator) -> Any: ...
-    def reject(self, params: Any) -> str | None: ...     # a reason when the draw is degenerate, else None
-    def solve(self, params: Any) -> Any: ...
-    def verify(self, params: Any, solution: Any) -> Sequence[Check]: ...
-    def variant(self, seed: int, params: Any, solution: Any, checks: Sequence[Check]) -> Variant: ...
-
-
-@dataclass(frozen=True)
-class FamilyOf:
-    """A ``Family`` made of a module's five functions, for a family written as functions (ex6, ex8)."""
-    key: str
-    title: str
-    draw: Callable[[np.random.Generator], Any]
-    reject: Callable[[Any], str | None]
-    solve: Callable[[Any], Any]
-    verify: Callable[[Any, Any], Sequence[Check]]
-    variant: Callable[[int, Any, Any, Sequence[Check]], Variant]
-
-
-class UnverifiedVariant(RuntimeError):
-    """A variant whose independent check failed: it is never shown."""
-
-
-def seed_value(seed) -> int:
-    """The seed as a non-negative int (``ValueError`` naming it otherwise)."""
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
-        try:
-            seed = int(str(seed), 10)
-        except ValueError:
-            raise ValueError(f"seed must be a non-negative integer, got {seed!r}") from None
-    if seed < 0:
-        raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
-    return int(seed)
-
-
-def generate(name: str, seed) -> Variant:
-    """Draw, solve and verify one variant of family ``name`` from ``seed`` (deterministic).
-
-    Degenerate draws are redrawn from the same generator, so a seed always gives the same variant.
-    """
-    from helpers.practice.families import family
-
-    fam, seed = family(name), seed_value(seed)
-    return run(fam, seed, np.random.default_rng(seed))
-
-
-def run(fam: Family, seed: int, rng: np.random.Generator | None = None, params=None) -> Variant:
-    """The pipeline for given ``params`` (the exam's own data) or for draws from ``rng``."""
-    if params is None:
-        for _ in range(MAX_DRAWS):
-            params = fam.draw(rng)
-            if fam.reject(params) is None:
-                break
-        else:
-            raise RuntimeError(f"family {fam.key}: no well-posed draw in {MAX_DRAWS} tries for seed {seed}")
-    elif (reason := fam.reject(params)) is not None:
-        raise ValueError(f"params: {reason}")
-    solution = fam.solve(params)
-    checks = tuple(fam.verify(params, solution))
-    v = fam.variant(seed, params, solution, checks)
-    if not v.verified:
-        failed = "; ".join(f"{c.name}: {c.detail}" for c in checks if not c.passed) or "no check ran"
-        raise UnverifiedVariant(f"{fam.key} seed {seed}: {failed}")
-    return v
-
-
-# ---------------------------------------------------------------------------------------------------
-# Answers from library results
-# ---------------------------------------------------------------------------------------------------
 #: A float coefficient at most this fraction of the expression's largest number (or of 1) is rounding noise.
 NOISE = 1e-12
 
@@ -280,62 +178,6 @@ def expression_answer(name: str, label: str, expr: sp.Expr, rng: np.random.Gener
     return Answer(name, label, "expression", unit, expression=plain(expr),
                   variables=tuple(s.name for s in symbols), points=points, values=values,
                   rtol=rtol, atol=atol, note=note)
-
-
-def _close(a: Sequence[float], b: Sequence[float], answer: Answer) -> bool:
-    """Every entry of ``a`` within the answer's tolerance of ``b``: |a - b| <= atol + rtol |b|."""
-    return len(a) == len(b) and all(abs(x - y) <= answer.atol + answer.rtol * abs(y) for x, y in zip(a, b))
-
-
-def with_mistakes(answer: Answer, *mistakes: tuple[str, str, Any]) -> Answer:
-    """``answer`` with its typical mistakes, each given as ``(name, message, wrong)``.
-
-    ``wrong`` is what the mistake gives: a number or an array for a number or vector answer (a matrix
-    in its own shape), a sympy expression in the answer's variables for an expression answer (it is
-    evaluated at the answer's sample points). A mistake whose values coincide with the right answer's,
-    or with those of a mistake kept before it, under the answer's tolerance, is dropped for this
-    variant: it could never be told apart, so its message would be shown for a right answer. So is a
-    number or vector mistake that the checker would read as right when typed in full or to 3 significant
-    digits (``check.reads_as_right``): the digit rule accepts the right value rounded to its last digit,
-    within one unit, so a mistake that close is one no student can be caught making.
-    """
-    right = (answer.values if answer.kind == "expression"
-             else answer.value if isinstance(answer.value, tuple) else (answer.value,))
-    kept: list[Mistake] = list(answer.mistakes)
-    seen = [tuple(m.values) if answer.kind == "expression"
-            else m.value if isinstance(m.value, tuple) else (m.value,) for m in kept]
-    for name, message, wrong in mistakes:
-        if any(m.name == name for m in kept):
-            raise ValueError(f"answer {answer.name!r}: mistake {name!r} declared twice")
-        if answer.kind == "expression":
-            symbols = [sp.Symbol(v) for v in answer.variables]
-            expr = sp.sympify(wrong).subs({sp.Symbol(v, **a): sp.Symbol(v) for v in answer.variables
-                                           for a in ({"positive": True}, {"real": True})})
-            extra = expr.free_symbols - set(symbols)
-            if extra:
-                raise ValueError(f"answer {answer.name!r}: mistake {name!r} uses {sorted(map(str, extra))} "
-                                 "beyond the answer's variables")
-            f = sp.lambdify(symbols, expr, modules="math")
-            values = tuple(round(float(f(*(p[v] for v in answer.variables))), 12) for p in answer.points)
-            entries, mistake = values, Mistake(name, message, values=values)
-        else:
-            array = np.asarray(wrong, dtype=float).reshape(-1)
-            entries = tuple(round(float(x), 12) for x in array)
-            if len(entries) != len(right):
-                raise ValueError(f"answer {answer.name!r}: mistake {name!r} has {len(entries)} entries, "
-                                 f"the answer {len(right)}")
-            mistake = Mistake(name, message, value=entries if answer.kind == "vector" else entries[0])
-        if not all(math.isfinite(x) for x in entries):
-            raise ValueError(f"answer {answer.name!r}: mistake {name!r} is not finite")
-        if _close(entries, right, answer) or any(_close(entries, s, answer) for s in seen):
-            continue
-        if answer.kind != "expression":
-            from helpers.practice.check import reads_as_right  # check reads Answer: imported here, not above
-            if reads_as_right(answer, entries):
-                continue
-        kept.append(mistake)
-        seen.append(entries)
-    return replace(answer, mistakes=tuple(kept))
 
 
 def worst_at_points(answers: Sequence[Answer], reference: Callable[[str, dict], float]) -> tuple[float, str, int]:

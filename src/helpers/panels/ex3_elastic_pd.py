@@ -1,4 +1,4 @@
-"""Exercise 3 slider panel: K_P, K_D, the joint stiffness K and theta_d -> a short simulation of motor PD.
+"""The panel of ``notebooks/ex3_elastic_pd.ipynb``: K_P, K_D, the joint stiffness K and theta_d -> a short simulation of motor PD.
 
 ``compute`` runs only lambdified numbers (``ElasticSimulator``, built once); ``draw`` plots q, theta
 and V(t); ``readout`` gives the settling time. Every gain is a scalar times the identity.
@@ -15,14 +15,9 @@ from matplotlib.ticker import LogLocator, MaxNLocator, NullLocator
 
 from helpers.robots.elastic import planar_2r_elastic
 from helpers.control.elastic_sim import ElasticSimulator, Trajectory, settling_time, simulate, simulate_lsoda
+from helpers.exams.june2024.ex3 import ELASTIC, LINKS
 from helpers.ui.panel import Panel, persistent_draw, stepped
 
-# The planar 2R of the notebook (SI units): link lengths, CoM distances, masses, inertias about the
-# CoM, joint stiffness and motor inertias.
-LINKS = dict(l1=0.5, l2=0.4, d1=0.25, d2=0.2, m1=2.0, m2=1.5, I1=0.04, I2=0.02)
-ELASTIC = dict(k1=50.0, k2=30.0, B_m1=0.2, B_m2=0.1)
-EXAMPLE = {**LINKS, **ELASTIC}
-GAINS = dict(K_P=(20.0, 15.0), K_D=(5.0, 3.0))
 SETTLING_BAND = 0.02  # of the largest step max_i |theta_di - theta_i(0)|
 PANEL_HORIZON = 4.0
 

@@ -2,7 +2,7 @@
 
 ``PracticePanel`` shows a family selector, a seed control and a "new variant" button; the variant's
 statement (Markdown with math), its figure, and one field per asked quantity. Each typed answer is
-checked by ``helpers.practice.check`` (a whitelist parser, never ``eval``), with the same feedback
+checked by ``helpers.grading.check`` (a whitelist parser, never ``eval``), with the same feedback
 texts as the practice pages of the book. The callbacks (``show``, ``new_variant``, ``check_field``)
 are plain methods, tested without a kernel (tests/test_practice_notebook.py).
 """
@@ -14,12 +14,14 @@ from importlib import import_module
 from typing import Callable
 
 import ipywidgets as w
-from helpers.practice.check import Feedback, check
-from helpers.practice.families import MODULES
-from helpers.practice.pages import FIGURE_DPI, answer_hint, figure_alt
-from helpers.practice.render import markdown_html
-from helpers.practice.pages import SEEDS
-from helpers.practice.variant import Answer, Variant, generate, run
+from helpers.grading.check import Feedback, check
+from helpers.exercises import MODULES
+from helpers.publish.pages import FIGURE_DPI, answer_hint, figure_alt
+from helpers.publish.render import markdown_html
+from helpers.publish.pages import SEEDS
+from helpers.exercises import generate
+from helpers.exercises.variant import Variant
+from helpers.grading.answer import Answer
 
 DEMO = "demo"
 #: The seed a family opens with: its first practice page's (every family, ex5-ex8 too), 1 for the demo.
@@ -40,10 +42,9 @@ def available_families() -> list[str]:
 
 def make_variant(key: str, seed: int) -> Variant:
     if key == DEMO:
-        import numpy as np
+        from helpers.exercises.demo import demo_variant
 
-        from helpers.practice.families.demo import FAMILY
-        return run(FAMILY, seed, np.random.default_rng(seed))
+        return demo_variant(seed)
     return generate(key, seed)
 
 

@@ -29,12 +29,13 @@ import sympy as sp
 from sympy.simplify.fu import TR8, TR10i
 
 from helpers.control.elastic_pd import (PDGains, V_dot_residual_polynomial, damping_power, equilibria, lyapunov,
-                                        lyapunov_gravity)
+                                        lyapunov_gravity, minimum_stiffness, slowest_rate)
 from helpers.control.elastic_sim import (ElasticSimulator, gravity_compensated_reference, gravity_equilibrium,
                                          gravity_gain_margin, simulate)
-from helpers.practice.families._markdown import diag, num, pi_row, row, wrap_plain
-from helpers.practice.variant import (Check, Variant, expression_answer, number_answer, plain, vector_answer,
-                                      with_mistakes)
+from helpers.exercises.wording import diag, num, pi_row, row, wrap_plain
+from helpers.exercises.variant import Variant
+from helpers.grading.answer import Check, expression_answer, number_answer, plain, vector_answer
+from helpers.grading.mistakes import with_mistakes
 from helpers.robots.elastic import planar_elastic
 from helpers.ui.latex import split_lines
 
@@ -183,19 +184,6 @@ def display_lyapunov(params: Params, numbers: dict, u_0) -> sp.Expr:
     return V
 
 
-def minimum_stiffness(alpha: float, K_P) -> float:
-    """The smallest k with lambda_min([[k I, -k I], [-k I, k I + K_P]]) >= alpha (K_P diagonal, min K_P > 2 alpha).
-
-    A is a direct sum of 2x2 blocks [[k, -k], [-k, k + k_Pi]] with smallest eigenvalue
-    (2k + k_Pi - sqrt(4k^2 + k_Pi^2))/2, increasing in k towards k_Pi/2; it equals alpha at
-    k = alpha (k_Pi - alpha)/(k_Pi - 2 alpha). The bound is the largest of these over the joints.
-    """
-    K_P = np.asarray(K_P, dtype=float)
-    if np.any(K_P <= 2 * alpha):
-        raise ValueError(f"K_P needs every entry > 2 alpha = {2 * alpha:.4g} for a stiffness bound, got {K_P}")
-    return float(np.max(alpha * (K_P - alpha) / (K_P - 2 * alpha)))
-
-
 def _loop(params: Params, solution_theta_d, u_0):
     _, sim, _, _, _ = model(params.n, params.gravity)
     return sim.closed_loop(params.values(), params.K_P, params.K_D, solution_theta_d,
@@ -205,17 +193,6 @@ def _loop(params: Params, solution_theta_d, u_0):
 def _rest_state(q_e, theta_e) -> np.ndarray:
     n = len(q_e)
     return np.concatenate([q_e, theta_e, np.zeros(2 * n)])
-
-
-def slowest_rate(loop, x_e, h: float = 1e-6) -> float:
-    """min over the eigenvalues lambda of df/dx(x_e) (central differences) of -Re(lambda): the slowest decay rate."""
-    x_e = np.asarray(x_e, dtype=float)
-    columns = []
-    for i in range(x_e.size):
-        e = np.zeros_like(x_e)
-        e[i] = h
-        columns.append((loop.rhs(0.0, x_e + e) - loop.rhs(0.0, x_e - e)) / (2 * h))
-    return float(np.min(-np.linalg.eigvals(np.stack(columns, axis=1)).real))
 
 
 @lru_cache(maxsize=8)
@@ -261,188 +238,189 @@ def closed_loop_run(params: Params):
 # ---------------------------------------------------------------------------------------------------
 # The family
 # ---------------------------------------------------------------------------------------------------
-class ElasticFamily:
-    key = "ex3"
-    title = "Regulation of a robot with elastic joints by PD on the motors"
+KEY = "ex3"
+TITLE = "Regulation of a robot with elastic joints by PD on the motors"
 
-    def draw(self, rng: np.random.Generator) -> Params:
-        n = int(rng.integers(1, 4))
-        gravity = bool(rng.random() < 2 / 3)
-        law = str(rng.choice(LAWS)) if gravity else "PD"
-        l = tuple(float(x) / 10 for x in rng.integers(3, 11, n))
-        d = tuple(round(li * float(rng.integers(3, 8)) / 10, 3) for li in l)
-        m = tuple(float(x) / 2 for x in rng.integers(1, 9, n))
-        I = tuple(round(mi * li**2 / 12, 4) for mi, li in zip(m, l))
-        q_d = tuple(float(np.pi / 12 * x) for x in rng.integers(-6, 7, n))
-        # Motor inertias comparable to the link inertias seen by each joint in the stretched pose, M_ii(0).
-        links = model(n, gravity)[0].links
-        values = Params(n, gravity, law, l, d, m, I, (1.0,) * n, (1.0,) * n, (1.0,) * n, (1.0,) * n, q_d).values()
-        M_0 = np.diag(links.M_num(np.zeros(n), {s: values[s.name] for s in links.params}))
-        B_m = tuple(float(max(0.01, round(Mi * rng.uniform(0.3, 1.0), 2))) for Mi in M_0)
-        if gravity:
-            provisional = Params(n, True, law, l, d, m, I, (1.0,) * n, B_m, (1.0,) * n, (1.0,) * n, q_d)
-            alpha = gravity_bound(provisional)
-            K_P = tuple(float(round(alpha * rng.uniform(3.0, 6.0))) for _ in range(n))
-            k = float(round(minimum_stiffness(alpha, K_P) * rng.uniform(3.0, 8.0), -1))
-            K = (k,) * n
-        else:
-            K = tuple(float(x) for x in 10 * rng.integers(10, 51, n))
-            K_P = tuple(float(x) for x in 5 * rng.integers(2, 21, n))
-        # K_D near critical damping of each joint taken alone: link M_ii(q_d) + motor B_mi on the springs K, K_P in series.
-        M_ii = np.diag(links.M_num(q_d, {s: values[s.name] for s in links.params}))
-        K_series = np.array(K) * np.array(K_P) / (np.array(K) + np.array(K_P))
-        zeta = rng.uniform(0.6, 1.2, n)
-        K_D = tuple(float(max(1, round(x))) for x in 2 * zeta * np.sqrt(K_series * (M_ii + np.array(B_m))))
-        return Params(n, gravity, law, l, d, m, I, K, B_m, K_P, K_D, q_d)
 
-    def reject(self, params: Params) -> str | None:
-        if params.law not in LAWS or (params.law == "PD+g" and not params.gravity):
-            return f"law {params.law!r} needs gravity" if params.law in LAWS else f"unknown law {params.law!r}"
-        for name in ("l", "d", "m", "I", "K", "B_m", "K_P", "K_D"):
-            v = getattr(params, name)
-            if len(v) != params.n or min(v) <= 0:
-                return f"{name} needs {params.n} positive entries, got {v}"
-        if any(di > li for di, li in zip(params.d, params.l)):
-            return "a centre of mass beyond its link"
-        if params.gravity:
-            alpha = gravity_bound(params)
-            lam, _ = gravity_gain_margin(model(params.n, True)[1], params.values(), params.K_P, n_grid=5)
-            if lam < UNIQUENESS_MARGIN * alpha:
-                return f"lambda_min(A) = {lam:.3g} < {UNIQUENESS_MARGIN} alpha = {UNIQUENESS_MARGIN * alpha:.3g}"
-        try:
-            rate = linear_rate(params)
-            if not SETTLE_RATES / rate <= T_MAX:
-                return f"too slow to settle in {T_MAX:g} s: slowest linear decay rate {rate:.3g} 1/s"
-            run = closed_loop_run(params)
-        except ValueError as err:
-            return f"the closed loop fails: {err}"
-        theta_d, u_0, q_e, theta_e = _equilibrium(params)
-        distance = float(np.max(np.abs(run.x[-1] - _rest_state(q_e, theta_e))))
-        if not distance <= CONVERGED_TOL * max(1.0, float(np.max(np.abs(_rest_state(q_e, theta_e))))):
-            return f"the nonlinear transient does not settle within {horizon(params):.2f} s (distance {distance:.1e})"
-        return None
+def draw(rng: np.random.Generator) -> Params:
+    n = int(rng.integers(1, 4))
+    gravity = bool(rng.random() < 2 / 3)
+    law = str(rng.choice(LAWS)) if gravity else "PD"
+    l = tuple(float(x) / 10 for x in rng.integers(3, 11, n))
+    d = tuple(round(li * float(rng.integers(3, 8)) / 10, 3) for li in l)
+    m = tuple(float(x) / 2 for x in rng.integers(1, 9, n))
+    I = tuple(round(mi * li**2 / 12, 4) for mi, li in zip(m, l))
+    q_d = tuple(float(np.pi / 12 * x) for x in rng.integers(-6, 7, n))
+    # Motor inertias comparable to the link inertias seen by each joint in the stretched pose, M_ii(0).
+    links = model(n, gravity)[0].links
+    values = Params(n, gravity, law, l, d, m, I, (1.0,) * n, (1.0,) * n, (1.0,) * n, (1.0,) * n, q_d).values()
+    M_0 = np.diag(links.M_num(np.zeros(n), {s: values[s.name] for s in links.params}))
+    B_m = tuple(float(max(0.01, round(Mi * rng.uniform(0.3, 1.0), 2))) for Mi in M_0)
+    if gravity:
+        provisional = Params(n, True, law, l, d, m, I, (1.0,) * n, B_m, (1.0,) * n, (1.0,) * n, q_d)
+        alpha = gravity_bound(provisional)
+        K_P = tuple(float(round(alpha * rng.uniform(3.0, 6.0))) for _ in range(n))
+        k = float(round(minimum_stiffness(alpha, K_P) * rng.uniform(3.0, 8.0), -1))
+        K = (k,) * n
+    else:
+        K = tuple(float(x) for x in 10 * rng.integers(10, 51, n))
+        K_P = tuple(float(x) for x in 5 * rng.integers(2, 21, n))
+    # K_D near critical damping of each joint taken alone: link M_ii(q_d) + motor B_mi on the springs K, K_P in series.
+    M_ii = np.diag(links.M_num(q_d, {s: values[s.name] for s in links.params}))
+    K_series = np.array(K) * np.array(K_P) / (np.array(K) + np.array(K_P))
+    zeta = rng.uniform(0.6, 1.2, n)
+    K_D = tuple(float(max(1, round(x))) for x in 2 * zeta * np.sqrt(K_series * (M_ii + np.array(B_m))))
+    return Params(n, gravity, law, l, d, m, I, K, B_m, K_P, K_D, q_d)
 
-    def solve(self, params: Params) -> Solution:
-        n = params.n
-        robot, sim, gains, u_0_sym, _ = model(n, params.gravity)
-        theta_d, u_0, q_e, theta_e = _equilibrium(params)
-        numbers = {**{s: exact(params.values()[s.name]) for s in robot.params if s.name != "g0"},
-                   **dict(zip(gains.K_P.diagonal(), map(exact, params.K_P))),
-                   **dict(zip(gains.K_D.diagonal(), map(exact, params.K_D))),
-                   **dict(zip(gains.theta_d, map(short_float, theta_d))),
-                   **dict(zip(u_0_sym, map(short_float, u_0)))}
-        if params.gravity:
-            numbers[sp.Symbol("g0", positive=True)] = exact(G0)
-        V_unshifted = display_lyapunov(params, numbers, u_0)
-        at_rest = dict(zip(robot.state, _rest_state(q_e, theta_e)))
-        V_rest = float(V_unshifted.xreplace({s: sp.Float(x, 30) for s, x in at_rest.items()}).evalf(30))
-        shift = short_float(V_rest) if params.gravity else sp.Integer(0)
-        V = V_unshifted - shift
-        V_dot = damping_power(robot, gains).xreplace(numbers)
-        sol = Solution(theta_d, u_0, q_e, theta_e, q_e - np.array(params.q_d), V, V_dot)
-        if params.gravity:
-            sol.alpha = gravity_bound(params)
-            sol.k_min = minimum_stiffness(sol.alpha, params.K_P)
-            sol.lambda_min, _ = gravity_gain_margin(sim, params.values(), params.K_P, n_grid=5)
-        sol.t_final = horizon(params)
-        sol.wrong = mistakes(params, sol, numbers, V_unshifted, shift)
-        return sol
 
-    def verify(self, params: Params, solution: Solution) -> list[Check]:
-        n = params.n
-        robot, sim, _, _, _ = model(n, params.gravity)
-        checks = []
-        residual = V_dot_identity(n, params.gravity, params.law)
-        checks.append(Check("Vdot = -theta_dot^T K_D theta_dot (sympy, symbolic data)", residual == 0,
-                            f"Vdot + theta_dot^T K_D theta_dot = {residual} for the {n}-link arm"
-                            f"{' under gravity' if params.gravity else ''}, law {params.law}"))
-        loop = _loop(params, solution.theta_d, solution.u_0)
-        x_e = _rest_state(solution.q_e, solution.theta_e)
-        rest = float(np.max(np.abs(loop.rhs(0.0, x_e))))
-        checks.append(Check("x_e is a rest point: f(x_e) = 0", rest <= REST_TOL,
-                            f"max |f(x_e)| = {rest:.1e} (bound {REST_TOL:.0e})", rest, REST_TOL))
-        run, t_final, rate = closed_loop_run(params), horizon(params), linear_rate(params)
-        distance = float(np.max(np.abs(run.x[-1] - x_e)))
-        start = float(np.max(np.abs(run.x[0] - x_e)))
-        bound = CONVERGED_TOL * max(1.0, start)
-        checks.append(Check("simulation converges to x_e", distance <= bound,
-                            f"solve_ivp (LSODA) from rest at q = theta = 0 over {t_final:.2f} s (slowest linear rate "
-                            f"{rate:.3g} 1/s): max |x(T) - x_e| = {distance:.1e} (bound {bound:.0e})", distance, bound))
-        increase = float(np.max(np.diff(run.V)))
-        bound = V_INCREASE_TOL * max(1.0, float(np.max(np.abs(run.V))))
-        checks.append(Check("V non-increasing along the simulation", increase <= bound,
-                            f"max V(t_k+1) - V(t_k) = {increase:.1e} over {run.t.size} samples (bound {bound:.0e})",
-                            increase, bound))
-        # The V answer (numbers substituted before lambdify) against the simulator's V (after), shifted alike.
-        symbols = robot.state
-        f = sp.lambdify(symbols, solution.V, "math")
-        rng = np.random.default_rng(0)
-        states = rng.uniform(-np.pi, np.pi, (200, 4 * n))
-        ours = np.array([f(*x) for x in states])
-        library = loop.V(states) - loop.V(x_e)
-        gap = float(np.max(np.abs(ours - library)))
-        bound = 1e-8 * max(1.0, float(np.max(np.abs(library))))
-        checks.append(Check("V answer vs the simulator's V - V(x_e), at 200 random states", gap <= bound,
-                            f"max difference {gap:.1e} (bound {bound:.0e}); min V = {ours.min():.3g} (>= 0: "
-                            f"{bool(ours.min() >= -bound)}), V(x_e) = {f(*x_e):.1e}", gap, bound))
-        checks.append(Check("V >= 0 at the 200 states, V(x_e) = 0", bool(ours.min() >= -bound and abs(f(*x_e)) <= bound),
-                            f"min V = {ours.min():.3g}, V(x_e) = {f(*x_e):.1e}"))
-        size = len(plain(solution.V))
-        checks.append(Check("V fits an exam answer", size <= MAX_EXPRESSION_CHARS,
-                            f"{size} characters in plain syntax (bound {MAX_EXPRESSION_CHARS})", float(size),
-                            float(MAX_EXPRESSION_CHARS)))
-        if params.gravity:
-            lam, alpha_grid = gravity_gain_margin(sim, params.values(), params.K_P, n_grid=41 if n == 3 else 121)
-            gap = abs(alpha_grid - solution.alpha)
-            checks.append(Check("alpha vs the grid search of max ||dg/dq||", gap <= 1e-9 * solution.alpha,
-                                f"grid max {alpha_grid:.6g}, upright-pose value {solution.alpha:.6g}", gap, 1e-9 * solution.alpha))
-            at_k_min = {**params.values(), **{f"k{i}": solution.k_min for i in range(1, n + 1)}}
-            lam_min, _ = gravity_gain_margin(sim, at_k_min, params.K_P, n_grid=5)
-            gap = abs(lam_min - solution.alpha)
-            checks.append(Check("lambda_min(A) = alpha at K = k_min I", gap <= 1e-9 * solution.alpha,
-                                f"lambda_min(A(k_min)) = {lam_min:.9g}, alpha = {solution.alpha:.9g}; with the data "
-                                f"lambda_min(A) = {lam:.6g} > alpha", gap, 1e-9 * solution.alpha))
-        return checks
+def reject(params: Params) -> str | None:
+    if params.law not in LAWS or (params.law == "PD+g" and not params.gravity):
+        return f"law {params.law!r} needs gravity" if params.law in LAWS else f"unknown law {params.law!r}"
+    for name in ("l", "d", "m", "I", "K", "B_m", "K_P", "K_D"):
+        v = getattr(params, name)
+        if len(v) != params.n or min(v) <= 0:
+            return f"{name} needs {params.n} positive entries, got {v}"
+    if any(di > li for di, li in zip(params.d, params.l)):
+        return "a centre of mass beyond its link"
+    if params.gravity:
+        alpha = gravity_bound(params)
+        lam, _ = gravity_gain_margin(model(params.n, True)[1], params.values(), params.K_P, n_grid=5)
+        if lam < UNIQUENESS_MARGIN * alpha:
+            return f"lambda_min(A) = {lam:.3g} < {UNIQUENESS_MARGIN} alpha = {UNIQUENESS_MARGIN * alpha:.3g}"
+    try:
+        rate = linear_rate(params)
+        if not SETTLE_RATES / rate <= T_MAX:
+            return f"too slow to settle in {T_MAX:g} s: slowest linear decay rate {rate:.3g} 1/s"
+        run = closed_loop_run(params)
+    except ValueError as err:
+        return f"the closed loop fails: {err}"
+    theta_d, u_0, q_e, theta_e = _equilibrium(params)
+    distance = float(np.max(np.abs(run.x[-1] - _rest_state(q_e, theta_e))))
+    if not distance <= CONVERGED_TOL * max(1.0, float(np.max(np.abs(_rest_state(q_e, theta_e))))):
+        return f"the nonlinear transient does not settle within {horizon(params):.2f} s (distance {distance:.1e})"
+    return None
 
-    def variant(self, seed: int, params: Params, solution: Solution, checks) -> Variant:
-        n = params.n
-        robot = model(n, params.gravity)[0]
-        rng = np.random.default_rng([seed, 3])
-        data = {
-            "n": n, "gravity": params.gravity, "g0": G0 if params.gravity else 0.0, "law": params.law,
-            "link_lengths": list(params.l), "com_distances": list(params.d), "masses": list(params.m),
-            "inertias": list(params.I), "K": list(params.K), "B_m": list(params.B_m), "K_P": list(params.K_P),
-            "K_D": list(params.K_D), "q_d": [round(x, 12) for x in params.q_d],
-        }
-        state = list(robot.state)
-        answers = [
-            vector_answer("q_e", r"\boldsymbol q_e", solution.q_e, "rad"),
-            vector_answer("theta_e", r"\boldsymbol\theta_e", solution.theta_e, "rad"),
-            vector_answer("sag", r"\boldsymbol q_e - \boldsymbol q_d", solution.sag, "rad", atol=1e-4,
-                          note="zero when the link reaches q_d"),
-        ]
-        if params.law == "PD+g":
-            answers.append(vector_answer("u_0", r"\boldsymbol u_0 = \boldsymbol g(\boldsymbol q_d)", solution.u_0, "N m"))
+
+def solve(params: Params) -> Solution:
+    n = params.n
+    robot, sim, gains, u_0_sym, _ = model(n, params.gravity)
+    theta_d, u_0, q_e, theta_e = _equilibrium(params)
+    numbers = {**{s: exact(params.values()[s.name]) for s in robot.params if s.name != "g0"},
+               **dict(zip(gains.K_P.diagonal(), map(exact, params.K_P))),
+               **dict(zip(gains.K_D.diagonal(), map(exact, params.K_D))),
+               **dict(zip(gains.theta_d, map(short_float, theta_d))),
+               **dict(zip(u_0_sym, map(short_float, u_0)))}
+    if params.gravity:
+        numbers[sp.Symbol("g0", positive=True)] = exact(G0)
+    V_unshifted = display_lyapunov(params, numbers, u_0)
+    at_rest = dict(zip(robot.state, _rest_state(q_e, theta_e)))
+    V_rest = float(V_unshifted.xreplace({s: sp.Float(x, 30) for s, x in at_rest.items()}).evalf(30))
+    shift = short_float(V_rest) if params.gravity else sp.Integer(0)
+    V = V_unshifted - shift
+    V_dot = damping_power(robot, gains).xreplace(numbers)
+    sol = Solution(theta_d, u_0, q_e, theta_e, q_e - np.array(params.q_d), V, V_dot)
+    if params.gravity:
+        sol.alpha = gravity_bound(params)
+        sol.k_min = minimum_stiffness(sol.alpha, params.K_P)
+        sol.lambda_min, _ = gravity_gain_margin(sim, params.values(), params.K_P, n_grid=5)
+    sol.t_final = horizon(params)
+    sol.wrong = mistakes(params, sol, numbers, V_unshifted, shift)
+    return sol
+
+
+def verify(params: Params, solution: Solution) -> list[Check]:
+    n = params.n
+    robot, sim, _, _, _ = model(n, params.gravity)
+    checks = []
+    residual = V_dot_identity(n, params.gravity, params.law)
+    checks.append(Check("Vdot = -theta_dot^T K_D theta_dot (sympy, symbolic data)", residual == 0,
+                        f"Vdot + theta_dot^T K_D theta_dot = {residual} for the {n}-link arm"
+                        f"{' under gravity' if params.gravity else ''}, law {params.law}"))
+    loop = _loop(params, solution.theta_d, solution.u_0)
+    x_e = _rest_state(solution.q_e, solution.theta_e)
+    rest = float(np.max(np.abs(loop.rhs(0.0, x_e))))
+    checks.append(Check("x_e is a rest point: f(x_e) = 0", rest <= REST_TOL,
+                        f"max |f(x_e)| = {rest:.1e} (bound {REST_TOL:.0e})", rest, REST_TOL))
+    run, t_final, rate = closed_loop_run(params), horizon(params), linear_rate(params)
+    distance = float(np.max(np.abs(run.x[-1] - x_e)))
+    start = float(np.max(np.abs(run.x[0] - x_e)))
+    bound = CONVERGED_TOL * max(1.0, start)
+    checks.append(Check("simulation converges to x_e", distance <= bound,
+                        f"solve_ivp (LSODA) from rest at q = theta = 0 over {t_final:.2f} s (slowest linear rate "
+                        f"{rate:.3g} 1/s): max |x(T) - x_e| = {distance:.1e} (bound {bound:.0e})", distance, bound))
+    increase = float(np.max(np.diff(run.V)))
+    bound = V_INCREASE_TOL * max(1.0, float(np.max(np.abs(run.V))))
+    checks.append(Check("V non-increasing along the simulation", increase <= bound,
+                        f"max V(t_k+1) - V(t_k) = {increase:.1e} over {run.t.size} samples (bound {bound:.0e})",
+                        increase, bound))
+    # The V answer (numbers substituted before lambdify) against the simulator's V (after), shifted alike.
+    symbols = robot.state
+    f = sp.lambdify(symbols, solution.V, "math")
+    rng = np.random.default_rng(0)
+    states = rng.uniform(-np.pi, np.pi, (200, 4 * n))
+    ours = np.array([f(*x) for x in states])
+    library = loop.V(states) - loop.V(x_e)
+    gap = float(np.max(np.abs(ours - library)))
+    bound = 1e-8 * max(1.0, float(np.max(np.abs(library))))
+    checks.append(Check("V answer vs the simulator's V - V(x_e), at 200 random states", gap <= bound,
+                        f"max difference {gap:.1e} (bound {bound:.0e}); min V = {ours.min():.3g} (>= 0: "
+                        f"{bool(ours.min() >= -bound)}), V(x_e) = {f(*x_e):.1e}", gap, bound))
+    checks.append(Check("V >= 0 at the 200 states, V(x_e) = 0", bool(ours.min() >= -bound and abs(f(*x_e)) <= bound),
+                        f"min V = {ours.min():.3g}, V(x_e) = {f(*x_e):.1e}"))
+    size = len(plain(solution.V))
+    checks.append(Check("V fits an exam answer", size <= MAX_EXPRESSION_CHARS,
+                        f"{size} characters in plain syntax (bound {MAX_EXPRESSION_CHARS})", float(size),
+                        float(MAX_EXPRESSION_CHARS)))
+    if params.gravity:
+        lam, alpha_grid = gravity_gain_margin(sim, params.values(), params.K_P, n_grid=41 if n == 3 else 121)
+        gap = abs(alpha_grid - solution.alpha)
+        checks.append(Check("alpha vs the grid search of max ||dg/dq||", gap <= 1e-9 * solution.alpha,
+                            f"grid max {alpha_grid:.6g}, upright-pose value {solution.alpha:.6g}", gap, 1e-9 * solution.alpha))
+        at_k_min = {**params.values(), **{f"k{i}": solution.k_min for i in range(1, n + 1)}}
+        lam_min, _ = gravity_gain_margin(sim, at_k_min, params.K_P, n_grid=5)
+        gap = abs(lam_min - solution.alpha)
+        checks.append(Check("lambda_min(A) = alpha at K = k_min I", gap <= 1e-9 * solution.alpha,
+                            f"lambda_min(A(k_min)) = {lam_min:.9g}, alpha = {solution.alpha:.9g}; with the data "
+                            f"lambda_min(A) = {lam:.6g} > alpha", gap, 1e-9 * solution.alpha))
+    return checks
+
+
+def variant(seed: int, params: Params, solution: Solution, checks) -> Variant:
+    n = params.n
+    robot = model(n, params.gravity)[0]
+    rng = np.random.default_rng([seed, 3])
+    data = {
+        "n": n, "gravity": params.gravity, "g0": G0 if params.gravity else 0.0, "law": params.law,
+        "link_lengths": list(params.l), "com_distances": list(params.d), "masses": list(params.m),
+        "inertias": list(params.I), "K": list(params.K), "B_m": list(params.B_m), "K_P": list(params.K_P),
+        "K_D": list(params.K_D), "q_d": [round(x, 12) for x in params.q_d],
+    }
+    state = list(robot.state)
+    answers = [
+        vector_answer("q_e", r"\boldsymbol q_e", solution.q_e, "rad"),
+        vector_answer("theta_e", r"\boldsymbol\theta_e", solution.theta_e, "rad"),
+        vector_answer("sag", r"\boldsymbol q_e - \boldsymbol q_d", solution.sag, "rad", atol=1e-4,
+                      note="zero when the link reaches q_d"),
+    ]
+    if params.law == "PD+g":
+        answers.append(vector_answer("u_0", r"\boldsymbol u_0 = \boldsymbol g(\boldsymbol q_d)", solution.u_0, "N m"))
+    answers += [
+        expression_answer("V", r"V(\boldsymbol x)", solution.V, rng, "J", rtol=1e-6, atol=1e-6, variables=state,
+                          note="shifted so that V(x_e) = 0; q1dot (or dq1) is the rate of q1, not q_d"),
+        expression_answer("V_dot", r"\dot V(\boldsymbol x)", solution.V_dot, rng, "W", variables=state),
+    ]
+    if params.gravity:
         answers += [
-            expression_answer("V", r"V(\boldsymbol x)", solution.V, rng, "J", rtol=1e-6, atol=1e-6, variables=state,
-                              note="shifted so that V(x_e) = 0; q1dot (or dq1) is the rate of q1, not q_d"),
-            expression_answer("V_dot", r"\dot V(\boldsymbol x)", solution.V_dot, rng, "W", variables=state),
+            number_answer("alpha", r"\alpha = \max_{\boldsymbol q}\|\partial\boldsymbol g/\partial\boldsymbol q\|_2",
+                          solution.alpha, "N m/rad", note="the spectral norm (largest singular value)"),
+            number_answer("k_min", r"k_{\min}", solution.k_min, "N m/rad",
+                          note="the infimum: the condition holds for every k > k_min"),
         ]
-        if params.gravity:
-            answers += [
-                number_answer("alpha", r"\alpha = \max_{\boldsymbol q}\|\partial\boldsymbol g/\partial\boldsymbol q\|_2",
-                              solution.alpha, "N m/rad", note="the spectral norm (largest singular value)"),
-                number_answer("k_min", r"k_{\min}", solution.k_min, "N m/rad",
-                              note="the infimum: the condition holds for every k > k_min"),
-            ]
-        answers = [with_mistakes(a, *solution.wrong.get(a.name, ())) for a in answers]
-        figure = figure_of(params, solution)
-        data["figure_alt"] = figure.alt
-        return Variant(self.key, seed, variant_title(params), data, statement(params), solution_text(params, solution),
-                       tuple(answers), tuple(checks), draw_figure=figure)
-
-
-FAMILY = ElasticFamily()
+    answers = [with_mistakes(a, *solution.wrong.get(a.name, ())) for a in answers]
+    figure = figure_of(params, solution)
+    data["figure_alt"] = figure.alt
+    return Variant(KEY, seed, variant_title(params), data, statement(params), solution_text(params, solution),
+                   tuple(answers), tuple(checks), draw_figure=figure)
 
 
 # ---------------------------------------------------------------------------------------------------
@@ -708,8 +686,8 @@ def draw_figure(fig, params: Params, solution: Solution) -> None:
 
 def june2024_params() -> Params:
     """Exercise 3 of June 2024 with the numbers of its worked notebook: the planar 2R elastic robot without gravity
-    (``helpers.exams.june2024.ex3_panel``: links, K, B_m, K_P, K_D) under motor PD, theta_d = (pi/4, -pi/6)."""
-    from helpers.exams.june2024.ex3_panel import ELASTIC, GAINS, LINKS
+    (``helpers.panels.ex3_elastic_pd``: links, K, B_m, K_P, K_D) under motor PD, theta_d = (pi/4, -pi/6)."""
+    from helpers.exams.june2024.ex3 import ELASTIC, GAINS, LINKS
 
     pick = lambda prefix, source: tuple(float(source[f"{prefix}{i}"]) for i in (1, 2))  # noqa: E731
     return Params(2, False, "PD", pick("l", LINKS), pick("d", LINKS), pick("m", LINKS), pick("I", LINKS),
