@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from scipy.optimize import least_squares
 
-from helpers.robots import calibration as cal
+from helpers.estimation import calibration as cal
 from finite_differences import central_difference
 
 SETUPS = [cal.Setup(2), cal.Setup(3), cal.Setup(2, base_rotation=True), cal.Setup(2, base_translation=True),

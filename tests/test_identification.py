@@ -8,7 +8,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from helpers.robots import identification as idn
+from helpers.estimation import identification as idn
 
 PENDULUM = dict(m=(1.5,), d=(0.3,), I=(0.02,), l=(0.6,), g0=9.81)
 ARM = dict(m=(3.0, 2.0), d=(0.4, 0.3), I=(0.16, 0.06), l=(0.8, 0.6), g0=9.81)

@@ -4,6 +4,7 @@
   Christoffel, the minimal parametrization, Newton-Euler, code generation, planar kinematics, elastic
   joints, a catalog of robots and the Pinocchio cross-check;
 - ``helpers.control``: laws, simulators and residuals on top of the models;
+- ``helpers.estimation``: calibration and identification from measured data, beside control;
 - ``helpers.ui``: panels' machinery, drawings and LaTeX display (matplotlib and ipywidgets live only
   here and above);
 - ``helpers.grading``: the answer model (answers, tolerances, mistakes) and the checker of typed
