@@ -51,10 +51,13 @@ Step by step:
              = -s^T Y a_tilde - s^T (K_D + F_v) s + 1/2 s^T (Mdot - 2C) s + a_tilde^T Y^T s   by (i), (4);
   (iii) s^T (Mdot - 2C) s = 0 (skew-symmetry) and s^T Y a_tilde = a_tilde^T Y^T s (a scalar), so
         Vdot = -s^T (K_D + F_v) s, which is (5) (without friction: Vdot = -s^T K_D s).
-With the opposite sign in (4), or with a_tilde = a - a_hat and (4) unchanged, the two cross terms
-add instead of cancelling (the mistake ``mistake_update_sign``). Barbalat: V is bounded and
-non-increasing, Vddot is bounded on bounded references, so s -> 0 and e -> 0; a_hat -> a only when
-Y along the trajectory is persistently exciting (``adaptive_sim.excitation``).
+The other convention a_tilde' = a - a_hat gives the same V (a quadratic form in a_tilde) and the
+same law: then M sdot = +Y a_tilde' - ..., a_tilde'_dot = -a_hat_dot, and with (4) the cross terms
+cancel again; only the sign of (4) matters. With the opposite sign in (4) the two cross terms add,
+Vdot = -s^T (K_D + F_v) s - 2 s^T Y a_tilde (the mistake ``mistake_update_sign``).
+Barbalat: V is bounded and non-increasing, Vddot is bounded on bounded references, so s -> 0 and
+e -> 0; a_hat -> a only when Y along the trajectory is persistently exciting
+(``adaptive_sim.excitation``).
 
 ``V_dot_residual`` recomputes Vdot along the closed loop (0)-(4) symbolically (chain rule over
 q, qd, q_d, qd_d, a_hat) and returns Vdot + s^T (K_D + F_v) s, simplified: zero when (5) holds.
@@ -70,7 +73,6 @@ functions only.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from fractions import Fraction
 from functools import lru_cache
 from typing import Callable
 
