@@ -14,7 +14,6 @@ checks it against the rule of ``helpers.ui.panel.LIVE_UPDATE_MS`` (follow the dr
 from __future__ import annotations
 
 import argparse
-import ast
 import sys
 import time
 from pathlib import Path
@@ -29,20 +28,8 @@ UPDATES = 50
 
 
 def _ex1_panel():
-    """Exercise 1's panel is built in its notebook: run that cell (display() stubbed out)."""
-    import nbformat
-    import numpy as np  # noqa: F401  (the cell's namespace)
-
-    from helpers.exams.june2024 import ex1 as E
-
-    nb = nbformat.read(ROOT / "notebooks" / "ex1_moving_frames.ipynb", as_version=4)
-    cells = [c.source for c in nb.cells if c.cell_type == "code" and "Panel(" in c.source]
-    if not cells:
-        raise RuntimeError("no Panel(...) cell in notebooks/ex1_moving_frames.ipynb")
-    namespace = {"np": np, "E": E, "display": lambda *a, **k: None}
-    tree = ast.parse(cells[0])
-    exec(compile(tree, "ex1 panel cell", "exec"), namespace)
-    return namespace["panel"]
+    from helpers.panels.ex1_moving_frames import build_panel
+    return build_panel()
 
 
 def _ex2_task():

@@ -4,7 +4,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from helpers.exams.june2024 import ex4
-from helpers.panels import ex4_fault_residual as panel
+from helpers.panels import ex4_fault_residual as fault_panel
 from helpers.robots.pr_robot import PARAMS, d_c2, m1, m2, pr_model
 from helpers.exams.june2024.ex4 import VALUES
 from helpers.control.fault_sim import Fault, PDGravity, simulate
@@ -112,11 +112,11 @@ def test_bad_input_is_a_clear_value_error(step_fault):
     with pytest.raises(ValueError, match="fault shape"):
         Fault("square")
     with pytest.raises(ValueError, match="k1 must be positive"):
-        panel.compute(0.0, 2.0, 0.0, "step")
+        fault_panel.compute(0.0, 2.0, 0.0, "step")
 
 
 def test_panel_shows_r1_against_the_fault():
-    panel = panel.build_panel()
+    panel = fault_panel.build_panel()
     view = panel.update(k1=20.0, size=2.0, onset=0.5, shape="ramp")
     assert panel.error is None
     assert np.abs(view.r1 - view.theory).max() < 3e-3

@@ -17,12 +17,12 @@ import pytest
 from PIL import Image
 
 from helpers.panels import ex3_elastic_pd as ex3_panel
-from helpers.exams.june2024 import ex4 as ex4_fault
+from helpers.panels import ex4_fault_residual as ex4_fault
 from helpers.robots.codegen import compiler
 from helpers.control.elastic_sim import simulate
 from helpers.ui.panel import Panel, persistent_draw, stepped
 from helpers.robots.pr_robot import pr_model
-from helpers.exams.june2024.ex4 import VALUES
+from helpers.exams.june2024.ex4 import CONTROL, VALUES
 from helpers.control.fault_sim import Fault, simulate as simulate_dop853, simulate_lsoda
 
 needs_cc = pytest.mark.skipif(compiler() is None, reason="no C compiler: the fast paths fall back to the slow ones")
@@ -153,8 +153,8 @@ FAULTS = [Fault("step", 2.5, 0.3), Fault("ramp", -1.5, 0.4), Fault("sinusoid", 4
 @needs_cc
 @pytest.mark.parametrize("fault", FAULTS, ids=lambda f: f"{f.shape}-{f.size}-{f.onset}")
 def test_ex4_compiled_lsoda_simulation_matches_dop853(fault):
-    slow = simulate_dop853(pr_model(), VALUES, ex4_fault.CONTROL, fault, (0.0, 0.0), (0.0, 0.0), 3.0)
-    fast = simulate_lsoda(pr_model(), VALUES, ex4_fault.CONTROL, fault, (0.0, 0.0), (0.0, 0.0), 3.0)
+    slow = simulate_dop853(pr_model(), VALUES, CONTROL, fault, (0.0, 0.0), (0.0, 0.0), 3.0)
+    fast = simulate_lsoda(pr_model(), VALUES, CONTROL, fault, (0.0, 0.0), (0.0, 0.0), 3.0)
     np.testing.assert_array_equal(fast.t, slow.t)
     np.testing.assert_array_equal(fast.u_f, slow.u_f)
     np.testing.assert_allclose(fast.q, slow.q, rtol=0, atol=1e-8)

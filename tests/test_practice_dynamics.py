@@ -67,7 +67,7 @@ def test_same_seed_gives_identical_bytes_in_this_and_another_process():
     first = generate("ex1", 3).dumps()
     _clear_caches()
     assert generate("ex1", 3).dumps() == first
-    code = "from helpers.exercises.variant import generate; import sys; sys.stdout.write(generate('ex1', 3).dumps())"
+    code = "from helpers.exercises import generate; import sys; sys.stdout.write(generate('ex1', 3).dumps())"
     env = dict(os.environ, PYTHONHASHSEED="12345")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True).stdout
     assert out == first
@@ -106,8 +106,7 @@ def test_a_wrong_answer_fails_its_check():
     failed = [c for c in checks if not c.passed]
     assert [c.name for c in failed] == ["answers vs Pinocchio at their sample points"]
     assert "M22" in failed[0].detail
-    bad = D.DynamicsFamily()  # a family whose verification fails: run() must refuse the variant
-    bad.verify = lambda p, s: checks
+    bad = dataclasses.replace(Family.of(D), verify=lambda p, s: checks)  # a family whose verification fails: run() must refuse the variant
     with pytest.raises(UnverifiedVariant, match="M22"):
         run(bad, 2024, params=params)
 

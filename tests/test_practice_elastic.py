@@ -113,7 +113,7 @@ def test_stiffness_bound_by_numpy_eigenvalues(variants):
 def test_same_seed_same_bytes_even_in_a_fresh_process(variants):
     for seed in (0, 11, 42):
         assert generate("ex3", seed).dumps() == variants[seed].dumps()
-    code = "from helpers.exercises.variant import generate; import sys; sys.stdout.write(generate('ex3', 11).dumps())"
+    code = "from helpers.exercises import generate; import sys; sys.stdout.write(generate('ex3', 11).dumps())"
     fresh = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert fresh == variants[11].dumps()
 

@@ -57,7 +57,7 @@ def test_the_draws_cover_the_family(variants):
 def test_same_seed_gives_identical_bytes_in_this_and_another_process():
     first = generate("ex4", 4).dumps()
     assert generate("ex4", 4).dumps() == first
-    code = "from helpers.exercises.variant import generate; import sys; sys.stdout.write(generate('ex4', 4).dumps())"
+    code = "from helpers.exercises import generate; import sys; sys.stdout.write(generate('ex4', 4).dumps())"
     env = dict(os.environ, PYTHONHASHSEED="777")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True).stdout
     assert out == first
@@ -100,8 +100,7 @@ def test_a_wrong_closed_form_fails_its_checks():
     wrong = dataclasses.replace(sol, response=[(0, sp.oo, 2 * (1 - sp.exp(-12 * t)))])  # k = 12 instead of 10
     failed = {c.name for c in F.verify(params, wrong) if not c.passed}
     assert failed == {"r_j(t) solves rdot = k (u_f - r)", "simulated r1 follows r1(t)"}
-    bad = F.FaultFamily()
-    bad.solve = lambda p: wrong
+    bad = dataclasses.replace(Family.of(F), solve=lambda p: wrong)
     with pytest.raises(UnverifiedVariant):
         run(bad, 2024, params=params)
 

@@ -98,7 +98,7 @@ def test_a_wrong_answer_fails_its_check(variants):
 
 def test_same_seed_gives_identical_bytes_in_this_and_another_process(variants):
     first = variants[4].dumps()
-    code = "from helpers.exercises.variant import generate; import sys; sys.stdout.write(generate('ex8', 4).dumps())"
+    code = "from helpers.exercises import generate; import sys; sys.stdout.write(generate('ex8', 4).dumps())"
     env = dict(os.environ, PYTHONHASHSEED="777")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True).stdout
     assert out == first

@@ -85,7 +85,7 @@ def test_rejected_draws_are_counted_and_explained():
 
 def test_same_seed_gives_identical_bytes_in_this_and_another_process(variants):
     first = variants[6].dumps()
-    code = "from helpers.exercises.variant import generate; import sys; sys.stdout.write(generate('ex5', 6).dumps())"
+    code = "from helpers.exercises import generate; import sys; sys.stdout.write(generate('ex5', 6).dumps())"
     env = dict(os.environ, PYTHONHASHSEED="777")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True).stdout
     assert out == first
@@ -171,8 +171,7 @@ def test_a_wrong_solution_fails_its_checks():
     wrong = dataclasses.replace(sol, result=sol.wrong["modified_dh"])
     failed = {c.name for c in F.verify(params, wrong) if not c.passed}
     assert {"tau vs Pinocchio rnea", "tau vs Lagrange M qdd + c + g", "recursion vectors vs Pinocchio"} <= failed
-    bad = F.NewtonEulerFamily()
-    bad.solve = lambda p: wrong
+    bad = dataclasses.replace(Family.of(F), solve=lambda p: wrong)
     with pytest.raises(UnverifiedVariant):
         run(bad, 0, params=params)
 

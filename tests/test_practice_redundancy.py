@@ -65,7 +65,7 @@ def test_data_are_statement_data_in_si_units(variants):
 def test_same_seed_same_bytes_even_in_a_fresh_process(variants):
     for seed in (0, 7, 31):
         assert generate("ex2", seed).dumps() == variants[seed].dumps()
-    code = "from helpers.exercises.variant import generate; import sys; sys.stdout.write(generate('ex2', 7).dumps())"
+    code = "from helpers.exercises import generate; import sys; sys.stdout.write(generate('ex2', 7).dumps())"
     fresh = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert fresh == variants[7].dumps()
 

@@ -84,7 +84,7 @@ def test_answers_re_solved_from_the_data_alone(variants):
 
 def test_same_seed_gives_identical_bytes_in_this_and_another_process(variants):
     first = variants[4].dumps()
-    code = "from helpers.exercises.variant import generate; import sys; sys.stdout.write(generate('ex7', 4).dumps())"
+    code = "from helpers.exercises import generate; import sys; sys.stdout.write(generate('ex7', 4).dumps())"
     env = dict(os.environ, PYTHONHASHSEED="777")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True).stdout
     assert out == first
@@ -133,8 +133,7 @@ def test_a_wrong_solution_fails_verification(variants):
     wrong = dataclasses.replace(sol, result=dataclasses.replace(sol.result, qd=sol.result.qd + 1e-3))
     failed = {c.name for c in F.verify(params, wrong) if not c.passed}
     assert "primary task realized exactly: J1 qd = xd1" in failed
-    bad = F.TaskPriorityFamily()
-    bad.solve = lambda p: wrong
+    bad = dataclasses.replace(Family.of(F), solve=lambda p: wrong)
     with pytest.raises(UnverifiedVariant):
         run(bad, 7, params=params)
 
