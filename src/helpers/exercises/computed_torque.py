@@ -507,12 +507,12 @@ def draw_figure(fig, params: Params) -> None:
     ax = fig.add_subplot()
     reach = sum(params.lengths)
     draw_base(ax)
-    draw_planar_arm(ax, params.q, params.lengths, label_joints=True)
+    links, _ = draw_planar_arm(ax, params.q, params.lengths, label_joints=True)
+    links.set_label(r"arm at $q$ (question 2)")
     for q, style, label in ((params.q_d, "--", r"reference $q_d$ (question 2)"),
                             (params.q_reg, ":", r"set point $q_d$ (question 4)")):
         pts = planar_joint_positions(q, params.lengths)
         ax.plot(pts[:, 0], pts[:, 1], ls=style, lw=2, marker="o", ms=4, label=label)
-    ax.plot([], [], color="k", lw=3, label=r"arm at $q$ (question 2)")
     corner = np.array([-reach - 0.05, reach - 0.05])
     ax.annotate("", xy=corner + [0, -0.3], xytext=corner, arrowprops=dict(arrowstyle="->", lw=1.5))
     ax.annotate("$g$", corner + [0, -0.3], xytext=(5, 0), textcoords="offset points", fontsize=10)
