@@ -1,6 +1,6 @@
 # Jupyter Book 1 configuration (https://jupyterbook.org/en/stable/customize/config.html).
-title: "Robotics 2 — the June 2024 exam, worked"
-author: "The Robotics 2 worked-exam team"
+title: "Robotics 2 — the course's exercises, worked and practised"
+author: "The Robotics 2 exercises team"
 copyright: "2026"
 only_build_toc_files: true
 exclude_patterns: [_build, .venv, .pytest_cache, .git, node_modules, assets, "**.ipynb_checkpoints", README.md, tests, src, benchmarks, scripts, "book/_errata/*"]
