@@ -128,7 +128,7 @@ def test_every_mistake_is_its_message_s_formula(variants):
             assert np.allclose(m.value, formulas[m.name], atol=1e-9), (v.seed, m.name)
         for m in ans["phi"].mistakes:
             assert np.allclose(m.value, nom + formulas[m.name], atol=1e-9), (v.seed, m.name)
-            assert m.message.startswith("φ_nom + Δφ with")
+            assert m.message.startswith("φ_nom + Δφ with this step: ")
         for m in ans["Dp1"].mistakes:
             assert m.name == "sign_flipped" and np.allclose(m.value, -Dp[:2], atol=1e-12)
         for m in ans["rank"].mistakes:

@@ -285,7 +285,7 @@ def _answers(params: Params, sol: Solution):
         return tuple((key, message, getattr(mk[key], attr)) for key, message in STEP_MISTAKES)
 
     dphi_mistakes = steps("Dphi")
-    phi_mistakes = tuple((k, f"φ_nom + Δφ with {msg[0].lower()}{msg[1:]}", v + params.phi_nom)
+    phi_mistakes = tuple((k, f"φ_nom + Δφ with this step: {msg}", v + params.phi_nom)
                          for k, msg, v in dphi_mistakes)
     return (
         vector_answer("Phi1", r"\boldsymbol\Phi(\boldsymbol q^{(1)})", sol.Phi1, "", rtol=1e-3, atol=ATOL, matrix=True,
