@@ -29,6 +29,7 @@ MODULES = {
     "ex7": "helpers.exercises.task_priority",
     "ex8": "helpers.exercises.impedance",
     "ex9": "helpers.exercises.computed_torque",
+    "ex12": "helpers.exercises.calibration",
 }
 
 
