@@ -78,6 +78,7 @@ def panels():
         ("Ex6 time scaling", _ex6_panel),
         ("Ex5 Newton-Euler", lambda: __import__("helpers.panels.ex5_newton_euler", fromlist=["x"]).build_panel()),
         ("Ex7 task priority", task_priority_panel.build_panel),
+        ("Ex14 hybrid force/velocity", lambda: __import__("helpers.panels.ex14_hybrid", fromlist=["x"]).build_panel()),
     ]
 
 
