@@ -67,6 +67,7 @@ def panels():
         ("Ex7 task priority", task_priority_panel.build_panel),
         ("Ex9 computed torque", lambda: __import__("helpers.panels.ex9_computed_torque", fromlist=["x"]).build_panel()),
         ("Ex12 calibration", lambda: __import__("helpers.panels.ex12_calibration", fromlist=["x"]).build_panel()),
+        ("Ex14 hybrid force/velocity", lambda: __import__("helpers.panels.ex14_hybrid", fromlist=["x"]).build_panel()),
     ]
 
 

@@ -30,6 +30,7 @@ MODULES = {
     "ex8": "helpers.exercises.impedance",
     "ex9": "helpers.exercises.computed_torque",
     "ex12": "helpers.exercises.calibration",
+    "ex14": "helpers.exercises.hybrid",
 }
 
 

@@ -45,6 +45,7 @@ SEEDS: dict[str, tuple[int, ...]] = {
     "ex8": tuple(range(801, 811)),
     "ex9": tuple(range(901, 911)),
     "ex12": tuple(range(1201, 1211)),
+    "ex14": tuple(range(1401, 1411)),
 }
 
 FAMILY_NAMES = {
@@ -58,6 +59,7 @@ FAMILY_NAMES = {
     "ex8": "Impedance control in contact with a wall",
     "ex9": "Trajectory tracking by computed torque",
     "ex12": "Kinematic calibration of a planar arm",
+    "ex14": "Hybrid force/velocity control on a surface",
 }
 
 FIGURE_SIZE = (5.0, 4.0)
