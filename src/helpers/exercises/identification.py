@@ -43,6 +43,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 import pinocchio as pin
@@ -450,11 +451,17 @@ def _latex_symbols(reg: idn.Regressor) -> dict:
     return sub
 
 
+@lru_cache(maxsize=None)
+def displayed_Y(kind: str, friction: bool) -> sp.Matrix:
+    """The library's ``Y_display`` (cos(q1 + q2) by ``trigsimp``, a tenth of a second per entry), once per regressor."""
+    return idn.Regressor(kind, friction).symbolic().Y_display()
+
+
 def regressor_columns(reg: idn.Regressor) -> list[list[str]]:
     """Y's columns, each a list of n LaTeX entries (joint 1, joint 2), from ``Y_display``."""
     sym = reg.symbolic()
     trig = [f(x) for x in sym.q[1:] for f in (sp.cos, sp.sin)]
-    Y = sym.Y_display().applyfunc(lambda e: sp.collect(e, trig)).xreplace(_latex_symbols(reg))
+    Y = displayed_Y(reg.kind, reg.friction).applyfunc(lambda e: sp.collect(e, trig)).xreplace(_latex_symbols(reg))
     return [[sp.latex(Y[i, j]) for i in range(reg.n)] for j in range(reg.p)]
 
 
@@ -753,7 +760,7 @@ def draw_figure(fig, params: Params) -> None:
 
 def data(params: Params, sol: Solution) -> dict:
     reg = params.reg
-    Y = reg.symbolic().Y_display()
+    Y = displayed_Y(reg.kind, reg.friction)
     tr = lambda x: {"law": "q_i(t) = B_i + V_i t + A_i sin(omega_i t)", "B": list(x.B), "V": list(x.V),  # noqa: E731
                     "A": [r[0] for r in x.A], "omega": [r[0] for r in x.omega], "text": law_text(x, tex=False)}
     return {
