@@ -22,6 +22,7 @@ parts:
       - file: notebooks/ex8_impedance
       - file: notebooks/ex9_computed_torque
       - file: notebooks/ex12_calibration
+      - file: notebooks/ex13_identification
       - file: notebooks/ex14_hybrid
   # Generated from fixed seeds by scripts/make_practice_pages.py (helpers.practice.pages.SEEDS): the
   # glob takes whatever variant pages that wrote, so regenerating never needs an edit here.

@@ -45,6 +45,7 @@ SEEDS: dict[str, tuple[int, ...]] = {
     "ex8": tuple(range(801, 811)),
     "ex9": tuple(range(901, 911)),
     "ex12": tuple(range(1201, 1211)),
+    "ex13": tuple(range(1301, 1311)),
     "ex14": tuple(range(1401, 1411)),
 }
 
@@ -59,6 +60,7 @@ FAMILY_NAMES = {
     "ex8": "Impedance control in contact with a wall",
     "ex9": "Trajectory tracking by computed torque",
     "ex12": "Kinematic calibration of a planar arm",
+    "ex13": "Identification of the dynamic coefficients",
     "ex14": "Hybrid force/velocity control on a surface",
 }
 
