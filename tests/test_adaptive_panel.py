@@ -66,7 +66,6 @@ def test_every_control_at_both_ends_and_the_readout(panel):
     for name, control in panel.controls.items():
         options = [o[1] for o in control.options]
         for value in (options[0], options[-1]):
-            start = time.perf_counter()
             panel.update(**{name: value})
             assert panel.error is None and panel.image.value, (name, value)
             assert "final tracking error" in panel.text.value and "&Vert;" in panel.text.value
