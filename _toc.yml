@@ -21,6 +21,7 @@ parts:
       - file: notebooks/ex7_task_priority
       - file: notebooks/ex8_impedance
       - file: notebooks/ex9_computed_torque
+      - file: notebooks/ex10_adaptive
       - file: notebooks/ex12_calibration
       - file: notebooks/ex13_identification
       - file: notebooks/ex14_hybrid
