@@ -470,3 +470,67 @@ def test_real_families_set_key_grading_and_bank(tmp_path):
     assert result.returncode == 0, result.stderr
     by_family = {x["family"]: [x] for x in key_doc["exams"][0]["exercises"]}
     assert check_bank(bank.read_text(), by_family) == {f: [x[0]["seed"]] for f, x in by_family.items()}
+
+
+# --- what spreadsheets write: ';' with decimal commas, tabs, a byte-order mark ----------------------
+@pytest.fixture
+def small_key():
+    """A key of one exam (seed 7) built here: a number, a 2-vector and a force in N."""
+    from helpers.grading.answer import number_answer
+    answers = {"x": number_answer("x", "x", 0.1659), "v": vector_answer("v", "v", [0.1659, 0.3372]),
+               "F": number_answer("F", "F", -4.5, "N")}
+    return G.Key({7: {1: ("ex1", answers)}})
+
+
+def verdicts_of(result) -> list[tuple[str, str, str]]:
+    return [(g.fields["student"], g.fields["answer"], g.verdict) for g in result.rows]
+
+
+def test_a_semicolon_file_with_decimal_commas(small_key, tmp_path):
+    """A European spreadsheet's CSV: ';' between fields, a field holding ';' quoted, ',' as the decimal
+    mark. A comma between digits is a decimal point only when every comma of the text is one."""
+    path = tmp_path / "eu.csv"
+    path.write_bytes("student;exam_seed;exercise;answer;text\r\n"
+                     "ann;7;1;x;0,1659\r\n"
+                     'ann;7;1;v;"[0,1659; 0,3372]"\r\n'
+                     "ann;7;1;F;-4,5 N\r\n"
+                     "bob;7;1;x;0.1659\r\n"
+                     "bob;7;1;v;0,1659 0,3372\r\n"
+                     "bob;7;1;F;-4,4 N\r\n"
+                     "cid;7;1;x;1,659\r\n"
+                     "cid;7;1;v;0,1659, 0,3372\r\n"            # a separator comma too: read as typed
+                     "cid;7;1;F;-4,5,0\r\n".encode())          # two marks in one number: as typed
+    result = G.grade(small_key, path)
+    assert verdicts_of(result) == [("ann", "x", "correct"), ("ann", "v", "correct"), ("ann", "F", "correct"),
+                                   ("bob", "x", "correct"), ("bob", "v", "correct"), ("bob", "F", "not correct"),
+                                   ("cid", "x", "not correct"), ("cid", "v", "cannot read"), ("cid", "F", "cannot read")]
+    assert "use a decimal point" in result.rows[7].message and "use a decimal point" in result.rows[8].message
+    assert result.rows[1].fields["text"] == "[0,1659; 0,3372]"      # graded.csv keeps what was typed
+    assert G.decimal_commas("1,2,3") == "1,2,3" and G.decimal_commas("1.234,5") == "1.234,5"
+    assert G.decimal_commas("(0,5; -1,25)") == "(0.5; -1.25)"
+
+
+def test_a_comma_file_never_reads_a_decimal_comma(small_key, tmp_path):
+    path = tmp_path / "c.csv"
+    path.write_text('student,exam_seed,exercise,answer,text\nann,7,1,x,"0,1659"\nann,7,1,v,"0,1659; 0,3372"\n')
+    assert [g.verdict for g in G.grade(small_key, path).rows] == ["cannot read", "cannot read"]
+
+
+def test_a_tab_file_and_a_byte_order_mark(small_key, tmp_path):
+    tab = tmp_path / "tab.txt"
+    tab.write_text("student\texam_seed\texercise\tanswer\ttext\nann\t7\t1\tv\t0.1659, 0.3372\nann\t7\t1\tx\t0,1659\n")
+    assert verdicts_of(G.grade(small_key, tab)) == [("ann", "v", "correct"), ("ann", "x", "cannot read")]
+    for sep in (",", ";", "\t"):
+        bom = tmp_path / f"bom{ord(sep)}.csv"
+        bom.write_bytes(b"\xef\xbb\xbf" + sep.join(["student", "exam_seed", "exercise", "answer", "text"]).encode()
+                        + b"\r\n" + sep.join(["ann", "7", "1", "x", "0.1659"]).encode() + b"\r\n")
+        result = G.grade(small_key, bom)
+        assert verdicts_of(result) == [("ann", "x", "correct")], sep
+    weights = tmp_path / "w.csv"
+    weights.write_text("family;answer;weight\nex1;x;1,5\n")
+    answer_w, _ = G.read_weights(weights, small_key)
+    assert answer_w == {("ex1", "x"): 1.5}
+    other = tmp_path / "other.csv"
+    other.write_text("name;text\nx;1\n")
+    with pytest.raises(G.InputError, match="has no column student, exam_seed, exercise, answer"):
+        G.grade(small_key, other)

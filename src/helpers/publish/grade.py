@@ -31,9 +31,23 @@ Weights (``--weights``, optional): a CSV with the columns family, answer, weight
 answer name weighs that answer within its exercise; a row with an empty answer weighs the exercise
 in the student's total. Anything not listed weighs 1.
 
+What spreadsheets write is read (the responses and the weights alike): the separator is the one of
+``,``, ``;`` or a tab that splits the header line into fields naming every required column (tried in
+that order; a European locale saves ``;``, "Unicode text" is tab-separated), quoted fields as the
+csv module reads them, and a UTF-8 byte-order mark (Excel's) is dropped.
+
+In a ``;``-separated file the decimal mark of its locale is the comma, so there a comma between two
+digits is read as a decimal point, but only when that reading is the only one: every comma of the
+text stands between two digits, and no number would get two decimal marks (``1,2,3``, ``1.234,5``).
+So ``0,1659`` is 0.1659, ``[0,1659; 0,3372]`` and ``0,1659 0,3372`` are (0.1659, 0.3372), and
+``-4,5 N`` is -4.5 N, while ``0,1659, 0,3372`` or ``1,2,3`` are checked as typed (the checker then
+says "use a decimal point"). A weight ``1,5`` is 1.5. In a ``,``- or tab-separated file a comma is
+never a decimal mark: the practice pages' rule applies as it is.
+
 Spreadsheets compute a cell that starts with = + - @ (CSV injection), so a text or a student field
 written to graded.csv or scores.csv that starts with one of these is written with a leading
-apostrophe, as spreadsheets themselves mark text; the verdict is computed on the text as typed.
+apostrophe, as spreadsheets themselves mark text; the verdict is computed on the text as typed (its
+decimal commas read as above). graded.csv keeps the text as typed.
 """
 from __future__ import annotations
 
@@ -41,6 +55,7 @@ import csv
 import io
 import json
 import math
+import re
 from collections import Counter
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -56,6 +71,11 @@ REJECTED = "rejected"
 PROBLEMS = ("malformed row", "unknown exam seed", "unknown exercise", "unknown answer", "duplicate")
 #: Longest responses file read (a student's text is at most check.MAX_LENGTH characters anyway).
 MAX_BYTES = 50_000_000
+#: The separators a responses or weights file may use, in the order they are tried on its header.
+DELIMITERS = (",", ";", "\t")
+#: A comma between two digits, and the numbers that a decimal comma would give two decimal marks.
+DECIMAL_COMMA = re.compile(r"(?<=\d),(?=\d)")
+TWO_MARKS = re.compile(r"\d[.,]\d*,\d|\d,\d*\.\d")
 
 
 class InputError(ValueError):
@@ -151,8 +171,28 @@ def _whole(text) -> int | None:
     return int(text) if text.isdigit() else None
 
 
-def read_csv(path, what: str, required: tuple[str, ...]) -> tuple[list[str], list[tuple[int, dict, int]]]:
-    """(header, [(row number, {column: text}, number of fields)]) of a CSV file with a header."""
+def decimal_commas(text: str) -> str:
+    """``text`` of a ``;``-separated file with its decimal commas as points, when every comma in it is
+    one (see the module doc): ``0,1659`` -> ``0.1659``; ``1,5, 2`` and ``1,2,3`` are left as typed."""
+    if "," not in text or text.count(",") != len(DECIMAL_COMMA.findall(text)) or TWO_MARKS.search(text):
+        return text
+    return DECIMAL_COMMA.sub(".", text)
+
+
+def delimiter(first_line: str, required: tuple[str, ...]) -> str:
+    """The separator of a file whose header is ``first_line``: the first of ``DELIMITERS`` whose
+    split names every required column, else the one that splits it into the most fields."""
+    def fields(d):
+        return [h.strip() for h in next(csv.reader([first_line], delimiter=d), [])]
+    for d in DELIMITERS:
+        if all(c in fields(d) for c in required):
+            return d
+    return max(DELIMITERS, key=lambda d: len(fields(d)))
+
+
+def read_csv(path, what: str, required: tuple[str, ...]) -> tuple[list[str], list[tuple[int, dict, int]], str]:
+    """(header, [(row number, {column: text}, number of fields)], separator) of a CSV file with a
+    header, separated by ``,``, ``;`` or a tab (``delimiter``), a byte-order mark dropped."""
     path = Path(path)
     try:
         if path.stat().st_size > MAX_BYTES:
@@ -162,8 +202,9 @@ def read_csv(path, what: str, required: tuple[str, ...]) -> tuple[list[str], lis
         raise InputError(f"cannot read the {what} file {str(path)!r}: {exc.strerror or exc}") from None
     except UnicodeDecodeError as exc:
         raise InputError(f"the {what} file {str(path)!r} is not UTF-8 text: {exc.reason} at byte {exc.start}") from None
+    sep = delimiter(data.split("\n", 1)[0].rstrip("\r"), required)
     try:
-        records = list(csv.reader(io.StringIO(data, newline="")))
+        records = list(csv.reader(io.StringIO(data, newline=""), delimiter=sep))
     except csv.Error as exc:
         raise InputError(f"the {what} file {str(path)!r} is not CSV: {exc}") from None
     if not records:
@@ -178,12 +219,12 @@ def read_csv(path, what: str, required: tuple[str, ...]) -> tuple[list[str], lis
         if not any(cell.strip() for cell in record):
             continue                                    # a blank line is not a row
         rows.append((number, {c: (record[i] if i < len(record) else None) for i, c in enumerate(header)}, len(record)))
-    return header, rows
+    return header, rows, sep
 
 
 def read_weights(path, key: Key) -> tuple[dict[tuple[str, str], float], dict[str, float]]:
     """({(family, answer): weight}, {family: exercise weight}) from a weights file."""
-    header, rows = read_csv(path, "weights", WEIGHT_COLUMNS)
+    header, rows, sep = read_csv(path, "weights", WEIGHT_COLUMNS)
     known = {(family, name) for exam in key.exams.values() for family, answers in exam.values() for name in answers}
     families = {family for family, _ in known}
     answer_w, exercise_w = {}, {}
@@ -192,7 +233,7 @@ def read_weights(path, key: Key) -> tuple[dict[tuple[str, str], float], dict[str
         if n != len(header):
             raise InputError(f"weights row {number}: {n} fields, the header has {len(header)}")
         try:
-            weight = float(text)
+            weight = float(decimal_commas(text) if sep == ";" else text)
         except ValueError:
             raise InputError(f"weights row {number}: the weight {text!r} is not a number") from None
         if not math.isfinite(weight) or weight < 0:
@@ -211,7 +252,7 @@ def read_weights(path, key: Key) -> tuple[dict[tuple[str, str], float], dict[str
 
 def grade(key: Key, responses, weights=None) -> Result:
     """Check every response row; the graded rows and the scores (see the module doc)."""
-    header, rows = read_csv(responses, "responses", COLUMNS)
+    header, rows, sep = read_csv(responses, "responses", COLUMNS)
     answer_w, exercise_w = read_weights(weights, key) if weights is not None else ({}, {})
     graded: list[Graded] = []
     first: dict[tuple, int] = {}
@@ -249,7 +290,7 @@ def grade(key: Key, responses, weights=None) -> Result:
                                            "the first row counts")
         else:
             first[(student, seed, exercise, name)] = number
-            feedback = check(key.exams[seed][exercise][1][name], text)
+            feedback = check(key.exams[seed][exercise][1][name], decimal_commas(text) if sep == ";" else text)
             graded.append(Graded(number, r, feedback.verdict, feedback.message))
             sat.setdefault((student, seed))
             given.setdefault((student, seed, exercise), set()).add(name)
