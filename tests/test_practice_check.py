@@ -322,6 +322,34 @@ def test_matrix_forms(jac, typed, message):
     assert check(jac, typed).message == message
 
 
+SQUARE = np.array([[1.53, 1.38, 0.2], [-0.68, 0.5, 1.1], [0.31, -2.4, 0.77]])
+
+
+def typed_rows(matrix) -> str:
+    return "; ".join(" ".join(repr(float(x)) for x in row) for row in np.atleast_2d(matrix))
+
+
+@pytest.mark.parametrize("stored", ["matrix", "vector"])
+@pytest.mark.parametrize("k", [2, 3])
+def test_a_square_matrix_typed_transposed_is_named(stored, k):
+    """A k×k matrix typed transposed (numpy's .T, row by row) is named, whether the answer stores its
+    shape or is a plain vector of k² entries typed as k rows: not "entries 2, 3 are wrong"."""
+    M = SQUARE[:k, :k]
+    a = vector_answer("K", "K", M, matrix=True) if stored == "matrix" else vector_answer("K", "K", M.reshape(-1))
+    assert check(a, typed_rows(M)).correct
+    fb = check(a, typed_rows(M.T))
+    assert (fb.verdict, fb.message, fb.mistake) == ("not correct", "not correct: this is the transpose of the matrix",
+                                                    "transposed")
+    flat = ", ".join(repr(float(x)) for x in M.T.reshape(-1))          # column by column, on one line
+    expected = ("this is the matrix column by column: type it row by row" if stored == "matrix"
+                else "entries " + ", ".join(str(i + 1) for i in range(k * k) if M.T.reshape(-1)[i] != M.reshape(-1)[i])
+                + " are wrong")
+    assert check(a, flat).message == "not correct: " + expected
+    S = M + M.T                                                          # a symmetric one has no transpose to name
+    sym = vector_answer("S", "S", S, matrix=True) if stored == "matrix" else vector_answer("S", "S", S.reshape(-1))
+    assert check(sym, typed_rows(S.T)).correct
+
+
 def test_stored_mistakes_of_each_kind():
     n = with_mistakes(number_answer("x", "x", 1.25), ("half", "this is half of it", 0.625))
     assert check(n, "0.625") == check(n, "0.6250")
@@ -432,6 +460,7 @@ def test_the_page_gives_the_same_feedback():
         vector_answer("J", "J", np.array([[1.5, 1.0, 0.2], [2.0, -0.5, 1.1]]), matrix=True),
         number_answer("F", "F", -4.5, "N"),
         number_answer("a", "a", math.pi / 6, "rad"),
+        vector_answer("K", "K", SQUARE, matrix=True),
     ]
     cases = [(answers[0], t) for t in random_formulas(1, 1500)]
     cases += [(answers[i % len(answers)], t) for i, t in enumerate(random_texts(2, 2500))]
@@ -441,6 +470,10 @@ def test_the_page_gives_the_same_feedback():
               (answers[2], "1.5, 2, 1, -0.5, 0.2, 1.1"), (answers[3], "-4.50 N"), (answers[4], "30"),
               (answers[3], "\u22124.50 N"), (answers[1], "[0.166 0.337 \u22121.10 0.425]"),
               (answers[0], "m3\u00b7(d_c3 \u2212 q3)^2 + (m2 + m3)\u00d7q2^2 + q2\u22c5qd1"), (answers[4], "\u03c0/6")]
+    square = np.array(answers[1].value).reshape(2, 2)                 # the 4-vector typed as a 2×2, transposed
+    cases += [(answers[1], typed_rows(square.T)), (answers[1], typed_rows(square)), (answers[1], "[[0.1659, -1.0973], [0.3372, 0.4254]]"),
+              (answers[5], typed_rows(SQUARE.T)), (answers[5], typed_rows(SQUARE)), (answers[5], typed_rows(-SQUARE)),
+              (answers[5], ", ".join(repr(float(x)) for x in SQUARE.T.reshape(-1))), (answers[5], typed_rows(SQUARE[:2].T))]
     request = [{"answer": page_answer_json(a), "text": t} for a, t in cases]
     out = subprocess.run([NODE, str(ROOT / "tests" / "practice_check_node.js"), str(ROOT / "assets" / "static" / "r2-practice.js"),
                           str(MATHJS)], input=json.dumps(request), capture_output=True, text=True, timeout=120, check=True)
@@ -450,5 +483,11 @@ def test_the_page_gives_the_same_feedback():
               if (f.verdict, f.message, f.mistake) != (p["verdict"], p["message"], p["mistake"])]
     assert not differ, "\n".join(f"{t!r}: Python {f.message!r}, page {p['message']!r}" for t, f, p in differ[:10])
     assert {f.mistake for f in python} >= {"sign", "transposed", "degrees", "decimal_comma", "unit", "sq"}
+    assert [f.message for f in python[-8:]] == ["not correct: this is the transpose of the matrix", "correct",
+                                                "not correct: this is the transpose of the matrix",
+                                                "not correct: this is the transpose of the matrix", "correct",
+                                                "not correct: the sign is flipped",
+                                                "not correct: this is the matrix column by column: type it row by row",
+                                                "not correct: the answer has 9 entries, you gave 6"]
     verdicts = {f.verdict for f in python}
     assert verdicts == {"correct", "not correct", "cannot read", "unknown symbol"}  # every path was exercised

@@ -498,6 +498,15 @@
 
   function degrees(x) { return x * 180 / Math.PI; }
 
+  // The (rows, columns) the answer's value is read in: its shape, or, for a vector with none typed as
+  // a square matrix (k rows of k entries, k >= 2, k*k entries in all), [k, k]; null otherwise.
+  function matrixShape(answer, rows) {
+    if (answer.shape && answer.shape.length === 2) return [answer.shape[0], answer.shape[1]];
+    var k = rows.length;
+    if (k > 1 && rows.every(function (row) { return row.length === k; }) && k * k === answer.value.length) return [k, k];
+    return null;
+  }
+
   function vectorMistakes(answer, formulas, values, rows) {
     var expected = answer.value, scale = maxAbs(expected), i;
     var mistakes = answer.mistakes || [];
@@ -505,8 +514,9 @@
       var m = mistakes[i], target = Array.isArray(m.value) ? m.value : [m.value];
       if (matches(formulas, values, target, answer, maxAbs(target))) return feedback("not correct", "not correct: " + m.message, m.name);
     }
-    if (answer.shape && answer.shape.length === 2) {
-      var r = answer.shape[0], c = answer.shape[1], transposed = [];
+    var shape = matrixShape(answer, rows);
+    if (shape) {
+      var r = shape[0], c = shape[1], transposed = [];
       for (var j = 0; j < c; j++) for (i = 0; i < r; i++) transposed.push(expected[i * c + j]);
       var same = transposed.every(function (x, k) { return x === expected[k]; });
       if (!same && matches(formulas, values, transposed, answer, scale))

@@ -38,7 +38,9 @@ round right get "give at least 3 significant digits".
 
 **Mistakes.** An answer that is not correct is compared, under the same tolerance, with the answer's
 stored ``mistakes`` and then with the generic ones (sign flipped, a matrix transposed or typed column
-by column, degrees for radians, one wrong entry of a vector), and the first that matches names it.
+by column, degrees for radians, one wrong entry of a vector), and the first that matches names it. A
+vector answer stored without a shape but typed as a square matrix (k rows of k entries) is read as
+that k×k matrix row by row, so its transpose is named as well (``matrix_shape``).
 """
 from __future__ import annotations
 
@@ -771,6 +773,18 @@ def _matches(formulas, values, target, answer, scale) -> bool:
         entry_status(f, x, t, answer, scale) == "ok" for f, x, t in zip(formulas, values, target))
 
 
+def matrix_shape(answer: Answer, rows) -> tuple[int, int] | None:
+    """The (rows, columns) the answer's value is read in: its ``shape``, or, for a vector with none
+    that was typed as a square matrix (k rows of k entries, k >= 2, k² entries in all), (k, k), its
+    value read row by row. None otherwise (a plain vector has no transpose)."""
+    if answer.shape and len(answer.shape) == 2:
+        return answer.shape[0], answer.shape[1]
+    k = len(rows)
+    if k > 1 and all(len(row) == k for row in rows) and k * k == len(answer.value):
+        return k, k
+    return None
+
+
 def _vector_mistakes(answer: Answer, formulas, values, rows) -> Feedback | None:
     expected = [float(x) for x in answer.value]
     scale = max(abs(x) for x in expected) if expected else 0.0
@@ -778,8 +792,9 @@ def _vector_mistakes(answer: Answer, formulas, values, rows) -> Feedback | None:
         target = [float(x) for x in (m.value if isinstance(m.value, (list, tuple)) else [m.value])]
         if _matches(formulas, values, target, answer, max((abs(t) for t in target), default=0.0)):
             return Feedback("not correct", f"not correct: {m.message}", m.name)
-    if answer.shape and len(answer.shape) == 2:
-        r, c = answer.shape
+    shape = matrix_shape(answer, rows)
+    if shape:
+        r, c = shape
         transposed = [expected[i * c + j] for j in range(c) for i in range(r)]
         if transposed != expected and _matches(formulas, values, transposed, answer, scale):
             text = ("this is the transpose of the matrix" if len(rows) > 1
