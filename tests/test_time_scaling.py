@@ -62,6 +62,10 @@ def test_the_neighbouring_rules_of_the_typical_mistakes_on_the_lifted_mass():
     assert ts.duration_without_gravity(dyn, path, [TAU_MAX])[0] == pytest.approx(math.sqrt(a0 / TAU_MAX), rel=1e-12)
     assert ts.duration_linear_in_T(dyn, path, [TAU_MAX])[0] == pytest.approx(a0 / (TAU_MAX - MASS * G0), rel=1e-12)
     assert ts.duration_scaling_all(dyn, path, [TAU_MAX])[0] == pytest.approx(math.sqrt((a0 + MASS * G0) / TAU_MAX), rel=1e-12)
+    for T in (0.7, 1.0, 2.5):   # the nominal torques of duration T, peak a0/T^2 + m g0 at s = 0, scaled as a whole
+        T_prime, joint, s = ts.duration_scaling_nominal(dyn, path, [TAU_MAX], T)
+        assert T_prime == pytest.approx(math.sqrt((a0 + MASS * G0 * T ** 2) / TAU_MAX), rel=1e-12)
+        assert (joint, s) == (0, 0.0)
 
 
 def _two_r():

@@ -263,3 +263,13 @@ def duration_scaling_all(dynamics: Dynamics, path: RestToRest, tau_max, grid: in
     (the rule T' = T sqrt(max_i max_t |tau_i(t)| / tau_max,i), right only without gravity)."""
     tau_max = _bounds(tau_max, path.delta.size)
     return peak_over_path(lambda a, g: np.sqrt(np.abs(a + g) / tau_max), dynamics, path, grid)
+
+
+def duration_scaling_nominal(dynamics: Dynamics, path: RestToRest, tau_max, T, grid: int = GRID) -> tuple[float, int, float]:
+    """T' = T sqrt(max_{i,s} |tau_i(s; T)| / tau_max,i), tau(s; T) = a(s)/T^2 + g(s): the nominal torques
+    of duration T scaled as a whole, as if all of tau went as 1/T^2 (right only without gravity, where
+    it is T*). The joint is the one of the largest ratio max_s |tau_i(s; T)| / tau_max,i at the nominal
+    T, and s where it is reached: (T', joint, s)."""
+    tau_max = _bounds(tau_max, path.delta.size)
+    T = checks.positive(T, "T")
+    return peak_over_path(lambda a, g: T * np.sqrt(np.abs(a / T ** 2 + g) / tau_max), dynamics, path, grid)

@@ -217,7 +217,7 @@ def _answers(params: Params, sol: Solution) -> tuple:
              (a + g) / T ** 2)))
     no_g = ts.duration_without_gravity(dyn, path, params.tau_max)
     linear = ts.duration_linear_in_T(dyn, path, params.tau_max)
-    all_scaled = ts.duration_scaling_all(dyn, path, params.tau_max)
+    all_scaled = ts.duration_scaling_nominal(dyn, path, params.tau_max, params.T)
     out.append(with_mistakes(
         number_answer("T_star", r"T^*", sc.T_star, "s", rtol=1e-3, atol=1e-4),
         ("gravity_dropped", "this is the T* of the inertial part alone: the bound is on a/T² + g, so it is "
