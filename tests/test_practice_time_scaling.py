@@ -90,7 +90,7 @@ def test_rejected_draws_are_counted_and_explained():
 
 def test_same_seed_gives_identical_bytes_in_this_and_another_process(variants):
     first = variants[4].dumps()
-    code = "from helpers.exercises.variant import generate; import sys; sys.stdout.write(generate('ex6', 4).dumps())"
+    code = "from helpers.exercises import generate; import sys; sys.stdout.write(generate('ex6', 4).dumps())"
     env = dict(os.environ, PYTHONHASHSEED="777")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True).stdout
     assert out == first
@@ -180,3 +180,80 @@ def test_the_figure_draws_both_configurations_with_its_alt(variants):
         assert len(fig.axes) == 1 and len(fig.axes[0].lines) >= 4
         alt = v.data["figure_alt"]
         assert v.data["robot"] in alt and "start configuration" in alt and "end configuration" in alt
+
+
+def _rnea_terms(params: F.Params, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """a(s) and g(s) from Pinocchio's RNEA, on the path typed here: g = RNEA(q, 0, 0) and
+    a = RNEA(q, q', q'') - g (the torque of duration T = 1 without gravity), q' = dq/ds."""
+    if params.law == "cubic":
+        p, dp, ddp = 3 * s**2 - 2 * s**3, 6 * s - 6 * s**2, 6 - 12 * s
+    else:
+        p, dp, ddp = 10 * s**3 - 15 * s**4 + 6 * s**5, 30 * s**2 - 60 * s**3 + 30 * s**4, 60 * s - 180 * s**2 + 120 * s**3
+    ref = F.Reference(params)
+    q0, dq = np.array(params.q_start), np.subtract(params.q_end, params.q_start)
+    zero = np.zeros(2)
+    g = np.array([pin.rnea(ref.model, ref.data, q0 + pk * dq, zero, zero) for pk in p])
+    full = np.array([pin.rnea(ref.model, ref.data, q0 + pk * dq, dpk * dq, ddpk * dq) for pk, dpk, ddpk in zip(p, dp, ddp)])
+    return full - g, g
+
+
+def _mistake_formulas(v) -> dict[tuple[str, str], object]:
+    """Each ex6 mistake's value, from the formula its message states, with a and g from RNEA (max over s
+    on a grid of 20001 samples of [0, 1], the largest refined by a parabola through its neighbours)."""
+    params, answers = _params(v), _answers(v)
+    T, tau_max = params.T, np.array(params.tau_max)
+    T_star, t_star = answers["T_star"].value, answers["t_star"].value
+    s_star = t_star / T_star
+    s = np.linspace(0.0, 1.0, 20001)
+    a, g = _rnea_terms(params, s)
+
+    def peak(values):                                         # (max over s and joints, joint)
+        joint = int(np.argmax(values.max(axis=0)))
+        col, k = values[:, joint], int(np.argmax(values[:, joint]))
+        if 0 < k < len(col) - 1:                              # the vertex of the parabola through 3 samples
+            l, m, r = col[k - 1:k + 2]
+            if l - 2 * m + r < 0:
+                return m - (r - l) ** 2 / (8 * (l - 2 * m + r)), joint
+        return col[k], joint
+
+    out = {}
+    for name, s_k in zip(("tau_0", "tau_quarter", "tau_half"), F.SAMPLES):
+        a_k, g_k = _rnea_terms(params, np.array([s_k]))
+        out[(name, "scaled_by_T")] = a_k[0] / T + g_k[0]               # "divided by T, not T²"
+        out[(name, "gravity_dropped")] = a_k[0] / T ** 2                # "gravity is missing"
+        out[(name, "gravity_scaled")] = (a_k[0] + g_k[0]) / T ** 2      # "gravity is divided by T² too"
+    no_g = peak(np.sqrt(np.abs(a) / tau_max))                           # "|a_i| / τ_max,i"
+    linear = peak(np.abs(a) / (tau_max - np.sign(a) * g))               # "as if τ = a/T + g"
+    nominal = peak(np.abs(a / T ** 2 + g) / tau_max)                    # max|τ_i|/τ_max,i at the nominal T
+    out[("T_star", "gravity_dropped")] = no_g[0]
+    out[("T_star", "linear_in_T")] = linear[0]
+    out[("T_star", "all_scaled")] = T * np.sqrt(nominal[0])             # "T' = T √(max|τ_i|/τ_max,i)"
+    out[("T_star", "nominal_T")] = T
+    out[("joint", "gravity_dropped")] = no_g[1] + 1
+    out[("joint", "all_scaled")] = nominal[1] + 1                       # "the largest ratio ... at the nominal T"
+    out[("t_star", "nominal_time")] = s_star * T                        # "s* T"
+    out[("t_star", "normalized")] = s_star                              # "s* = t*/T*"
+    a_s, g_s = _rnea_terms(params, np.array([s_star]))
+    out[("tau_star", "nominal_duration")] = a_s[0] / T ** 2 + g_s[0]    # "τ at s* on the nominal motion"
+    out[("tau_star", "gravity_dropped")] = a_s[0] / T_star ** 2         # "a(s*)/T*²"
+    return out
+
+
+def test_every_mistake_is_the_formula_its_message_states(variants):
+    """Over ten seeds or more (until every mistake has been stored once: one that coincides with the
+    right answer is dropped), each stored mistake value of every ex6 answer equals the wrong formula
+    that its message names, computed here from Pinocchio's RNEA (not the library's time scaling)."""
+    seen, expected = set(), {}
+    for seed in SEEDS:
+        if seed >= 10 and seen == set(expected):
+            break
+        v = variants[seed]
+        expected = _mistake_formulas(v)
+        for a in v.answers:
+            for m in a.mistakes:
+                assert (a.name, m.name) in expected, f"seed {seed}: {a.name}.{m.name} has no formula in this test"
+                want = np.atleast_1d(np.asarray(expected[(a.name, m.name)], dtype=float))
+                got = np.atleast_1d(np.asarray(m.value, dtype=float))
+                assert got == pytest.approx(want, rel=1e-6, abs=1e-9), (seed, a.name, m.name, m.message)
+                seen.add((a.name, m.name))
+    assert seen == set(expected), f"never stored over these seeds: {sorted(set(expected) - seen)}"
