@@ -98,7 +98,7 @@ def test_a_wrong_answer_fails_its_check(variants):
 
 def test_same_seed_gives_identical_bytes_in_this_and_another_process(variants):
     first = variants[4].dumps()
-    code = "from helpers.exercises.variant import generate; import sys; sys.stdout.write(generate('ex8', 4).dumps())"
+    code = "from helpers.exercises import generate; import sys; sys.stdout.write(generate('ex8', 4).dumps())"
     env = dict(os.environ, PYTHONHASHSEED="777")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True).stdout
     assert out == first
@@ -207,3 +207,23 @@ def test_the_notebook_panel_agrees_with_the_variant_and_survives_its_extremes(va
     low = panel.compute(K_d=2000.0, D_d=10.0, k_e=9500.0)
     assert low.zeta < 0.1 and low.overshoot > 0
     assert panel.compute(K_d=2000.0, D_d=low.d_crit, k_e=9500.0).overshoot < 1e-12
+
+
+def test_the_wall_force_is_printed_with_the_sign_of_x_e_and_the_figure_names_its_damping(variants):
+    """F_n = -k_e (p_n - x_e) as printed: read back, it vanishes on the surface x_e of the data and gives
+    -k_e * 0.1 at 0.1 m beyond it, for walls at negative, positive (and zero) positions, never "- -"."""
+    import re
+    signs = set()
+    for seed, v in variants.items():
+        wall = v.data["wall"]
+        n, x_e, k_e = wall["normal_axis"][0], wall["x_e"], wall["k_e"]
+        m = re.search(r"\$F_\{" + n + r"\} = -k_e\\,(?:\(p_\{" + n + r"\} ([+-]) ([0-9.]+)\)|p_\{" + n + r"\})\$", v.statement)
+        assert m, (seed, v.statement)
+        shift = 0.0 if m.group(1) is None else float(m.group(1) + m.group(2))
+        force = lambda p: -k_e * (p + shift)                                   # noqa: E731
+        assert force(x_e) == pytest.approx(0.0, abs=1e-9) and force(x_e + 0.1) == pytest.approx(-k_e * 0.1)
+        assert "- -" not in v.statement and "+ -" not in v.statement
+        signs.add(math.copysign(1, x_e) if x_e else 0)
+        note = v.statement.strip().splitlines()[-1]
+        assert note.startswith("(The figure") and "critical normal damping $d_{d,n}$ of question 5" in note
+    assert {-1, 1} <= signs

@@ -405,6 +405,15 @@ def _verify_run(params: Params, sol: Solution) -> list[Check]:
 # ---------------------------------------------------------------------------------------------------
 # Answers, data, title, statement, figure
 # ---------------------------------------------------------------------------------------------------
+def wall_force_text(params: Params) -> str:
+    """TeX of the normal force inside the wall, -k_e (p_n - x_e), with the sign of x_e written out:
+    ``-k_e\,(p_x - 0.48)``, ``-k_e\,(p_x + 0.48)`` for x_e = -0.48, ``-k_e\,p_x`` for x_e = 0."""
+    p = f"p_{{{AXIS_NAMES[params.axis][0]}}}"
+    if params.x_e == 0:
+        return f"-k_e\\,{p}"
+    return f"-k_e\\,({p} {'-' if params.x_e > 0 else '+'} {abs(params.x_e):g})"
+
+
 def wall_text(params: Params, tex: bool = True) -> str:
     name = AXIS_NAMES[params.axis] if tex else AXIS_NAMES[params.axis].replace("_", "")
     op = (r"\geq" if params.side > 0 else r"\leq") if tex else ("≥" if params.side > 0 else "≤")
@@ -486,7 +495,7 @@ def statement(params: Params, sol: Solution) -> str:
         "",
         f"An elastic wall of stiffness $k_e = {params.k_e:g}$ N/m fills the half-plane ${wall_text(params)}$ m. Inside it "
         f"the wall pushes the end effector back along its normal ${AXIS_NAMES[n]}$: $F_{{{AXIS_NAMES[n][0]}}} = "
-        f"-k_e\\,(p_{{{AXIS_NAMES[n][0]}}} - {params.x_e:g})$, $F_{{{AXIS_NAMES[t][0]}}} = 0$ (frictionless); "
+        f"{wall_force_text(params)}$, $F_{{{AXIS_NAMES[t][0]}}} = 0$ (frictionless); "
         "outside, $\\boldsymbol F = \\boldsymbol 0$. Here $\\boldsymbol F$ is always **the force that the wall exerts on the end "
         "effector**, in frame 0.",
         "",
@@ -515,7 +524,8 @@ def statement(params: Params, sol: Solution) -> str:
         "7. the contact force $\\boldsymbol F_{ss}$ [N] at rest (the wall's force on the end effector).",
         "",
         f"(The figure shows the arm at rest with its end effector on the wall's surface at $\\boldsymbol p_0 = {row(params.p0, 3)}$ m, "
-        "from where, under the law of question 2, it settles at the rest position of questions 6 and 7.)",
+        "from where, under the law of question 2 with the critical normal damping $d_{d,n}$ of question 5 "
+        "(the other gains as given), it settles at the rest position of questions 6 and 7.)",
     ]
     return "\n".join(lines) + "\n"
 
