@@ -85,7 +85,7 @@ def test_rejected_draws_are_counted_and_explained():
 
 def test_same_seed_gives_identical_bytes_in_this_and_another_process(variants):
     first = variants[6].dumps()
-    code = "from helpers.exercises.variant import generate; import sys; sys.stdout.write(generate('ex5', 6).dumps())"
+    code = "from helpers.exercises import generate; import sys; sys.stdout.write(generate('ex5', 6).dumps())"
     env = dict(os.environ, PYTHONHASHSEED="777")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True).stdout
     assert out == first
@@ -171,8 +171,7 @@ def test_a_wrong_solution_fails_its_checks():
     wrong = dataclasses.replace(sol, result=sol.wrong["modified_dh"])
     failed = {c.name for c in F.verify(params, wrong) if not c.passed}
     assert {"tau vs Pinocchio rnea", "tau vs Lagrange M qdd + c + g", "recursion vectors vs Pinocchio"} <= failed
-    bad = F.NewtonEulerFamily()
-    bad.solve = lambda p: wrong
+    bad = dataclasses.replace(Family.of(F), solve=lambda p: wrong)
     with pytest.raises(UnverifiedVariant):
         run(bad, 0, params=params)
 
@@ -197,3 +196,50 @@ def test_the_figure_draws_each_size(variants):
         fig = Figure()
         v.draw_figure(fig)
         assert len(fig.axes) == 1 and len(fig.axes[0].lines) >= 3 * (n + 1)
+
+
+def _dh_frames(d: dict) -> list[np.ndarray]:
+    """^0T_i, i = 0..n, typed here from the data's DH table (standard: Rz(theta) Tz(d) Tx(a) Rx(alpha))."""
+    env = {**d["values"], **{f"q{k + 1}": x for k, x in enumerate(d["q"])}, "pi": np.pi}
+    value = lambda text: float(sp.sympify(text).subs(env))               # noqa: E731
+    frames = [np.eye(4)]
+    for r in d["dh"]:
+        th, dd, a, al = value(r["theta"]), value(r["d"]), value(r["a"]), value(r["alpha"])
+        A = np.array([[np.cos(th), -np.sin(th) * np.cos(al), np.sin(th) * np.sin(al), a * np.cos(th)],
+                      [np.sin(th), np.cos(th) * np.cos(al), -np.cos(th) * np.sin(al), a * np.sin(th)],
+                      [0, np.sin(al), np.cos(al), dd], [0, 0, 0, 1]])
+        frames.append(frames[-1] @ A)
+    return frames
+
+
+def test_the_statement_says_where_each_centre_of_mass_is_measured_from(variants):
+    """Each link's line names c_i = P + d_ci u (P a DH origin, maybe moved along z_{i-1}; u = ±x_i or ±z_{i-1}):
+    read back with the frames computed here, it is the centre of mass O_i + R_i ^ir_ci of the data. The θ
+    column prints π/2 as the α column does; friction, motor inertias and the projection τ_i are stated."""
+    term = r"([+-]) (d_\{\d\}|q_\{\d\}|d_\{c\d\})\\,\\boldsymbol (x|z)_\{(\d)\}"
+    cases = collections.Counter()
+    for seed, v in variants.items():
+        d = v.data
+        frames = _dh_frames(d)
+        env = {**d["values"], **{f"q{k + 1}": x for k, x in enumerate(d["q"])}}
+        for i, link in enumerate(d["links"], start=1):
+            r_c = np.array([float(sp.sympify(x).subs(env)) for x in link["r_c"]])
+            com = frames[i][:3, 3] + frames[i][:3, :3] @ r_c
+            m = re.search(rf"\(\$c_\{{{i}\}} = O_\{{(\d)\}}((?: {term})+)\$\)", v.statement)
+            assert m, (seed, i)
+            point = frames[int(m.group(1))][:3, 3].copy()
+            for sign, length, axis, frame in re.findall(term, m.group(2)):
+                k = int(re.search(r"\d", length).group())
+                size = env[f"q{k}"] if length.startswith("q") else env["d_c%d" % k if "c" in length else "d%d" % k]
+                point += (1 if sign == "+" else -1) * size * frames[int(frame)][:3, 0 if axis == "x" else 2]
+            assert point == pytest.approx(com, abs=1e-12), (seed, i, m.group(0))
+            cases[(d["dh"][i - 1]["joint"], d["dh"][i - 1]["a"] != "0", m.group(1) == str(i))] += 1
+        table = v.statement.split("Inertial data")[0]
+        assert r"\frac" not in table
+        for r, line in zip(d["dh"], [l for l in table.splitlines() if l.startswith("| ") and "joint" not in l]):
+            if r["theta"] == "pi/2":
+                assert line.endswith(r"| $\pi / 2$ |"), line
+        assert "Friction and the inertias of the motors are neglected" in v.statement
+        assert r"\tau_i = {}^i\boldsymbol n_i^T\,{}^i\boldsymbol z_{i-1}$ for a revolute joint" in v.statement
+    assert {("R", True, False), ("R", False, False), ("P", False, True)} <= set(cases), cases
+    assert any(r["theta"] == "pi/2" for v in variants.values() for r in v.data["dh"])

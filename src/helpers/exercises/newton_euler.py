@@ -33,7 +33,7 @@ from functools import lru_cache
 import numpy as np
 import sympy as sp
 
-from helpers.exercises.serial_robot import ALPHA_TEXT, ASSUMPTIONS, G0, dh_markdown, display_form, inertia_latex, latex_in
+from helpers.exercises.serial_robot import ALPHA_TEXT, G0, dh_markdown, display_form, inertia_latex, latex_in
 from helpers.exercises.wording import num, plain_text, row
 from helpers.exercises.variant import Variant
 from helpers.grading.answer import Answer, Check, expression_answer, number_answer, vector_answer
@@ -450,12 +450,34 @@ def _state_text(params: Params) -> str:
     return ", ".join(parts)
 
 
+#: The links' inertial assumption as the statement words it: the distance d_ci is measured from the
+#: point that each link's line names (``com_text``), not from "the joint".
+CYLINDER = ("each link is a body of revolution about its axis ($x_i$ when $a_i \\neq 0$, otherwise $z_{i-1}$): its "
+            "centre of mass $c_i$ lies on that axis at distance $d_{ci}$ from a point of the joint axis $z_{i-1}$, given "
+            "for each link below (for a link along $z_{i-1}$: $O_{i-1}$ for a revolute one, $O_i$ for a prismatic one; "
+            "for a link along $x_i$: the foot $O_i - a_i\\boldsymbol x_i$ of the common normal), and its principal "
+            "axes of inertia are along frame $i$, two of the moments being equal")
+
+
+def com_text(i: int, joint: Joint, row, q) -> str:
+    """Where link i's centre of mass is, as a point of the frames (``serial_chain.link_inertia``'s cylinder
+    case, ^ir_ci read back): ``c_i = P + d_ci u`` with P the origin d_ci is measured from and u the axis."""
+    x, z, dc = rf"\boldsymbol x_{{{i}}}", rf"\boldsymbol z_{{{i - 1}}}", rf"d_{{c{i}}}"
+    if joint.a:                       # ^ir_ci = (d_ci - a_i, 0, 0): from the foot of a_i on z_{i-1}, along x_i
+        foot = f"O_{{{i - 1}}}" if row.d == 0 else f"O_{{{i - 1}}} + {latex_in(row.d, q)}\\,{z}"
+        return f"c_{{{i}}} = {foot} + {dc}\\,{x}"
+    if joint.kind == "R" and joint.d:  # ^ir_ci = (d_ci - d_i) ^iz_{i-1}: from O_{i-1}, towards O_i
+        return f"c_{{{i}}} = O_{{{i - 1}}} + {dc}\\,{z}"
+    origin = f"O_{{{i - 1}}}" if joint.kind == "R" else f"O_{{{i}}}"   # ^ir_ci = -d_ci ^iz_{i-1} (O_{i-1} = O_i for R)
+    return f"c_{{{i}}} = {origin} - {dc}\\,{z}"
+
+
 def statement(params: Params, sol: Solution) -> str:
     R, n = robot(params), params.n
     q = R.table.q
-    links = "\n".join(rf"- link {i}: mass $m_{{{i}}}$, ${{}}^{{{i}}}\boldsymbol r_{{c{i}}} = {latex_in(L.r_c, q)}$, "
-                      rf"${{}}^{{{i}}}\boldsymbol I_{{c{i}}} = {inertia_latex(L.I_c, q)}$"
-                      for i, L in enumerate(R.links, start=1))
+    links = "\n".join(rf"- link {i}: mass $m_{{{i}}}$, ${{}}^{{{i}}}\boldsymbol r_{{c{i}}} = {latex_in(L.r_c, q)}$ "
+                      rf"(${com_text(i, j, row, q)}$), ${{}}^{{{i}}}\boldsymbol I_{{c{i}}} = {inertia_latex(L.I_c, q)}$"
+                      for i, (L, j, row) in enumerate(zip(R.links, params.joints, R.table.rows), start=1))
     g = _gravity_text(params.gravity)
     items = []
     if n == 2:
@@ -471,7 +493,7 @@ def statement(params: Params, sol: Solution) -> str:
     shape = "planar" if params.planar else "spatial"
     return (f"The {n}-joint {shape} robot ({params.kinds}) of the figure has the Denavit-Hartenberg table (standard "
             f"convention, joint variables $q_i$):\n\n{dh_markdown(R)}\n\n"
-            f"Inertial data, in frame $i$: {ASSUMPTIONS['cylinder']}.\n\n{links}\n\n"
+            f"Inertial data, in frame $i$: {CYLINDER}.\n\n{links}\n\n"
             f"Gravity acts along ${g}$: $\\boldsymbol g_0 = g_0\\,{row(GRAVITIES[params.gravity], 0)}^T$ in frame 0, "
             f"$g_0 = {params.g0:g}$ m/s². The numbers: {_numbers_text(params)}. The state: {_state_text(params)}.\n\n"
             f"Use the recursive Newton-Euler algorithm with the base at rest and gravity as an acceleration of the base, "
@@ -479,7 +501,11 @@ def statement(params: Params, sol: Solution) -> str:
             f"${{}}^0\\boldsymbol a_0 = -\\boldsymbol g_0$ (so that ${{}}^i\\boldsymbol a_{{ci}}$ is the acceleration of the centre "
             f"of mass minus $\\boldsymbol g_0$), and no load on the end effector. Every vector of link $i$ is expressed "
             f"in frame $i$; ${{}}^i\\boldsymbol f_i$ and ${{}}^i\\boldsymbol n_i$ are the force and the moment about $O_{{i-1}}$ "
-            f"that link $i-1$ exerts on link $i$. Give numbers to at least 4 significant digits, in SI units.\n\n"
+            f"that link $i-1$ exerts on link $i$. Friction and the inertias of the motors are neglected, so $\\tau_i$ is "
+            f"the projection on the joint axis $z_{{i-1}}$ of what link $i-1$ exerts on link $i$: "
+            f"$\\tau_i = {{}}^i\\boldsymbol n_i^T\\,{{}}^i\\boldsymbol z_{{i-1}}$ for a revolute joint, "
+            f"$\\tau_i = {{}}^i\\boldsymbol f_i^T\\,{{}}^i\\boldsymbol z_{{i-1}}$ for a prismatic one. "
+            f"Give numbers to at least 4 significant digits, in SI units.\n\n"
             f"Asked:\n\n{asked}\n")
 
 

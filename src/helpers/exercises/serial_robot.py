@@ -77,6 +77,8 @@ def dh_markdown(R: Robot) -> str:
     q = R.table.q
     lines = [r"| $i$ | joint | $\alpha_i$ | $a_i$ | $d_i$ | $\theta_i$ |", "|:-:|:-:|:-:|:-:|:-:|:-:|"]
     for i, row in enumerate(R.table.rows, start=1):
+        # a constant theta_i (pi/2 of a prismatic joint) printed as alpha_i is, "\pi / 2"
+        theta = latex_in(row.theta, q) if row.theta.free_symbols else sp.latex(row.theta, fold_short_frac=True)
         lines.append(f"| {i} | {'revolute' if row.joint == 'R' else 'prismatic'} | ${sp.latex(row.alpha, fold_short_frac=True)}$ | "
-                     f"${latex_in(row.a, q)}$ | ${latex_in(row.d, q)}$ | ${latex_in(row.theta, q)}$ |")
+                     f"${latex_in(row.a, q)}$ | ${latex_in(row.d, q)}$ | ${theta}$ |")
     return "\n".join(lines)
