@@ -78,6 +78,7 @@ def panels():
         ("Ex6 time scaling", _ex6_panel),
         ("Ex5 Newton-Euler", lambda: __import__("helpers.panels.ex5_newton_euler", fromlist=["x"]).build_panel()),
         ("Ex7 task priority", task_priority_panel.build_panel),
+        ("Ex11 gravity learning", lambda: __import__("helpers.panels.ex11_gravity_learning", fromlist=["x"]).build_panel()),
     ]
 
 
