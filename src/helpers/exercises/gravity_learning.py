@@ -43,7 +43,7 @@ import numpy as np
 from helpers.control import gravity_learning as gl
 from helpers.control import gravity_learning_sim as gs
 from helpers.exercises.variant import Variant
-from helpers.exercises.wording import column, matrix, num, row
+from helpers.exercises.wording import matrix, num, row
 from helpers.grading.answer import Check, number_answer, vector_answer
 from helpers.grading.mistakes import with_mistakes
 
@@ -207,7 +207,6 @@ def reject(params: Params) -> str | None:
 class Solution:
     lib: gl.Solution
     q_bar: np.ndarray
-    g_d: np.ndarray
     mistakes: dict
 
     @property
@@ -247,7 +246,7 @@ def solve(params: Params) -> Solution:
         "rho": (("without_shift", "this is α/(γλ_min(K_P)): the triangle inequality costs α, "
                  "ρ = α/(γλ_min(K_P) − α)", gl.mistake_factor_without_shift(arm, K_P, gamma)),),
     }
-    return Solution(lib, steady.q, gl.gravity(arm, q_d), mistakes)
+    return Solution(lib, steady.q, mistakes)
 
 
 # ---------------------------------------------------------------------------------------------------
@@ -393,7 +392,7 @@ def figure_alt(params: Params) -> str:
 
 def data(params: Params, sol: Solution | None = None) -> dict:
     return {
-        "robot": params.robot, "plane": "vertical", "g0": params.g0, "gravity": "-y0",
+        "robot": params.robot, "n": params.n, "plane": "vertical", "g0": params.g0, "gravity": "-y0",
         "angles": "q1 from the x0 axis, counterclockwise; q2 of link 2 relative to link 1",
         "link_lengths": list(params.lengths), "com_distances": list(params.com), "masses": list(params.masses),
         "inertias": list(params.inertia),
