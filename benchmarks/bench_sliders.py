@@ -66,6 +66,7 @@ def panels():
         ("Ex5 Newton-Euler", lambda: __import__("helpers.panels.ex5_newton_euler", fromlist=["x"]).build_panel()),
         ("Ex7 task priority", task_priority_panel.build_panel),
         ("Ex9 computed torque", lambda: __import__("helpers.panels.ex9_computed_torque", fromlist=["x"]).build_panel()),
+        ("Ex11 gravity learning", lambda: __import__("helpers.panels.ex11_gravity_learning", fromlist=["x"]).build_panel()),
         ("Ex12 calibration", lambda: __import__("helpers.panels.ex12_calibration", fromlist=["x"]).build_panel()),
         ("Ex14 hybrid force/velocity", lambda: __import__("helpers.panels.ex14_hybrid", fromlist=["x"]).build_panel()),
     ]

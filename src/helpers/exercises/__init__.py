@@ -30,6 +30,7 @@ MODULES = {
     "ex8": "helpers.exercises.impedance",
     "ex9": "helpers.exercises.computed_torque",
     "ex10": "helpers.exercises.adaptive",
+    "ex11": "helpers.exercises.gravity_learning",
     "ex12": "helpers.exercises.calibration",
     "ex13": "helpers.exercises.identification",
     "ex14": "helpers.exercises.hybrid",
