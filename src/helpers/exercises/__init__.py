@@ -28,6 +28,7 @@ MODULES = {
     "ex6": "helpers.exercises.time_scaling",
     "ex7": "helpers.exercises.task_priority",
     "ex8": "helpers.exercises.impedance",
+    "ex15": "helpers.exercises.visual_servoing",
 }
 
 

@@ -43,12 +43,14 @@ SEEDS: dict[str, tuple[int, ...]] = {
     "ex6": tuple(range(601, 611)),
     "ex7": tuple(range(701, 711)),
     "ex8": tuple(range(801, 811)),
+    "ex15": tuple(range(1501, 1511)),
 }
 
 FAMILY_NAMES = {"ex1": "Dynamics by moving frames", "ex2": "Redundancy resolution of a planar arm",
                 "ex3": "Regulation of an elastic-joint robot", "ex4": "Fault detection with the momentum residual",
                 "ex5": "Inverse dynamics by Newton-Euler", "ex6": "Time scaling under torque bounds",
-                "ex7": "Redundancy resolution with task priority", "ex8": "Impedance control in contact with a wall"}
+                "ex7": "Redundancy resolution with task priority", "ex8": "Impedance control in contact with a wall",
+                "ex15": "Image-based visual servoing"}
 
 FIGURE_SIZE = (5.0, 4.0)
 FIGURE_DPI = 100
