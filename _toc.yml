@@ -20,6 +20,7 @@ parts:
       - file: notebooks/ex6_time_scaling
       - file: notebooks/ex7_task_priority
       - file: notebooks/ex8_impedance
+      - file: notebooks/ex15_visual_servoing
   # Generated from fixed seeds by scripts/make_practice_pages.py (helpers.practice.pages.SEEDS): the
   # glob takes whatever variant pages that wrote, so regenerating never needs an edit here.
   - caption: Practice
