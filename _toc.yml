@@ -26,6 +26,7 @@ parts:
       - file: notebooks/ex12_calibration
       - file: notebooks/ex13_identification
       - file: notebooks/ex14_hybrid
+      - file: notebooks/ex15_visual_servoing
   # Generated from fixed seeds by scripts/make_practice_pages.py (helpers.practice.pages.SEEDS): the
   # glob takes whatever variant pages that wrote, so regenerating never needs an edit here.
   - caption: Practice

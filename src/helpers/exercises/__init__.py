@@ -34,6 +34,7 @@ MODULES = {
     "ex12": "helpers.exercises.calibration",
     "ex13": "helpers.exercises.identification",
     "ex14": "helpers.exercises.hybrid",
+    "ex15": "helpers.exercises.visual_servoing",
 }
 
 

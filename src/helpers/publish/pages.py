@@ -49,6 +49,7 @@ SEEDS: dict[str, tuple[int, ...]] = {
     "ex12": tuple(range(1201, 1211)),
     "ex13": tuple(range(1301, 1311)),
     "ex14": tuple(range(1401, 1411)),
+    "ex15": tuple(range(1501, 1511)),
 }
 
 FAMILY_NAMES = {
@@ -66,6 +67,7 @@ FAMILY_NAMES = {
     "ex12": "Kinematic calibration of a planar arm",
     "ex13": "Identification of the dynamic coefficients",
     "ex14": "Hybrid force/velocity control on a surface",
+    "ex15": "Image-based visual servoing",
 }
 
 FIGURE_SIZE = (5.0, 4.0)
