@@ -79,7 +79,7 @@ def test_a_family_seed_depends_on_the_exam_seed_and_the_family_only(fake):
 
 
 @pytest.mark.parametrize("text, message", [
-    ("ex1,ex9", "unknown family 'ex9'"), ("ex1,,ex2", "family keys separated by commas"),
+    ("ex1,ex99", "unknown family 'ex99'"), ("ex1,,ex2", "family keys separated by commas"),
     ("", "family keys separated by commas"), ("ex1,ex1", "family 'ex1' is listed twice"),
 ])
 def test_bad_families_are_named(fake, text, message):

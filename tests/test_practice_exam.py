@@ -176,7 +176,7 @@ def test_a_value_that_is_not_finite_is_refused():
 
 # --- command-line errors ---------------------------------------------------------------------------
 @pytest.mark.parametrize("args, message", [
-    (["variant", "ex9", "--seed", "7"], r"unknown family 'ex9': choose one of ex1, ex2, ex3, ex4"),
+    (["variant", "ex99", "--seed", "7"], r"unknown family 'ex99': choose one of ex1, ex2, ex3, ex4"),
     (["variant", "ex2", "--seed", "seven"], r"seed must be a non-negative integer, got 'seven'"),
     (["variant", "ex2", "--seed", "1.5"], r"seed must be a non-negative integer, got '1.5'"),
     (["exam", "--seed", "-3"], r"seed must be a non-negative integer"),
