@@ -230,10 +230,10 @@ def position(q, lengths) -> np.ndarray:
 def jacobian(q, lengths) -> np.ndarray:
     """J(q) = dp/dq (2 x 2) for a 2R; [dp/dq; 1 1 1] (3 x 3) for a 3R, frame 0."""
     q, lengths = _arm(q, lengths)
-    return _jacobian(q, lengths)
+    return jacobian_unchecked(q, lengths)
 
 
-def _jacobian(q, lengths) -> np.ndarray:
+def jacobian_unchecked(q, lengths) -> np.ndarray:
     th = np.cumsum(q)
     xs, ys = lengths * np.cos(th), lengths * np.sin(th)
     # column j: sum over i >= j of l_i (-sin theta_i, cos theta_i)
@@ -241,7 +241,7 @@ def _jacobian(q, lengths) -> np.ndarray:
     return J if q.size == 2 else np.vstack([J, np.ones(3)])
 
 
-def _jacobian_dot_qd(q, qd, lengths) -> np.ndarray:
+def jacobian_dot_qd_unchecked(q, qd, lengths) -> np.ndarray:
     th, thd = np.cumsum(q), np.cumsum(qd)
     w = lengths * thd * thd
     out = -np.array([w @ np.cos(th), w @ np.sin(th)])
@@ -251,7 +251,7 @@ def _jacobian_dot_qd(q, qd, lengths) -> np.ndarray:
 def jacobian_dot_qd(q, qd, lengths) -> np.ndarray:
     """Jdot qd = -sum_i l_i (cos theta_i, sin theta_i) thetadot_i^2 (and 0 for the 3R's orientation row)."""
     q, lengths = _arm(q, lengths)
-    return _jacobian_dot_qd(q, checks.finite_vector(qd, q.size, "qd"), lengths)
+    return jacobian_dot_qd_unchecked(q, checks.finite_vector(qd, q.size, "qd"), lengths)
 
 
 def task_coordinates(q, lengths, surface: Surface) -> np.ndarray:
@@ -264,7 +264,7 @@ def task_coordinates(q, lengths, surface: Surface) -> np.ndarray:
 def task_jacobian(q, lengths, surface: Surface) -> np.ndarray:
     """Eq. (3): J_t(q) = R_t^T J(q)."""
     q, lengths = _arm(q, lengths)
-    return task_rotation(surface, q.size).T @ _jacobian(q, lengths)
+    return task_rotation(surface, q.size).T @ jacobian_unchecked(q, lengths)
 
 
 def _nonsingular(J_t, name: str = "J_t") -> np.ndarray:
@@ -351,7 +351,7 @@ def solve(q, lengths, surface: Surface, v_t: float, f_n: float, omega: float | N
         raise ValueError(f"surface must be a Surface, got {type(surface).__name__}")
     q, lengths, m, v_d, f_d, g = _checked_problem(q, lengths, v_t, f_n, omega, g)
     R_t = task_rotation(surface, m)
-    J = _jacobian(q, lengths)
+    J = jacobian_unchecked(q, lengths)
     J_t = _nonsingular(R_t.T @ J)
     S_v, S_f = selection_matrices(m)
     tau_force = J_t.T @ S_f @ f_d
@@ -394,7 +394,7 @@ def critical_damping(k_f: float, k_e: float) -> float:
 
 def force_loop_frequency(k_f: float, k_e: float, delta: float = 0.0) -> float:
     """omega_n = sqrt(k_f k_e) cos(delta) [rad/s] of s^2 + k_d s + k_f k_e cos(delta)^2 (eqs. (7), (8))."""
-    return math.sqrt(checks.positive(k_f, "k_f") * checks.positive(k_e, "k_e")) * math.cos(_delta(delta))
+    return math.sqrt(checks.positive(k_f, "k_f") * checks.positive(k_e, "k_e")) * math.cos(misalignment(delta))
 
 
 def aligned_force_response(t, f_n: float, k_f: float, k_e: float) -> np.ndarray:
@@ -405,7 +405,7 @@ def aligned_force_response(t, f_n: float, k_f: float, k_e: float) -> np.ndarray:
     return checks.finite_number(f_n, "f_n") * (1.0 - (1.0 + w * t) * np.exp(-w * t))
 
 
-def _delta(delta) -> float:
+def misalignment(delta) -> float:
     delta = checks.finite_number(delta, "delta")
     if not abs(delta) < 0.5 * math.pi:
         raise ValueError(f"delta must lie strictly between -90 and 90 deg, got {math.degrees(delta):g} deg")
@@ -427,7 +427,7 @@ class MisalignedSteadyState:
 def misaligned_steady_state(v_t: float, f_n: float, delta: float, gains: HybridGains) -> MisalignedSteadyState:
     """Eq. (8): f_n,ss = f_d / cos d + (k_d/k_f) v_t sin d / cos^2 d, xd_t = v_t / cos d, contact iff f_n,ss < 0;
     else the drift xd_n = v_t sin d + (k_f/k_d) f_d cos d, xd_t = v_t cos d - sin d (k_f/k_d) f_d."""
-    v_t, f_d, d = checks.finite_number(v_t, "v_t"), checks.finite_number(f_n, "f_n"), _delta(delta)
+    v_t, f_d, d = checks.finite_number(v_t, "v_t"), checks.finite_number(f_n, "f_n"), misalignment(delta)
     if not isinstance(gains, HybridGains):
         raise ValueError(f"gains must be HybridGains, got {type(gains).__name__}")
     cd, sd = math.cos(d), math.sin(d)
@@ -442,14 +442,14 @@ def kinematic_normal_force(t, v_t: float, delta: float, k_e: float, x_n0: float 
     """Eq. (9): f_n(t) = k_e min(x_n0 + v_t sin(delta) t, 0) under the pure kinematic command with the frame
     rotated by delta (x_n0 <= 0 the initial normal coordinate)."""
     t = checks.finite_array(t, "t")
-    v_t, d = checks.finite_number(v_t, "v_t"), _delta(delta)
+    v_t, d = checks.finite_number(v_t, "v_t"), misalignment(delta)
     k_e, x_n0 = checks.positive(k_e, "k_e"), checks.finite_number(x_n0, "x_n0")
     return k_e * np.minimum(x_n0 + v_t * math.sin(d) * t, 0.0)
 
 
 def kinematic_force_rate(v_t: float, delta: float, k_e: float) -> float:
     """Eq. (9): the growth rate of the normal-force error k_e v_t sin(delta) [N/s] while in contact."""
-    return checks.positive(k_e, "k_e") * checks.finite_number(v_t, "v_t") * math.sin(_delta(delta))
+    return checks.positive(k_e, "k_e") * checks.finite_number(v_t, "v_t") * math.sin(misalignment(delta))
 
 
 # ---------------------------------------------------------------------------------------------------
@@ -509,7 +509,7 @@ class Command:
 def _mistake_setup(q, lengths, surface, v_t, f_n, omega, g):
     q, lengths, m, v_d, f_d, g = _checked_problem(q, lengths, v_t, f_n, omega, g)
     S_v, S_f = selection_matrices(m)
-    J = _jacobian(q, lengths)
+    J = jacobian_unchecked(q, lengths)
     R_t = task_rotation(surface, m)
     return m, J, R_t, S_v, S_f, v_d, f_d, (np.zeros(m) if g is None else g)
 

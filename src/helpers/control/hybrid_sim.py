@@ -61,7 +61,7 @@ def _run(sol, lengths, surface, k_e) -> HybridRun:
         qd = np.full_like(q, np.nan)
         v = np.full_like(q, np.nan)
     else:
-        v = np.array([surface.R.T @ (hy._jacobian(a, lengths) @ b) for a, b in zip(q, qd)])
+        v = np.array([surface.R.T @ (hy.jacobian_unchecked(a, lengths) @ b) for a, b in zip(q, qd)])
     return HybridRun(sol.t, q, qd, p, x_n, v, k_e * np.minimum(x_n, 0.0))
 
 
@@ -79,7 +79,7 @@ def simulate_hybrid(lengths, values: dict, surface: hy.Surface, k_e: float, gain
     if not f_n < 0:
         raise ValueError(f"f_n must be < 0 (the robot pushes on the surface, against n), got {f_n!r}")
     v_d, f_d = hy.desired_vectors(v_t, f_n, 2)
-    frame = surface.rotated(hy._delta(delta))
+    frame = surface.rotated(hy.misalignment(delta))
     R = frame.R
     S_v, S_f = hy.selection_matrices(2)
     mo = two_link.model()
@@ -88,13 +88,13 @@ def simulate_hybrid(lengths, values: dict, surface: hy.Surface, k_e: float, gain
 
     def rhs(_t, y):
         q, qd = y[:2], y[2:]
-        J = hy._jacobian(q, L)
+        J = hy.jacobian_unchecked(q, L)
         f_base = _wall_force(surface, k_e, hy.position(q, L))
         M, c, g = M_of(q), c_of(q, qd), g_of(q)
         J_t = R.T @ J
         f = R.T @ f_base                                    # the sensor, in the controller's frame
         a = hy.hybrid_input(J_t @ qd, f, v_d, f_d, S_v, S_f, gains)
-        tau = hy.hybrid_torque(M, c, g, J_t, R.T @ hy._jacobian_dot_qd(q, qd, L), f, a)
+        tau = hy.hybrid_torque(M, c, g, J_t, R.T @ hy.jacobian_dot_qd_unchecked(q, qd, L), f, a)
         return np.concatenate([qd, np.linalg.solve(M, tau - J.T @ f_base - c - g)])
 
     times = np.linspace(0.0, t_final, samples)
@@ -113,9 +113,9 @@ def simulate_kinematic(lengths, surface: hy.Surface, k_e: float, v_t: float, q0,
     q0 = checks.finite_vector(q0, 2, "q0")
     k_e, t_final = checks.positive(k_e, "k_e"), checks.positive(t_final, "t_final")
     v_d, _ = hy.desired_vectors(v_t, -1.0, 2)
-    R = surface.rotated(hy._delta(delta)).R
+    R = surface.rotated(hy.misalignment(delta)).R
     S_v, _ = hy.selection_matrices(2)
-    rhs = lambda _t, q: np.linalg.solve(R.T @ hy._jacobian(q, lengths), S_v @ v_d)  # noqa: E731
+    rhs = lambda _t, q: np.linalg.solve(R.T @ hy.jacobian_unchecked(q, lengths), S_v @ v_d)  # noqa: E731
     sol = solve_ivp(rhs, (0.0, t_final), q0, method="DOP853", t_eval=np.linspace(0.0, t_final, samples),
                     rtol=rtol, atol=atol)
     if not sol.success:
@@ -128,7 +128,7 @@ def check_hybrid(run: HybridRun, v_t: float, f_n: float, delta: float = 0.0, gai
     """The reached sliding velocity and normal force (means over the last ``window`` fraction of the run)
     against the commanded ones (delta = 0) or the closed form (8) (delta != 0, ``gains`` needed); also their
     spread over the window (small when the run has settled). Returns the reached values and the errors."""
-    v_t, f_n, delta = checks.finite_number(v_t, "v_t"), checks.finite_number(f_n, "f_n"), hy._delta(delta)
+    v_t, f_n, delta = checks.finite_number(v_t, "v_t"), checks.finite_number(f_n, "f_n"), hy.misalignment(delta)
     window = checks.positive(window, "window")
     k = max(1, int(math.ceil(window * run.t.size)))
     v_reached, f_reached = float(np.mean(run.v[-k:, 0])), float(np.mean(run.f_n[-k:]))

@@ -72,7 +72,7 @@ def _square(A, n: int, name: str) -> np.ndarray:
     return checks.finite_array(A, name, (n, n))
 
 
-def _positive_definite(A, n: int, name: str) -> np.ndarray:
+def positive_definite(A, n: int, name: str) -> np.ndarray:
     A = _square(A, n, name)
     if not np.allclose(A, A.T, rtol=1e-12, atol=1e-12) or np.linalg.eigvalsh(0.5 * (A + A.T)).min() <= 0:
         raise ValueError(f"{name} must be symmetric positive definite, got {A.tolist()}")
@@ -92,7 +92,7 @@ def _nonsingular(J, name: str = "J") -> np.ndarray:
 def cartesian_inertia(M, J) -> np.ndarray:
     """Lambda(q) = (J M^{-1} J^T)^{-1}, eq. (3)."""
     J = _nonsingular(J)
-    M = _positive_definite(M, J.shape[1], "M")
+    M = positive_definite(M, J.shape[1], "M")
     Lambda = np.linalg.inv(J @ np.linalg.solve(M, J.T))
     return 0.5 * (Lambda + Lambda.T)
 
@@ -114,7 +114,7 @@ class RobotState:
         J = _nonsingular(self.J)
         n = J.shape[0]
         object.__setattr__(self, "J", J)
-        object.__setattr__(self, "M", _positive_definite(self.M, n, "M"))
+        object.__setattr__(self, "M", positive_definite(self.M, n, "M"))
         for name in ("c", "g", "Jdot_qd", "e", "ed"):
             object.__setattr__(self, name, checks.finite_vector(getattr(self, name), n, name))
         pdd_d = np.zeros(n) if self.pdd_d is None else checks.finite_vector(self.pdd_d, n, "pdd_d")
@@ -136,22 +136,22 @@ def torque_with_force(s: RobotState, F, M_d, D_d, K_d) -> np.ndarray:
     """Eq. (2): tau = M J^{-1}(pdd_d - Jdot qd + M_d^{-1}(F - D_d ed - K_d e)) + c + g - J^T F."""
     n = s.J.shape[0]
     F = checks.finite_vector(F, n, "F")
-    M_d = _positive_definite(M_d, n, "M_d")
-    D_d, K_d = _positive_definite(D_d, n, "D_d"), _positive_definite(K_d, n, "K_d")
+    M_d = positive_definite(M_d, n, "M_d")
+    D_d, K_d = positive_definite(D_d, n, "D_d"), positive_definite(K_d, n, "K_d")
     return tau_force(s.M, s.c, s.g, s.J, s.Jdot_qd, s.e, s.ed, s.pdd_d, F, M_d, D_d, K_d)
 
 
 def torque_without_force(s: RobotState, D_d, K_d) -> np.ndarray:
     """Eq. (4), M_d = Lambda(q): tau = M J^{-1}(pdd_d - Jdot qd) + c + g - J^T(K_d e + D_d ed)."""
     n = s.J.shape[0]
-    D_d, K_d = _positive_definite(D_d, n, "D_d"), _positive_definite(K_d, n, "K_d")
+    D_d, K_d = positive_definite(D_d, n, "D_d"), positive_definite(K_d, n, "K_d")
     return tau_no_force(s.M, s.c, s.g, s.J, s.Jdot_qd, s.e, s.ed, s.pdd_d, D_d, K_d)
 
 
 def simple_torque(s: RobotState, D_d, K_d) -> np.ndarray:
     """The regulation law with only gravity compensated: tau = g - J^T(K_d e + D_d ed) (not eq. (1) in closed loop)."""
     n = s.J.shape[0]
-    D_d, K_d = _positive_definite(D_d, n, "D_d"), _positive_definite(K_d, n, "K_d")
+    D_d, K_d = positive_definite(D_d, n, "D_d"), positive_definite(K_d, n, "K_d")
     return s.g - s.J.T @ (K_d @ s.e + D_d @ s.ed)
 
 
@@ -192,7 +192,7 @@ class Wall:
 
 
 def _diagonal(K, name: str) -> np.ndarray:
-    K = _positive_definite(K, 2, name)
+    K = positive_definite(K, 2, name)
     if abs(K[0, 1]) > 1e-12:
         raise ValueError(f"{name} must be diagonal in the base axes, got {K.tolist()}")
     return np.diag(K).copy()

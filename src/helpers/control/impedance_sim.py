@@ -25,7 +25,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.optimize import curve_fit, minimize_scalar
 
-from helpers.control.impedance import Wall, _positive_definite, tau_force, tau_no_force
+from helpers.control.impedance import Wall, positive_definite, tau_force, tau_no_force
 from helpers.robots import checks, two_link
 
 LAWS = ("force", "no_force")
@@ -60,12 +60,12 @@ def simulate_contact(lengths, values: dict, gains: Gains, wall: Wall, q0, t_fina
     lengths = tuple(checks.positive_vector(lengths, 2, "lengths"))
     mo = two_link.model()
     theta = mo.param_values(values)
-    M_of = mo._function("M", mo.M, (mo.q, mo.params))
-    c_of = mo._function("c", mo.c, (mo.q, mo.qd, mo.params))
-    g_of = mo._function("g", mo.g, (mo.q, mo.params))
-    kin = two_link._kinematics()
+    M_of = mo.lambdified("M", mo.M, (mo.q, mo.params))
+    c_of = mo.lambdified("c", mo.c, (mo.q, mo.qd, mo.params))
+    g_of = mo.lambdified("g", mo.g, (mo.q, mo.params))
+    kin = two_link.kinematics()
     p_d = checks.finite_vector(gains.p_d, 2, "p_d")
-    M_d, D_d, K_d = (_positive_definite(A, 2, name) for A, name in ((gains.M_d, "M_d"), (gains.D_d, "D_d"), (gains.K_d, "K_d")))
+    M_d, D_d, K_d = (positive_definite(A, 2, name) for A, name in ((gains.M_d, "M_d"), (gains.D_d, "D_d"), (gains.K_d, "K_d")))
     zero = np.zeros(2)
 
     def terms(q, qd):

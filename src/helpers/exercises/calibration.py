@@ -35,7 +35,6 @@ converge, or a first step that does not lower the residual.
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np

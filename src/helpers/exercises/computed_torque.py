@@ -37,7 +37,7 @@ from helpers.control import computed_torque as ct
 from helpers.control import computed_torque_sim as cs
 from helpers.exercises.variant import Variant
 from helpers.exercises.wording import column, matrix, num, row
-from helpers.grading.answer import Check, number_answer, vector_answer
+from helpers.grading.answer import Check, vector_answer
 from helpers.grading.mistakes import with_mistakes
 from helpers.robots import two_link
 from helpers.robots.catalog import planar_2r

@@ -19,7 +19,6 @@ from functools import lru_cache
 import ipywidgets as widgets
 import numpy as np
 
-from helpers.control import visual_servoing as vs
 from helpers.robots import camera as cam
 from helpers.ui.panel import Panel, persistent_draw
 

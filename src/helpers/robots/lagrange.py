@@ -179,7 +179,8 @@ class RobotModel:
     def n(self) -> int:
         return len(self.q)
 
-    def _function(self, name: str, expr: sp.Matrix, args: tuple) -> Callable:
+    def lambdified(self, name: str, expr: sp.Matrix, args: tuple) -> Callable:
+        """``expr`` lambdified over ``args`` (numpy, common subexpressions), made once per ``name``."""
         if name not in self._numeric:
             self._numeric[name] = sp.lambdify(args, expr, modules="numpy", cse=True)
         return self._numeric[name]
@@ -221,7 +222,7 @@ class RobotModel:
         if (fast := self.compiled()) is not None:  # a sequence goes to the compiled code as it is
             return fast.M(q, values if isinstance(values, _SEQUENCES) else self.param_values(values))
         p = self.param_values(values)
-        f = self._function("M", self.M, (self.q, self.params))
+        f = self.lambdified("M", self.M, (self.q, self.params))
         return np.array(f(self.checked_vector(q, "q"), p), dtype=float)
 
     def M_function(self, values=None, prefer: str = "C") -> Callable[[np.ndarray], np.ndarray]:
@@ -248,7 +249,7 @@ class RobotModel:
         if (fast := self.compiled()) is not None:
             return fast.c(q, qd, values if isinstance(values, _SEQUENCES) else self.param_values(values))
         p = self.param_values(values)
-        f = self._function("c", self.c, (self.q, self.qd, self.params))
+        f = self.lambdified("c", self.c, (self.q, self.qd, self.params))
         return np.array(f(self.checked_vector(q, "q"), self.checked_vector(qd, "qd"), p), dtype=float).reshape(-1)
 
     def c_function(self, values=None) -> Callable[[np.ndarray, np.ndarray], np.ndarray]:
@@ -262,7 +263,7 @@ class RobotModel:
         if (fast := self.compiled()) is not None:
             return fast.g(q, values if isinstance(values, _SEQUENCES) else self.param_values(values))
         p = self.param_values(values)
-        f = self._function("g", self.g, (self.q, self.params))
+        f = self.lambdified("g", self.g, (self.q, self.params))
         return np.array(f(self.checked_vector(q, "q"), p), dtype=float).reshape(-1)
 
     def g_function(self, values=None) -> Callable[[np.ndarray], np.ndarray]:
@@ -275,7 +276,7 @@ class RobotModel:
         return lambda q: self.g_num(q, p)
 
     def S_num(self, q, qd, values=None) -> np.ndarray:
-        f = self._function("S", self.S, (self.q, self.qd, self.params))
+        f = self.lambdified("S", self.S, (self.q, self.qd, self.params))
         return np.array(f(self.checked_vector(q, "q"), self.checked_vector(qd, "qd"), self.param_values(values)), dtype=float)
 
     def forward_dynamics(self, q, qd, u, values=None) -> np.ndarray:

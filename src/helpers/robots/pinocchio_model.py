@@ -42,7 +42,7 @@ def _rot_x(t):
     return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
 
 
-def _constant_part(theta, d, a, alpha) -> pin.SE3:
+def constant_part(theta, d, a, alpha) -> pin.SE3:
     """Rot_z(theta) Trans_z(d) Trans_x(a) Rot_x(alpha), with numbers."""
     Rz = _rot_z(theta)
     return pin.SE3(Rz @ _rot_x(alpha), Rz @ np.array([a, 0.0, 0.0]) + np.array([0.0, 0.0, d]))
@@ -96,7 +96,7 @@ class PinocchioBuilder:
             r_c, I_c = x[17 * i + 5: 17 * i + 8], x[17 * i + 8: 17 * i + 17].reshape(3, 3)
             joint = pin.JointModelRZ() if row.joint == "R" else pin.JointModelPZ()
             jid = model.addJoint(parent, joint, placement, f"joint{i + 1}")
-            X = _constant_part(theta, d, a, alpha)
+            X = constant_part(theta, d, a, alpha)
             model.appendBodyToJoint(jid, pin.Inertia(m, r_c, I_c), X)
             parent, placement = jid, X
         return model
@@ -119,7 +119,7 @@ def link_velocities(builder: PinocchioBuilder, values, q, qd, physical: bool = T
         theta, d, a, alpha = x[17 * i: 17 * i + 4]
         r_c = x[17 * i + 5: 17 * i + 8]
         v_joint = data.v[i + 1]
-        v = _constant_part(theta, d, a, alpha).actInv(v_joint)
+        v = constant_part(theta, d, a, alpha).actInv(v_joint)
         omega, v_o = np.array(v.angular), np.array(v.linear)
         out.append({"omega": omega, "v": v_o, "v_c": v_o + np.cross(omega, r_c),
                     "T": 0.5 * float(model.inertias[i + 1].vtiv(v_joint))})

@@ -20,7 +20,7 @@ import numpy as np
 import pinocchio as pin
 
 from helpers.robots import checks
-from helpers.robots.pinocchio_model import PinocchioBuilder, _constant_part
+from helpers.robots.pinocchio_model import PinocchioBuilder, constant_part
 
 
 def rnea_vectors(builder: PinocchioBuilder, values, q, qd, qdd, g0, physical: bool = True) -> dict[str, list[np.ndarray] | np.ndarray]:
@@ -40,7 +40,7 @@ def rnea_vectors(builder: PinocchioBuilder, values, q, qd, qdd, g0, physical: bo
     previous = pin.SE3.Identity()                      # DH frame 0
     for i in range(n):
         theta, d, a, alpha = x[17 * i: 17 * i + 4]
-        X = _constant_part(theta, d, a, alpha)
+        X = constant_part(theta, d, a, alpha)
         frame = data.oMi[i + 1] * X                    # DH frame i in the base
         v_j, a_j = data.v[i + 1], data.a[i + 1]
         gravity_here = frame.rotation.T @ g0

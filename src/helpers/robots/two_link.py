@@ -37,7 +37,8 @@ G0 = sp.Symbol("g0", nonnegative=True)
 
 
 @lru_cache(maxsize=None)
-def _kinematics():
+def kinematics():
+    """(p, J, Jdot qd lambdified with math, then their sympy forms) of the planar 2R, made once."""
     robot = planar_2r()
     q = robot.table.q
     qd = velocity_symbols(q)
@@ -56,17 +57,17 @@ def _lengths(lengths) -> tuple[float, float]:
 
 def position(q, lengths) -> np.ndarray:
     """p(q) in frame 0 [m]."""
-    return np.array(_kinematics()[0](checks.finite_vector(q, 2, "q"), _lengths(lengths)))
+    return np.array(kinematics()[0](checks.finite_vector(q, 2, "q"), _lengths(lengths)))
 
 
 def jacobian(q, lengths) -> np.ndarray:
     """J(q) = dp/dq (2 x 2)."""
-    return np.array(_kinematics()[1](checks.finite_vector(q, 2, "q"), _lengths(lengths)))
+    return np.array(kinematics()[1](checks.finite_vector(q, 2, "q"), _lengths(lengths)))
 
 
 def jacobian_dot_qd(q, qd, lengths) -> np.ndarray:
     """Jdot(q, qd) qd, the term of pdd = J qdd + Jdot qd."""
-    return np.array(_kinematics()[2](checks.finite_vector(q, 2, "q"), checks.finite_vector(qd, 2, "qd"),
+    return np.array(kinematics()[2](checks.finite_vector(q, 2, "q"), checks.finite_vector(qd, 2, "qd"),
                                      _lengths(lengths)))
 
 
