@@ -11,6 +11,7 @@ import sympy as sp
 
 from helpers.exams.june2024 import ex1
 from helpers.exercises import dynamics as D
+from helpers.exercises import serial_robot
 from helpers.exercises import generate
 from helpers.exercises.variant import Family, UnverifiedVariant, run
 from helpers.robots.moving_frames import moving_frames
@@ -23,7 +24,7 @@ CHECKS = {"M(q) vs Pinocchio CRBA", "Y rho vs M_CRBA qdd", "rank certificate of 
 
 
 def _clear_caches():
-    for f in (D.robot, D.core, D.derive, D._short_primitive):
+    for f in (D.robot, D.core, D.derive, serial_robot.short_primitive):
         f.cache_clear()
 
 

@@ -59,5 +59,8 @@ def test_title_caption_and_index_entry_follow_the_variant(key, seed):
 
 def test_the_index_gives_each_entry_a_size():
     index = (PRACTICE / "index.md").read_text(encoding="utf-8")
-    entries = re.findall(r"^- \{ref\}`practice-(ex\d-\d+)` \((\d) joints?, (\d+) answers\)$", index, re.M)
+    entries = re.findall(r"^- \{ref\}`practice-(ex\d+-\d+)` \((?:(\d) joints?, )?(\d+) answers\)$", index, re.M)
     assert len(entries) == sum(len(s) for s in pages.SEEDS.values())
+    # the families whose draws have a robot arm give its joints (a free camera, ex15, has none)
+    without = {name.split("-")[0] for name, n, _ in entries if not n}
+    assert without <= {"ex15"}, without

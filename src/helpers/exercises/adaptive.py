@@ -763,7 +763,7 @@ def draw_figure(fig, params: Params) -> None:
 def data(params: Params, sol: Solution) -> dict:
     mo = ad.model(params.kind)
     return {
-        "kind": params.kind, "joints": list(joint_units(params.kind)),
+        "kind": params.kind, "n": len(joint_units(params.kind)), "joints": list(joint_units(params.kind)),
         "parameters": dict(params.values),
         "coefficients": [str(x).replace("**", "^") for x in mo.a],
         "convention": "e = q_d - q, qd_r = qd_d + Lambda e, qdd_r = qdd_d + Lambda ed, s = qd_r - qd",

@@ -20,7 +20,8 @@ G0 = sp.Symbol("g0", positive=True)
 
 
 @lru_cache(maxsize=4096)
-def _short_primitive(expr: sp.Expr) -> sp.Expr:
+def short_primitive(expr: sp.Expr) -> sp.Expr:
+    """``ui.latex.pretty`` of a primitive expression, cached (``short_form`` shares it across multiples)."""
     from helpers.ui.latex import pretty
 
     return pretty(expr)
@@ -30,7 +31,7 @@ def short_form(expr: sp.Expr) -> sp.Expr:
     """A short display form of a parameter-free trigonometric polynomial (``ui.latex.pretty``), cached
     on its primitive part (2 cos q3 and cos q3 share the work)."""
     content, primitive = sp.sympify(expr).as_content_primitive()
-    return content * _short_primitive(primitive)
+    return content * short_primitive(primitive)
 
 
 def monomials(expr, q) -> dict:

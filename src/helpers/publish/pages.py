@@ -86,10 +86,12 @@ def page_title(v: Variant) -> str:
 
 
 def joints(v: Variant) -> int | None:
-    """The number of joints of the variant's robot, from its data (``n``, or the letters of ``robot``)."""
+    """The number of joints of the variant's robot, from its data (``n`` or ``joints``, or the letters of
+    ``robot``); None when the exercise has no robot (a free camera) or does not say."""
     data = v.data if isinstance(v.data, dict) else {}
-    if isinstance(data.get("n"), int):
-        return data["n"]
+    for key in ("n", "joints"):
+        if isinstance(data.get(key), int) and not isinstance(data.get(key), bool):
+            return data[key]
     robot = data.get("robot")
     if isinstance(robot, str) and (m := re.fullmatch(r"(\d)R", robot)):  # "2R"
         return int(m.group(1))
@@ -327,6 +329,12 @@ def self_check(v: Variant) -> None:
                              f"{typed!r} gives {feedback.message!r}")
 
 
+def family_number(key: str) -> tuple:
+    """The sort key of a family: its number for ``exN`` (ex2 before ex10), then the key itself."""
+    digits = key[2:] if key.startswith("ex") else ""
+    return (int(digits), key) if digits.isdigit() else (10**9, key)
+
+
 def write_pages(out_dir: Path = PRACTICE_DIR, seeds: Mapping[str, Sequence[int]] = SEEDS,
                 make: Callable[[str, int], Variant] = generate,
                 modules: Mapping[str, str] | None = None) -> list[Path]:
@@ -335,6 +343,9 @@ def write_pages(out_dir: Path = PRACTICE_DIR, seeds: Mapping[str, Sequence[int]]
     Returns the written files. ``modules`` records which module made each family (the manifest).
     """
     out_dir = Path(out_dir)
+    # the families in the order of their numbers (ex2 before ex10), whatever order they are given in:
+    # the manifest stores them with sorted keys, and a regeneration from it must write the same index
+    seeds = dict(sorted(seeds.items(), key=lambda kv: family_number(kv[0])))
     # every variant first: a family that fails (or is missing) leaves the committed pages as they are
     variants = []
     for key, family_seeds in seeds.items():
