@@ -93,7 +93,8 @@ def test_cannot_read_names_the_position(inertia, typed, reason, position):
 
 def test_number_and_vector_tolerance():
     a = number_answer("x", "x", 2.0, rtol=1e-3, atol=1e-4)
-    assert check(a, "2.0019").correct and check(a, "4/2").correct and check(a, "sqrt(4)").correct
+    assert check(a, "2.001").correct and check(a, "4/2").correct and check(a, "sqrt(4)").correct
+    assert not check(a, "2.0019").correct                   # 5 digits: right to its own last digit only
     assert check(a, "2.0031").message == "not correct: outside the tolerance of the answer"
     v = vector_answer("p", "p", [1.0, -0.5, math.pi])
     assert check(v, "1, -0.5, pi").correct and check(v, "[1, -1/2, 3.14159]").correct
@@ -226,7 +227,7 @@ def vec4():
 @pytest.mark.parametrize("typed", [
     "0.1659, 0.3372, -1.0973, 0.4254", "[0.1659 0.3372 -1.0973 0.4254]", "(0.1659 0.3372 -1.0973 0.4254)",
     "0.1659; 0.3372; -1.0973; 0.4254", "[0.1659; 0.3372; -1.0973; 0.4254]", "0.1659 0.3372 -1.0973 0.4254 rad/s",
-    "(0.1659, 0.3372, -1.0973, 0.4254) rad/s", "0.166 0.337 -1.10 0.425", "0.1659, 0.3372, -1.0973, 0.4253",
+    "(0.1659, 0.3372, -1.0973, 0.4254) rad/s", "0.1659, 0.3372, -1.0973, 0.4253", "0.166 0.3372 -1.097 0.4254",
 ])
 def test_vector_forms(vec4, typed):
     assert check(vec4, typed).message == "correct"
@@ -237,7 +238,8 @@ def test_vector_forms(vec4, typed):
     ("0.1659 0.3372 - 1.0973 0.4254", "not correct: the answer has 4 entries, you gave 3"),   # "a - b" is one entry
     ("0.1659 0.3372 1.0973 0.4254", "not correct: entry 3 is wrong; the others are right"),
     ("-0.1659 -0.3372 1.0973 -0.4254", "not correct: the sign is flipped"),
-    ("0.17, 0.34, -1.1, 0.43", "not correct: give at least 3 significant digits (entry 3)"),
+    ("0.17, 0.34, -1.1, 0.43", "not correct: give at least 4 significant digits (entries 1, 2, 3, 4)"),
+    ("0.166 0.337 -1.10 0.425", "not correct: give at least 4 significant digits (entries 2, 3, 4)"),  # 0.166 is 0.1660
     ("0.1659 0.3372 -1.0973 0.4254 m/s", "not correct: this is in m/s; the answer is in rad/s"),
     ("0.1659 0.3372 -1.0973 0.4254 N", "not correct: this is in N; the answer is in rad/s"),
     ("0.1659 0.3372 -1.0950 0.4254", "not correct: entry 3 is wrong; the others are right"),
@@ -246,18 +248,31 @@ def test_vector_messages(vec4, typed, message):
     assert check(vec4, typed).message == message
 
 
-def test_digits_count_against_the_largest_entry():
+def test_each_entry_counts_its_own_digits():
+    """Issue 29: digits were counted against the largest entry, so -0.5 and even -0.3 beside 27.3 were
+    right for tau = (-0.435369, 27.279608). Each entry is now judged on its own: within 1.1 units of its
+    own 4th significant digit (1.1e-4 for -0.435369, 1.1e-2 for 27.279608)."""
+    t = vector_answer("tau", "tau", [-0.435369, 27.279608], "N m")
+    assert check(t, "-0.5, 27.3").message == ("not correct: entry 1 is wrong; give at least 4 significant digits "
+                                              "(entry 2)")
+    assert check(t, "-0.3, 27.2").message == "not correct: entries 1, 2 are wrong"
+    assert check(t, "-0.4354, 27.28").correct and check(t, "-0.4353, 27.27").correct   # one unit off each
+    assert check(t, "-0.4355, 27.28").message == "not correct: entry 1 is wrong; the other is right"  # 1.31 units
+    assert check(t, "-0.435, 27.3").message == "not correct: give at least 4 significant digits (entries 1, 2)"
     e = vector_answer("e", "e", [-0.02431, 0.43374])
-    assert check(e, "-0.024, 0.434").correct                      # the issue's example
-    assert check(e, "-0.0243 0.4337").correct
-    assert check(e, "-0.02, 0.43").message == "not correct: give at least 3 significant digits (entries 1, 2)"
-    assert check(e, "-0.026, 0.434").message == "not correct: entry 1 is wrong; the other is right"
+    assert check(e, "-0.02431 0.4337").correct
+    assert check(e, "-0.024, 0.434").message == "not correct: give at least 4 significant digits (entries 1, 2)"
+    assert check(e, "-0.02451, 0.4337").message == "not correct: entry 1 is wrong; the other is right"
+    z = vector_answer("a", "a", [0.0, 27.28])           # a 0 entry: 0 at the size of the other, 1.1e-2
+    assert check(z, "0.01, 27.28").correct and not check(z, "0.02, 27.28").correct
 
 
 @pytest.mark.parametrize("typed, message", [
     ("-4.5 N", "correct"), ("-4.5N", "correct"), ("-4.50", "correct"), ("-4.5 * 1", "correct"),
-    ("-4.49", "correct"), ("-4.51", "correct"),                      # one unit of the last digit
-    ("-4.52", "not correct: outside the tolerance of the answer"),  # two units
+    ("-4.499", "correct"), ("-4.501", "correct"),                    # one unit of the 4th digit
+    ("-4.502", "not correct: outside the tolerance of the answer"),  # two units
+    ("-4.49", "not correct: outside the tolerance of the answer"),   # ten units of the 4th digit
+    ("-4.52", "not correct: outside the tolerance of the answer"),
     ("-4.6", "not correct: outside the tolerance of the answer"),   # 2 digits that do not round right
     ("-4,5", "cannot read this: use a decimal point (0.5, not 0,5) at character 3"),
     ("4.5", "not correct: the sign is flipped"),
@@ -270,24 +285,29 @@ def test_number_forms_and_units(typed, message):
     assert check(number_answer("f", "f", -4.5, "N"), typed).message == message
 
 
-def test_three_digits_of_a_number_and_fewer():
+def test_four_digits_of_a_number_and_fewer():
     a = number_answer("x", "x", 0.43374)
-    assert check(a, "0.434").correct and check(a, "0.4337").correct and check(a, "0.433").correct
-    assert check(a, "0.432").message == "not correct: outside the tolerance of the answer"
-    assert check(a, "0.43").message == "not correct: give at least 3 significant digits"
-    assert check(a, "0.4").message == "not correct: give at least 3 significant digits"
+    assert check(a, "0.4337").correct and check(a, "0.4338").correct and check(a, "0.43374").correct
+    assert check(a, "0.43375").correct and not check(a, "0.43377").correct   # 5 digits: its own last digit
+    assert check(a, "0.4336").message == "not correct: outside the tolerance of the answer"   # 1.4 units
+    assert check(a, "0.434").message == "not correct: give at least 4 significant digits"
+    assert check(a, "0.43").message == "not correct: give at least 4 significant digits"
+    assert check(a, "0.4").message == "not correct: give at least 4 significant digits"
+    assert check(number_answer("y", "y", 0.43501), "0.435").correct      # 0.435 is 0.4350: right to 4 digits
+    assert check(number_answer("K", "K", 27279.6), "27280").correct      # an integer's trailing 0s: not digits
+    assert check(number_answer("K", "K", 27279.6), "27300").message == "not correct: give at least 4 significant digits"
     assert check(a, "0.5").message == "not correct: outside the tolerance of the answer"
 
 
 def test_exact_integers_and_counts():
-    """An integer as typed is exact: the stored tolerance alone judges it, and no digit is asked for."""
+    """An exact integer value typed as an integer is right; a non-integer value rounded to one asks for digits."""
     count = number_answer("n", "n", 7.0, rtol=0.0, atol=0.01)
     assert check(count, "7").correct and check(count, "7.0").correct
     assert check(count, "6").message == "not correct: outside the tolerance of the answer"
     assert check(number_answer("z", "z", 0.0), "0").correct
     assert check(number_answer("z", "z", 2.0), "2").correct
     small = number_answer("s", "s", 0.0004)
-    assert check(small, "0").message == "not correct: outside the tolerance of the answer"
+    assert check(small, "0").message == "not correct: give at least 4 significant digits"
 
 
 def test_degrees_for_radians():
@@ -354,7 +374,8 @@ def test_stored_mistakes_of_each_kind():
     n = with_mistakes(number_answer("x", "x", 1.25), ("half", "this is half of it", 0.625))
     assert check(n, "0.625") == check(n, "0.6250")
     assert check(n, "0.625").message == "not correct: this is half of it" and check(n, "0.625").mistake == "half"
-    assert check(n, "0.626").mistake == "half"                     # within one unit of its last digit
+    assert check(n, "0.6251").mistake == "half"                    # within 1.1 units of its 4th digit
+    assert check(n, "0.626").mistake == ""                         # 3 digits, one unit off: not the mistake
     e = expression_answer("T", "T", m3 * d_c3 ** 2 * q2, np.random.default_rng(3), variables=[m3, d_c3, q2])
     e = with_mistakes(e, ("no_sq", "the square of d_c3 is missing", m3 * d_c3 * q2))
     fb = check(e, "m3 d_c3 q2")

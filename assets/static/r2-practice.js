@@ -11,9 +11,11 @@
 // q2 qd1, m3(d_c3 - q3)^2, 1/2x = (1/2)x); a variable followed by ( is a product with the bracket;
 // spellings m_2 = m2, dc3 = d_c3, dq1 = q1dot = qd1; vectors in ( ) or [ ] separated by commas,
 // semicolons or spaces; matrices row by row, [[a, b], [c, d]] or a b; c d; a trailing unit that is
-// the answer's. Tolerance: a decimal with d >= 3 significant digits is correct when it is the true
-// value rounded to its last digit within one unit of it; decimals inside a formula set its slack the
-// same way. A wrong answer is matched with the answer's stored mistakes, then the generic ones.
+// the answer's. Tolerance: a plain number (decimal or integer) is judged entry by entry on its own
+// digits: correct within 1.1 units of the value's 4th significant digit, or of its own last digit when
+// more are typed; an entry that is exactly 0 within the answer's atol (its zero tolerance); fewer than
+// 4 digits that round right get "give at least 4 significant digits". Decimals of >= 3 digits inside a
+// formula set its slack. A wrong answer is matched with the answer's stored mistakes, then the generic ones.
 //
 // Safety (math.js "Security" docs): the typed text is never run as code (no eval, no Function).
 // Before any parser sees it, it must consist of the characters of a formula (letters, digits, _,
@@ -29,7 +31,7 @@
 // index counts the solved exercises of each kind from the same keys. Nothing is sent anywhere.
 (function () {
   "use strict";
-  var MAX_LENGTH = 2000, MAX_DEPTH = 30, MIN_DIGITS = 3;
+  var MAX_LENGTH = 2000, MAX_DEPTH = 30, MIN_DIGITS = 3, DIGITS = 4, MARGIN_TENTHS = 11;
   var FUNCTIONS = ["sin", "cos", "tan", "asin", "acos", "atan", "sqrt", "exp", "log", "abs"];
   var MATH_FUNCTIONS = { sin: Math.sin, cos: Math.cos, tan: Math.tan, asin: Math.asin, acos: Math.acos,
     atan: Math.atan, sqrt: Math.sqrt, exp: Math.exp, log: Math.log, abs: Math.abs };
@@ -176,6 +178,36 @@
     if (covered !== text.length) throw cannotRead("'.' is only a decimal point", offset + covered + 1);
   }
 
+  // A plain number as typed: its significant digits and the exponent of its last one (an integer's
+  // trailing zeros are not significant), as helpers.grading.check.literal_digits.
+  function literalDigits(literal) {
+    var lower = literal.toLowerCase().replace(/^[+-]/, ""), parts = lower.split("e");
+    var mantissa = parts[0], exponent = parts.length > 1 ? parseInt(parts[1], 10) : 0;
+    var dot = mantissa.indexOf("."), whole = dot >= 0 ? mantissa.slice(0, dot) : mantissa;
+    var decimals = dot >= 0 ? mantissa.slice(dot + 1) : "";
+    var digits = (whole + decimals).replace(/^0+/, ""), place = exponent - decimals.length;
+    if (dot < 0 && digits) {
+      var stripped = digits.replace(/0+$/, "");
+      place += digits.length - stripped.length;
+      digits = stripped;
+    }
+    return { digits: digits.length, place: place };
+  }
+
+  // The decimal exponent of x's shortest round-trip digits (as Python's Decimal(repr(x)).adjusted()).
+  function decimalExponent(x) { return parseInt(Math.abs(x).toExponential().split("e")[1], 10); }
+
+  // 1.1 units of the digit 10^exponent, parsed from its decimal text (the same float as in Python).
+  function digitTolerance(exponent) { return Number(MARGIN_TENTHS + "e" + (exponent - 1)); }
+
+  // The tolerance of a plain number typed for v (helpers.grading.answer.tolerance).
+  function tolerance(v, atol, place) {
+    if (v === 0) return atol;
+    var own = decimalExponent(v) - DIGITS + 1;
+    if (place === undefined) return digitTolerance(own);
+    return digitTolerance(Math.min(own, Math.max(place, own - 8, -12)));  // never finer than stored values
+  }
+
   function significant(literal) {
     var lower = literal.toLowerCase().replace(/^[+-]/, ""), parts = lower.split("e");
     var mantissa = parts[0], exponent = parts.length > 1 ? parseInt(parts[1], 10) : 0;
@@ -320,7 +352,7 @@
       throw cannotRead("the formula is nested too deeply");
     }
     var decimals = decimalsOf(tree, []), stripped = text.trim();
-    var literal = NUMBER.test(stripped) && stripped.indexOf(".") >= 0 ? significant(stripped) : null;
+    var literal = NUMBER.test(stripped) ? literalDigits(stripped) : null;
     function at(point, bump) {
       var x;
       try { x = value(tree, point || {}, bump || {}); } catch (err) { return NaN; }
@@ -477,22 +509,18 @@
     return isFinite(x) && Math.abs(x - roundedTo(v, unit)) <= unit * (units + 1e-9);
   }
 
-  function entryStatus(f, x, v, answer, scale) {
-    if (within(x, v, answer.rtol, answer.atol)) return "ok";
+  function entryStatus(f, x, v, answer) {
     if (f.literal) {
-      var enough = f.literal.digits >= MIN_DIGITS ||
-        (scale > 0 && f.literal.unit <= Math.pow(10, Math.floor(Math.log10(scale)) - 2) * (1 + 1e-9));
-      if (enough) return digitsMatch(x, v, f.literal.unit) ? "ok" : "wrong";
-      return digitsMatch(x, v, f.literal.unit, 0) ? "short" : "wrong";
+      if (isFinite(x) && Math.abs(x - v) <= tolerance(v, answer.atol, f.literal.place)) return "ok";
+      if (f.literal.digits < DIGITS && v !== 0 && digitsMatch(x, v, Number("1e" + f.literal.place), 0)) return "short";
+      return "wrong";
     }
     return within(x, v, answer.rtol, answer.atol, f.slack()) ? "ok" : "wrong";
   }
 
-  function maxAbs(list) { var m = 0; list.forEach(function (x) { m = Math.max(m, Math.abs(x)); }); return m; }
-
-  function matches(formulas, values, target, answer, scale) {
+  function matches(formulas, values, target, answer) {
     if (values.length !== target.length) return false;
-    for (var i = 0; i < values.length; i++) if (entryStatus(formulas[i], values[i], target[i], answer, scale) !== "ok") return false;
+    for (var i = 0; i < values.length; i++) if (entryStatus(formulas[i], values[i], target[i], answer) !== "ok") return false;
     return true;
   }
 
@@ -508,25 +536,25 @@
   }
 
   function vectorMistakes(answer, formulas, values, rows) {
-    var expected = answer.value, scale = maxAbs(expected), i;
+    var expected = answer.value, i;
     var mistakes = answer.mistakes || [];
     for (i = 0; i < mistakes.length; i++) {
       var m = mistakes[i], target = Array.isArray(m.value) ? m.value : [m.value];
-      if (matches(formulas, values, target, answer, maxAbs(target))) return feedback("not correct", "not correct: " + m.message, m.name);
+      if (matches(formulas, values, target, answer)) return feedback("not correct", "not correct: " + m.message, m.name);
     }
     var shape = matrixShape(answer, rows);
     if (shape) {
       var r = shape[0], c = shape[1], transposed = [];
       for (var j = 0; j < c; j++) for (i = 0; i < r; i++) transposed.push(expected[i * c + j]);
       var same = transposed.every(function (x, k) { return x === expected[k]; });
-      if (!same && matches(formulas, values, transposed, answer, scale))
+      if (!same && matches(formulas, values, transposed, answer))
         return feedback("not correct", "not correct: " + (rows.length > 1 ? "this is the transpose of the matrix"
           : "this is the matrix column by column: type it row by row"), "transposed");
     }
     var nonzero = expected.some(function (x) { return x !== 0; });
-    if (nonzero && matches(formulas, values, expected.map(function (x) { return -x; }), answer, scale))
+    if (nonzero && matches(formulas, values, expected.map(function (x) { return -x; }), answer))
       return feedback("not correct", "not correct: the sign is flipped", "sign");
-    if (answer.unit === "rad" && nonzero && matches(formulas, values, expected.map(degrees), answer, degrees(scale)))
+    if (answer.unit === "rad" && nonzero && matches(formulas, values, expected.map(degrees), answer))
       return feedback("not correct", "not correct: this is in degrees; the answer is in rad", "degrees");
     return null;
   }
@@ -555,39 +583,39 @@
       if (!(tr === r && tc === c) && !(tr === c && tc === r))
         return feedback("not correct", "not correct: the answer is a " + r + "\u00d7" + c + " matrix, you gave " + tr + "\u00d7" + tc);
     }
-    var scale = maxAbs(expected);
-    var status = formulas.map(function (f, i) { return entryStatus(f, values[i], expected[i], answer, scale); });
+    var status = formulas.map(function (f, i) { return entryStatus(f, values[i], expected[i], answer); });
     if (status.every(function (s) { return s === "ok"; })) return feedback("correct", "correct");
     var mistake = vectorMistakes(answer, formulas, values, rows);
     if (mistake) return mistake;
     if (/\d,\d/.test(text)) return feedback("not correct", "not correct: use a decimal point (0.5, not 0,5)", "decimal_comma");
     var wrong = [], short = [];
     status.forEach(function (s, i) { if (s === "wrong") wrong.push(i + 1); else if (s === "short") short.push(i + 1); });
-    if (!wrong.length) {
-      var which = short.length === 1 ? "entry " + short[0] : "entries " + short.join(", ");
-      return feedback("not correct", "not correct: give at least " + MIN_DIGITS + " significant digits (" + which + ")", "digits");
-    }
-    if (wrong.length === 1 && expected.length > 1)
+    var digits = "";
+    if (short.length) digits = "give at least " + DIGITS + " significant digits (" +
+      (short.length === 1 ? "entry " + short[0] : "entries " + short.join(", ")) + ")";
+    if (!wrong.length) return feedback("not correct", "not correct: " + digits, "digits");
+    if (wrong.length === 1 && expected.length > 1 && !short.length)
       return feedback("not correct", "not correct: entry " + wrong[0] + " is wrong; " +
         (expected.length > 2 ? "the others are right" : "the other is right"), "one_entry");
-    return feedback("not correct", "not correct: entries " + wrong.join(", ") + " are wrong");
+    var said = wrong.length === 1 ? "entry " + wrong[0] + " is wrong" : "entries " + wrong.join(", ") + " are wrong";
+    return feedback("not correct", "not correct: " + said + (digits ? "; " + digits : ""));
   }
 
   function checkNumber(answer, text) {
     text = stripUnit(text, answer.unit);
     var f = read(text, []), x = f.value(), v = answer.value;
-    var status = entryStatus(f, x, v, answer, Math.abs(v));
+    var status = entryStatus(f, x, v, answer);
     if (status === "ok") return feedback("correct", "correct");
     var mistakes = answer.mistakes || [];
     for (var i = 0; i < mistakes.length; i++) {
       var m = mistakes[i];
-      if (typeof m.value === "number" && entryStatus(f, x, m.value, answer, Math.abs(m.value)) === "ok")
+      if (typeof m.value === "number" && entryStatus(f, x, m.value, answer) === "ok")
         return feedback("not correct", "not correct: " + m.message, m.name);
     }
-    if (v !== 0 && entryStatus(f, x, -v, answer, Math.abs(v)) === "ok") return feedback("not correct", "not correct: the sign is flipped", "sign");
-    if (answer.unit === "rad" && v !== 0 && entryStatus(f, x, degrees(v), answer, Math.abs(degrees(v))) === "ok")
+    if (v !== 0 && entryStatus(f, x, -v, answer) === "ok") return feedback("not correct", "not correct: the sign is flipped", "sign");
+    if (answer.unit === "rad" && v !== 0 && entryStatus(f, x, degrees(v), answer) === "ok")
       return feedback("not correct", "not correct: this is in degrees; the answer is in rad", "degrees");
-    if (status === "short") return feedback("not correct", "not correct: give at least " + MIN_DIGITS + " significant digits", "digits");
+    if (status === "short") return feedback("not correct", "not correct: give at least " + DIGITS + " significant digits", "digits");
     return feedback("not correct", "not correct: outside the tolerance of the answer");
   }
 

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass
+from decimal import Decimal
 from typing import Callable, Literal, Sequence
 
 import numpy as np
@@ -32,6 +33,44 @@ KINDS = ("number", "vector", "expression")
 
 #: How many sample points an expression answer stores.
 N_POINTS = 5
+
+#: Significant digits a number is asked with (every statement says "give 4 significant digits"), and
+#: the margin of its tolerance in units of the last digit: SARP.moodle's convention of ±1.1 units, so
+#: that a typed decimal exactly one unit away (2.501 for 2.5) is never decided by floating-point error.
+DIGITS = 4
+MARGIN_TENTHS = 11
+
+
+def decimal_exponent(x: float) -> int:
+    """The decimal exponent of ``x`` (of its shortest round-trip digits, as JavaScript's toExponential)."""
+    return Decimal(repr(float(x))).adjusted()
+
+
+def digit_tolerance(exponent: int) -> float:
+    """1.1 units of the digit 10^exponent, parsed from its decimal text (the same float in the page)."""
+    return float(f"{MARGIN_TENTHS}e{exponent - 1}")
+
+
+def tolerance(value: float, atol: float, exponent: int | None = None) -> float:
+    """The absolute tolerance of a plain number typed for ``value``: 1.1 units of its ``DIGITS``-th
+    significant digit, or of the last digit typed (10^exponent) when that is finer (a more precise
+    answer must be right to its own last digit); ``atol`` for a value that is exactly 0 (the answer's
+    zero tolerance, from the scale of the quantities it is computed from: ``zero_tolerance``)."""
+    if value == 0:
+        return atol
+    own = decimal_exponent(value) - DIGITS + 1
+    if exponent is None:
+        return digit_tolerance(own)
+    # never finer than the 12th significant digit or the 12th decimal, the precision values are stored
+    # with (a repr of a float sum, 0.6999999999999998 for 0.7, is right)
+    return digit_tolerance(min(own, max(exponent, own - 8, -12)))
+
+
+def zero_tolerance(scale: float) -> float:
+    """The tolerance of an answer that is exactly 0 among quantities of size ``scale``: what a number of
+    that size gets, 1.1 units of its 4th significant digit (1e-4 when the scale is 0 too)."""
+    scale = abs(float(scale))
+    return tolerance(scale, 1e-4) if scale > 0 and math.isfinite(scale) else 1e-4
 
 
 @dataclass(frozen=True)
@@ -128,22 +167,35 @@ def plain(expr: sp.Expr) -> str:
 
 
 def number_answer(name: str, label: str, value: float, unit: str = "", rtol: float = 1e-3,
-                  atol: float = 1e-4, note: str = "") -> Answer:
+                  atol: float | None = None, note: str = "", scale: float | None = None) -> Answer:
+    """A number answer. ``atol`` is its tolerance when the value is exactly 0 (a plain number that is
+    not 0 is judged by its digits, ``tolerance``); ``scale``, the size of the quantities the value is
+    computed from, sets it to ``zero_tolerance(scale)`` (default 1e-4). ``rtol`` and ``atol`` also
+    judge a formula typed for the number (``pi/6``)."""
     value = float(value)
     if not math.isfinite(value):
         raise ValueError(f"answer {name!r}: value must be finite, got {value}")
+    if atol is None:
+        atol = zero_tolerance(scale) if scale is not None else 1e-4
     return Answer(name, label, "number", unit, value=round(value, 12), rtol=rtol, atol=atol, note=note)
 
 
 def vector_answer(name: str, label: str, value, unit: str = "", rtol: float = 1e-3,
-                  atol: float = 1e-4, note: str = "", matrix: bool = False) -> Answer:
-    """A vector answer; with ``matrix=True`` a 2-D ``value`` keeps its shape (entries row by row)."""
+                  atol: float | None = None, note: str = "", matrix: bool = False,
+                  scale: float | None = None) -> Answer:
+    """A vector answer; with ``matrix=True`` a 2-D ``value`` keeps its shape (entries row by row).
+
+    ``atol`` is the tolerance of an entry that is exactly 0; by default ``zero_tolerance`` of
+    ``scale``, or of the vector's largest entry (a 0 among entries of size 27 is 0 to 1.1e-2). Every
+    other entry is judged by its own digits (``tolerance``)."""
     array = np.asarray(value, dtype=float)
     if matrix and array.ndim != 2:
         raise ValueError(f"answer {name!r}: a matrix needs a 2-D value, got shape {array.shape}")
     v = tuple(round(float(x), 12) for x in array.reshape(-1))
     if not all(math.isfinite(x) for x in v):
         raise ValueError(f"answer {name!r}: value must be finite, got {v}")
+    if atol is None:
+        atol = zero_tolerance(scale if scale is not None else max((abs(x) for x in v), default=0.0))
     return Answer(name, label, "vector", unit, value=v, rtol=rtol, atol=atol, note=note,
                   shape=tuple(array.shape) if matrix else ())
 

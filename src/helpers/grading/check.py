@@ -28,13 +28,22 @@ A number or vector answer takes numbers, ``pi`` and the functions only.
 spaces (with spaces, ``1 -2`` is two entries and ``1 - 2`` one, as in Matlab); a matrix row by row,
 ``[[a, b], [c, d]]`` or ``a b; c d``. A trailing unit that is the answer's (``-4.5 N``) is accepted.
 
-**Tolerance.** A plain number with d >= 3 significant digits is correct when it is the true value
-rounded to its last digit, within one unit of that digit (entries of a vector count their digits
-against the vector's largest entry, so 0.024 beside 0.434 has enough). The stored ``rtol``/``atol``
-accept any more precise answer, so an exact 0, 1 or a count is always accepted. A decimal with >= 3
+**Tolerance.** A plain number (a decimal or an integer, with or without an exponent) is judged entry
+by entry, each on its own digits: it is correct when it lies within 1.1 units of its ``DIGITS`` = 4th
+significant digit from the true value, or within 1.1 units of its own last digit when more digits are
+typed (a more precise answer must be right to its last digit). The 1.1 is SARP.moodle's margin: a
+decimal exactly one unit off (2.501 for 2.5) is accepted, and no decision hangs on a floating-point
+rounding. Trailing zeros of an integer are not significant (``27300`` has 3 digits, ``2.500`` 4). So
+``0.435`` for 0.43501 is right (it is 0.4350), while for τ = (−0.435369, 27.279608) ``-0.4354, 27.28``
+is right and ``-0.435, 27.3`` gets "give at least 4 significant digits (entries 1, 2)": no entry
+borrows the digits of a larger one. An entry that is exactly 0 is correct within the answer's
+``atol``, its zero tolerance, set by the family from the scale of the quantities it is computed from
+(``answer.zero_tolerance``). This is the tolerance the Moodle bank writes for each value
+(``helpers.publish.moodle``), so a number given to 4 digits gets the same verdict there. A formula
+typed for a number (``pi/6``) is judged by the stored ``rtol``/``atol``, and a decimal with >= 3
 significant digits inside a formula may be off by one unit of its last digit: the slack at a point
-is the sum over those decimals of how much one unit changes the value. Fewer than 3 digits that
-round right get "give at least 3 significant digits".
+is the sum over those decimals of how much one unit changes the value. A plain number with fewer
+than 4 digits that rounds right gets "give at least 4 significant digits".
 
 **Mistakes.** An answer that is not correct is compared, under the same tolerance, with the answer's
 stored ``mistakes`` and then with the generic ones (sign flipped, a matrix transposed or typed column
@@ -52,12 +61,12 @@ from typing import Mapping, Sequence
 
 import sympy as sp
 
-from helpers.grading.answer import Answer
+from helpers.grading.answer import DIGITS, Answer, tolerance
 
 #: Longest answer read, in characters, and deepest nesting of brackets and operators.
 MAX_LENGTH = 2000
 MAX_DEPTH = 30
-#: Significant digits a plain number needs.
+#: Significant digits a decimal inside a formula needs to widen its slack (a plain number needs DIGITS).
 MIN_DIGITS = 3
 
 FUNCTIONS = {"sin": sp.sin, "cos": sp.cos, "tan": sp.tan, "asin": sp.asin, "acos": sp.acos,
@@ -276,6 +285,20 @@ def tokens(text: str) -> list[tuple[str, str, int]]:
         out.append((m.lastgroup, tok, m.start()))
     out.append(("end", "", len(text)))
     return out
+
+
+def literal_digits(literal: str) -> tuple[int, int]:
+    """A plain number as typed: its significant digits and the exponent of its last one (``0.4354`` ->
+    (4, -4), ``2.50e3`` -> (3, 1), ``27300`` -> (3, 2): an integer's trailing zeros are not significant)."""
+    mantissa, _, exponent = literal.lower().lstrip("+-").partition("e")
+    whole, _, decimals = mantissa.partition(".")
+    digits = (whole + decimals).lstrip("0")
+    place = int(exponent or 0) - len(decimals)
+    if "." not in mantissa and digits:
+        stripped = digits.rstrip("0")
+        place += len(digits) - len(stripped)
+        digits = stripped
+    return len(digits), place
 
 
 def significant(literal: str) -> tuple[int, float]:
@@ -548,9 +571,9 @@ class Formula:
         self.tree, self.variables, self.text = tree, variables, text
         self.decimals = _decimals(tree, [])
         stripped = text.strip()
-        #: a plain decimal number (signed, with a '.'): its digits and the unit of its last digit, else
-        #: None (an integer as typed is exact: only the stored tolerance judges it)
-        self.literal = significant(stripped) if NUMBER.match(stripped) and "." in stripped else None
+        #: a plain number (signed, a decimal or an integer): its digits and the exponent of its last
+        #: digit (``literal_digits``), else None (a formula)
+        self.literal = literal_digits(stripped) if NUMBER.match(stripped) else None
 
     def value(self, point: Mapping[str, float] | None = None, bump: Mapping[int, float] | None = None) -> float:
         """The value in floating point (NaN where it has no finite real value; never raises)."""
@@ -751,16 +774,17 @@ def digits_match(x: float, v: float, unit: float, units: float = 1.0) -> bool:
     return math.isfinite(x) and abs(x - rounded_to(v, unit)) <= unit * (units + 1e-9)
 
 
-def entry_status(f: Formula, x: float, v: float, answer: Answer, scale: float) -> str:
-    """"ok", "short" (rounds right with too few digits) or "wrong", for one typed number."""
-    if within(x, v, answer.rtol, answer.atol):
-        return "ok"
+def entry_status(f: Formula, x: float, v: float, answer: Answer) -> str:
+    """"ok", "short" (rounds right with fewer than ``DIGITS`` digits) or "wrong", for one typed number
+    against the value ``v`` (the answer's, or a mistake's): a plain number by its own digits
+    (``answer.tolerance``), a formula by the stored tolerance and its slack."""
     if f.literal is not None:
-        digits, unit = f.literal
-        enough = digits >= MIN_DIGITS or (scale > 0 and unit <= 10.0 ** (math.floor(math.log10(scale)) - 2) * (1 + 1e-9))
-        if enough:
-            return "ok" if digits_match(x, v, unit) else "wrong"
-        return "short" if digits_match(x, v, unit, 0.0) else "wrong"
+        digits, place = f.literal
+        if math.isfinite(x) and abs(x - v) <= tolerance(v, answer.atol, place):
+            return "ok"
+        if digits < DIGITS and v != 0 and digits_match(x, v, float(f"1e{place}"), 0.0):
+            return "short"
+        return "wrong"
     return "ok" if within(x, v, answer.rtol, answer.atol, f.slack()) else "wrong"
 
 
@@ -768,9 +792,9 @@ def describe_point(point: Mapping[str, float]) -> str:
     return ", ".join(f"{k} = {fmt(v)}" for k, v in point.items())
 
 
-def _matches(formulas, values, target, answer, scale) -> bool:
+def _matches(formulas, values, target, answer) -> bool:
     return len(values) == len(target) and all(
-        entry_status(f, x, t, answer, scale) == "ok" for f, x, t in zip(formulas, values, target))
+        entry_status(f, x, t, answer) == "ok" for f, x, t in zip(formulas, values, target))
 
 
 def matrix_shape(answer: Answer, rows) -> tuple[int, int] | None:
@@ -787,23 +811,22 @@ def matrix_shape(answer: Answer, rows) -> tuple[int, int] | None:
 
 def _vector_mistakes(answer: Answer, formulas, values, rows) -> Feedback | None:
     expected = [float(x) for x in answer.value]
-    scale = max(abs(x) for x in expected) if expected else 0.0
     for m in answer.mistakes:
         target = [float(x) for x in (m.value if isinstance(m.value, (list, tuple)) else [m.value])]
-        if _matches(formulas, values, target, answer, max((abs(t) for t in target), default=0.0)):
+        if _matches(formulas, values, target, answer):
             return Feedback("not correct", f"not correct: {m.message}", m.name)
     shape = matrix_shape(answer, rows)
     if shape:
         r, c = shape
         transposed = [expected[i * c + j] for j in range(c) for i in range(r)]
-        if transposed != expected and _matches(formulas, values, transposed, answer, scale):
+        if transposed != expected and _matches(formulas, values, transposed, answer):
             text = ("this is the transpose of the matrix" if len(rows) > 1
                     else "this is the matrix column by column: type it row by row")
             return Feedback("not correct", f"not correct: {text}", "transposed")
-    if any(x != 0 for x in expected) and _matches(formulas, values, [-x for x in expected], answer, scale):
+    if any(x != 0 for x in expected) and _matches(formulas, values, [-x for x in expected], answer):
         return Feedback("not correct", "not correct: the sign is flipped", "sign")
     if answer.unit == "rad" and any(x != 0 for x in expected) and _matches(
-            formulas, values, [math.degrees(x) for x in expected], answer, math.degrees(scale)):
+            formulas, values, [math.degrees(x) for x in expected], answer):
         return Feedback("not correct", "not correct: this is in degrees; the answer is in rad", "degrees")
     return None
 
@@ -836,8 +859,7 @@ def _check_vector(answer: Answer, text: str) -> Feedback:
             return Feedback("cannot read", "cannot read this: the rows have different lengths")
         if shape != (r, c) and shape != (c, r):
             return Feedback("not correct", f"not correct: the answer is a {r}×{c} matrix, you gave {shape[0]}×{shape[1]}")
-    scale = max(abs(x) for x in expected) if expected else 0.0
-    status = [entry_status(f, x, v, answer, scale) for f, x, v in zip(formulas, values, expected)]
+    status = [entry_status(f, x, v, answer) for f, x, v in zip(formulas, values, expected)]
     if all(s == "ok" for s in status):
         return Feedback("correct", "correct")
     mistake = _vector_mistakes(answer, formulas, values, rows)
@@ -846,33 +868,36 @@ def _check_vector(answer: Answer, text: str) -> Feedback:
     if re.search(r"\d,\d", text):
         return Feedback("not correct", "not correct: use a decimal point (0.5, not 0,5)", "decimal_comma")
     wrong = [i for i, s in enumerate(status, start=1) if s == "wrong"]
-    if not wrong:
-        short = [str(i) for i, s in enumerate(status, start=1) if s == "short"]
+    short = [str(i) for i, s in enumerate(status, start=1) if s == "short"]
+    digits = ""
+    if short:
         which = "entry " + short[0] if len(short) == 1 else "entries " + ", ".join(short)
-        return Feedback("not correct", f"not correct: give at least {MIN_DIGITS} significant digits ({which})",
-                        "digits")
-    if len(wrong) == 1 and len(expected) > 1:
+        digits = f"give at least {DIGITS} significant digits ({which})"
+    if not wrong:
+        return Feedback("not correct", f"not correct: {digits}", "digits")
+    if len(wrong) == 1 and len(expected) > 1 and not short:
         others = "the others are right" if len(expected) > 2 else "the other is right"
         return Feedback("not correct", f"not correct: entry {wrong[0]} is wrong; {others}", "one_entry")
-    return Feedback("not correct", "not correct: entries " + ", ".join(map(str, wrong)) + " are wrong")
+    said = f"entry {wrong[0]} is wrong" if len(wrong) == 1 else "entries " + ", ".join(map(str, wrong)) + " are wrong"
+    return Feedback("not correct", f"not correct: {said}" + (f"; {digits}" if digits else ""))
 
 
 def _check_number(answer: Answer, text: str) -> Feedback:
     text = strip_unit(text, answer.unit)
     f = parse(text)
     x, v = f.value(), float(answer.value)
-    status = entry_status(f, x, v, answer, abs(v))
+    status = entry_status(f, x, v, answer)
     if status == "ok":
         return Feedback("correct", "correct")
     for m in answer.mistakes:
-        if m.value is not None and entry_status(f, x, float(m.value), answer, abs(float(m.value))) == "ok":
+        if m.value is not None and entry_status(f, x, float(m.value), answer) == "ok":
             return Feedback("not correct", f"not correct: {m.message}", m.name)
-    if v != 0 and entry_status(f, x, -v, answer, abs(v)) == "ok":
+    if v != 0 and entry_status(f, x, -v, answer) == "ok":
         return Feedback("not correct", "not correct: the sign is flipped", "sign")
-    if answer.unit == "rad" and v != 0 and entry_status(f, x, math.degrees(v), answer, abs(math.degrees(v))) == "ok":
+    if answer.unit == "rad" and v != 0 and entry_status(f, x, math.degrees(v), answer) == "ok":
         return Feedback("not correct", "not correct: this is in degrees; the answer is in rad", "degrees")
     if status == "short":
-        return Feedback("not correct", f"not correct: give at least {MIN_DIGITS} significant digits", "digits")
+        return Feedback("not correct", f"not correct: give at least {DIGITS} significant digits", "digits")
     return Feedback("not correct", "not correct: outside the tolerance of the answer")
 
 
@@ -905,17 +930,13 @@ def _check_expression(answer: Answer, text: str) -> Feedback:
 
 def typed_forms(answer: Answer, entries: Sequence[float]) -> list[str]:
     """The texts a student would type for the number or vector ``entries``: each in full (``repr``),
-    and each rounded to the place of the third significant digit (a vector's entries counted against its
-    largest, as the tolerance counts them)."""
-    scale = max((abs(x) for x in entries), default=0.0)
-    place = math.floor(math.log10(scale)) - (MIN_DIGITS - 1) if scale > 0 else -(MIN_DIGITS - 1)
+    and each rounded to ``DIGITS`` and to ``DIGITS - 1`` significant digits of its own."""
     full = ", ".join(repr(float(x)) for x in entries)
-    short = ", ".join(f"{x:.{max(1, -place)}f}" for x in entries)
-    return [full, short]
+    return [full] + [", ".join(f"{float(x):.{d - 1}e}" for x in entries) for d in (DIGITS, DIGITS - 1)]
 
 
 def reads_as_right(answer: Answer, entries: Sequence[float]) -> bool:
-    """``entries`` (a number or vector answer's, e.g. a typical mistake's) typed in full or to 3 digits
+    """``entries`` (a number or vector answer's, e.g. a typical mistake's) typed in full or to 4 or 3 digits
     gets "correct": then a student who made that mistake cannot be told from one who did not."""
     bare = replace(answer, mistakes=())
     return any(check(bare, text).verdict == "correct" for text in typed_forms(answer, entries))
