@@ -16,6 +16,7 @@ import importlib.util
 import io
 import json
 import math
+from decimal import Decimal
 import os
 import re
 import subprocess
@@ -393,10 +394,11 @@ def check_bank(text: str, documents_by_family: dict[str, list[dict]]):
             right = alternatives[0]
             assert right["fraction"] == 1.0
             assert float(right["value_text"]) == v                          # the digits give back the float
-            exact = a["atol"] + a["rtol"] * abs(v)
+            # the page's rule for 4 digits: 1.1 units of the 4th significant digit, the zero tolerance for 0
+            exact = float(f"11e{Decimal(repr(abs(v))).adjusted() - 4}") if v else a["atol"]
             assert exact * (1 - 1e-3) <= right["tolerance"] <= exact               # 4 digits, rounded down
             assert M.moodle_grade(alternatives, v)[0] == 1.0
-            for off in (away(a, v), 2 * v - away(a, v)):                    # 20 tolerances either side
+            for off in (v + 20 * exact, v - 20 * exact):                   # 20 tolerances either side
                 assert M.moodle_grade(alternatives, off)[0] == 0.0, (a["name"], v, off)
             if a["kind"] == "expression":
                 point = a["points"][0]
@@ -407,7 +409,7 @@ def check_bank(text: str, documents_by_family: dict[str, list[dict]]):
                 terms = sp.Add.make_args(sp.expand(expr))
                 for wrong in (sp.Rational(3, 2) * terms[0] + sp.Add(*terms[1:]), 2 * expr + 1):
                     w = float(wrong.subs({names[k]: val for k, val in point.items()}))
-                    if abs(w - v) > 20 * (a["atol"] + a["rtol"] * abs(v)):
+                    if abs(w - v) > 20 * max(exact, a["atol"] + a["rtol"] * abs(v)):
                         assert M.moodle_grade(alternatives, w)[0] == 0.0
         assert q.find("generalfeedback").get("format") == "html" and q.find("generalfeedback/text").text
     return seen

@@ -19,11 +19,17 @@ Each exercise variant is one Cloze ("embedded answers", qtype multianswer) quest
   shows a PNG, while SVG files may be served as downloads or sanitized);
 - each number, and each entry of a vector (a matrix row by row, in a table), is a subquestion
   ``{1:NUMERICAL:=value:tolerance#feedback~%0%mistake:tolerance#message}``. Moodle's tolerance is
-  absolute, so the answer's rule |x - v| <= atol + rtol |v| becomes the tolerance
-  atol + rtol |v| of that value (rounded down to 4 significant digits); the typical mistakes the family stores (``Answer.mistakes``) are
-  0 % alternatives with their messages, after the right answer (Moodle takes the first that matches);
+  absolute and fixed, so it is the one the practice pages' rule (``helpers.grading.check``) gives an
+  answer typed with 4 significant digits: 1.1 units of the value's 4th significant digit
+  (``answer.tolerance``; SARP.moodle's ±1.1 units, the 0.1 a margin so that no verdict hangs on
+  floating-point rounding), and the answer's zero tolerance ``atol`` for a value that is exactly 0. A
+  number given with 4 digits (or fewer, when they are right to 4) so gets the same verdict as on the
+  page and in ``grade``; the question text asks for 4 significant digits. The typical mistakes the
+  family stores (``Answer.mistakes``) are 0 % alternatives with their messages and the same rule's
+  tolerance, after the right answer; since Moodle takes the first that matches, a mistake whose value
+  for that entry lies within the right answer's tolerance is not written (no one would be shown it);
 - an expression answer (Cloze cannot read a formula) is asked as its value at its first stored
-  sample point, which the text states, with the expression's own tolerance at that value;
+  sample point, which the text states, with the same tolerance as a number of that value;
 - ``generalfeedback`` holds the worked solution, shown after the attempt.
 
 Numbers are written as Moodle's NUMBER_REGEX reads them, ``-?digits.digits`` (no exponent), with the
@@ -50,7 +56,7 @@ from helpers.publish import exam as E
 from helpers.publish.render import markdown_html
 from helpers.exercises import generate
 from helpers.exercises.variant import Variant
-from helpers.grading.answer import Answer
+from helpers.grading.answer import Answer, tolerance
 
 TOP = "$course$/top/Robotics 2 generated exercises"
 PENALTY = "0.3333333"
@@ -68,9 +74,10 @@ def number(x: float) -> str:
 
 
 def tolerance_text(value: float, a: Answer) -> str:
-    """Moodle's absolute tolerance for ``value`` under the answer's rule, atol + rtol |value|, rounded
-    down to 4 significant digits (readable in the file, and never more lenient than the pages)."""
-    exact = a.atol + a.rtol * abs(float(value))
+    """Moodle's absolute tolerance for ``value``: the page's tolerance of a number typed with 4
+    significant digits (``answer.tolerance``: 1.1 units of its 4th digit, ``atol`` for 0), written
+    positionally (a zero tolerance rounded down to 4 significant digits, never laxer than the page)."""
+    exact = tolerance(float(value), a.atol)
     if not exact > 0:
         return "0"
     d = Decimal(repr(exact))
@@ -91,6 +98,8 @@ def subquestion(value: float, a: Answer, mistakes: Sequence[tuple[float, str]] =
     """``{weight:NUMERICAL:=value:tol#correct~%0%wrong:tol#message...}``."""
     parts = [f"={number(value)}:{tolerance_text(value, a)}#{feedback_text('correct')}"]
     for wrong, message in mistakes:
+        if abs(float(wrong) - float(value)) <= moodle_tolerance(value, a):
+            continue                       # Moodle would take the right answer first: never shown
         parts.append(f"%0%{number(wrong)}:{tolerance_text(wrong, a)}#{feedback_text(message)}")
     return "{" + f"{weight}:NUMERICAL:" + "~".join(parts) + "}"
 
@@ -122,22 +131,20 @@ def _point(point: dict) -> str:
 
 def answer_html(a: Answer) -> tuple[str, int]:
     """The answer's line(s) with its subquestions; the number of subquestions."""
-    tol = f"rtol {a.rtol:g}, atol {a.atol:g}"
     if a.kind == "number":
-        return (f"<p>{_label(a)} = {subquestion(a.value, a, _entry_mistakes(a, 0))}{_unit(a)} "
-                f"<small>({tol})</small></p>\n"), 1
+        return f"<p>{_label(a)} = {subquestion(a.value, a, _entry_mistakes(a, 0))}{_unit(a)}</p>\n", 1
     if a.kind == "vector" and len(a.shape) == 2:
         rows, cols = a.shape
         cells = "\n".join("<tr>" + "".join(f"<td>{subquestion(a.value[r * cols + c], a, _entry_mistakes(a, r * cols + c))}</td>"
                                            for c in range(cols)) + "</tr>" for r in range(rows))
-        return (f"<p>{_label(a)}{_unit(a) and ' [' + _unit(a).strip() + ']'}, entry by entry "
-                f"<small>({tol})</small>:</p>\n<table class=\"r2-matrix\">\n{cells}\n</table>\n"), rows * cols
+        return (f"<p>{_label(a)}{_unit(a) and ' [' + _unit(a).strip() + ']'}, entry by entry:</p>\n"
+                f"<table class=\"r2-matrix\">\n{cells}\n</table>\n"), rows * cols
     if a.kind == "vector":
         fields = ", ".join(subquestion(x, a, _entry_mistakes(a, i)) for i, x in enumerate(a.value))
-        return f"<p>{_label(a)} = ({fields}){_unit(a)} <small>({tol})</small></p>\n", len(a.value)
+        return f"<p>{_label(a)} = ({fields}){_unit(a)}</p>\n", len(a.value)
     point, value = a.points[0], a.values[0]
     return (f"<p>{_label(a)} is an expression; give its value at {_point(point)}: "
-            f"{subquestion(value, a, _entry_mistakes(a, 0))}{_unit(a)} <small>({tol})</small></p>\n"), 1
+            f"{subquestion(value, a, _entry_mistakes(a, 0))}{_unit(a)}</p>\n"), 1
 
 
 def figure_name(v: Variant) -> str:
@@ -163,7 +170,7 @@ def question_xml(v: Variant, exam_seed: int) -> str:
                      'style="max-width: 100%; height: auto;"></p>\n')
         files = (f'\n      <file name="{figure_name(v)}" path="/" encoding="base64">'
                  f"{base64.b64encode(png).decode('ascii')}</file>")
-    parts.append("<p>Answers (numbers in SI units; each is accepted within the tolerance shown):</p>\n")
+    parts.append("<p>Answers (numbers in SI units; give 4 significant digits):</p>\n")
     parts += [answer_html(a)[0] for a in v.answers]
     name = f"{v.family} · exam {exam_seed} · seed {v.seed}: {v.title}"
     return (
@@ -256,10 +263,17 @@ def read_subquestions(text: str) -> list[list[dict]]:
     return out
 
 
+#: Moodle's qtype_numerical_answer::get_tolerance_interval adds 10^-precision (PHP's precision, 14 by
+#: default) to a nominal tolerance "to make the comparison work correctly" (MDL-3225).
+MOODLE_EPSILON = 1e-14
+
+
 def moodle_grade(alternatives: list[dict], response: float) -> tuple[float, str]:
     """What Moodle gives a response: the fraction and feedback of the first alternative whose
-    interval [value - tolerance, value + tolerance] holds it, else (0, "")."""
+    interval [value - t, value + t], t = tolerance + 1e-14 (Moodle's nominal interval), holds it,
+    else (0, "")."""
     for a in alternatives:
-        if abs(response - a["value"]) <= a["tolerance"]:
+        t = abs(a["tolerance"]) + MOODLE_EPSILON
+        if a["value"] - t <= response <= a["value"] + t:
             return a["fraction"], a["feedback"]
     return 0.0, ""
