@@ -591,7 +591,7 @@ def statement(params: Params, sol: Solution) -> str:
     return (f"The {n}-joint robot ({params.kinds}) has the Denavit-Hartenberg table (standard convention, "
             f"joint variables $q_i$):\n\n{dh_markdown(R)}\n\n"
             f"Inertial data, in frame $i$: {ASSUMPTIONS[params.inertia]}.\n\n{links}\n\n{gravity}\n\n"
-            f"Asked:\n\n{asked}\n")
+            f"Asked (formulas in the named symbols; a number to 4 significant digits):\n\n{asked}\n")
 
 
 def solution_text(params: Params, sol: Solution, checks=()) -> str:

@@ -399,7 +399,8 @@ def variant(seed: int, params: Params, solution: Solution, checks) -> Variant:
     answers = [
         vector_answer("q_e", r"\boldsymbol q_e", solution.q_e, "rad"),
         vector_answer("theta_e", r"\boldsymbol\theta_e", solution.theta_e, "rad"),
-        vector_answer("sag", r"\boldsymbol q_e - \boldsymbol q_d", solution.sag, "rad", atol=1e-4,
+        vector_answer("sag", r"\boldsymbol q_e - \boldsymbol q_d", solution.sag, "rad",
+                      scale=float(np.max(np.abs(solution.q_e))),      # 0 at the size of the angles
                       note="zero when the link reaches q_d"),
     ]
     if params.law == "PD+g":
@@ -523,7 +524,7 @@ def statement(params: Params) -> str:
         f"$\\boldsymbol K = {diag(params.K, 0)}$ N m/rad, $\\boldsymbol B_m = {diag(params.B_m, 2)}$ kg m$^2$, "
         f"$\\boldsymbol K_P = {diag(params.K_P, 0)}$ N m/rad, $\\boldsymbol K_D = {diag(params.K_D, 0)}$ N m s/rad.",
         "",
-        "Find:",
+        "Find (numbers to 4 significant digits):",
         "",
         "1. the equilibrium state $(\\boldsymbol q_e, \\boldsymbol\\theta_e, \\boldsymbol 0, \\boldsymbol 0)$ of the closed loop"
         + (" (and so the motor reference $\\boldsymbol\\theta_d$ and the compensation $\\boldsymbol u_0 = \\boldsymbol g(\\boldsymbol q_d)$)" if params.law == "PD+g" else "")

@@ -519,7 +519,7 @@ def statement(params: Params, sol: Solution) -> str:
              r"$\alpha_i$ of $\dot{\boldsymbol p} = \boldsymbol u - \boldsymbol u_f - \boldsymbol\alpha(\boldsymbol q, \dot{\boldsymbol q})$.",
              (f"Give the time response $r_{{{j}}}(t)$ of the residual of joint {j} "
               + ("for $t \\ge t_0$" if params.shape == "step" else "for $t_0 \\le t \\le t_0 + T$")
-              + f" (with the numbers above, $t$ in seconds) and its steady-state value."),
+              + f" (with the numbers above, $t$ in seconds) and its steady-state value (give 4 significant digits)."),
              "Which residuals respond to this fault (1 for a residual that departs from zero, 0 for one that stays at zero)?"]
     return (f"A planar {params.kinds} robot moves {where}. Its Denavit-Hartenberg table (standard convention, joint "
             f"variables $q_1, q_2$):\n\n" + "\n".join(table) + "\n\n"

@@ -508,7 +508,7 @@ def statement(params: Params, sol: Solution) -> str:
         f"At one instant the arm is at $\\boldsymbol q = {row(params.q, 3)}$ rad with $\\dot{{\\boldsymbol q}} = {row(params.qd, 2)}$ rad/s, "
         f"in contact; the force sensor measures $\\boldsymbol F = {row(params.F, 1)}$ N.",
         "",
-        "Asked (SI units; vectors and matrices in frame 0, a matrix row by row):",
+        "Asked (SI units; vectors and matrices in frame 0, a matrix row by row; give 4 significant digits):",
         "",
         "1. the Cartesian inertia $\\boldsymbol\\Lambda(\\boldsymbol q)$ [kg] at that instant;",
         "2. the torque $\\boldsymbol\\tau$ [N m] of the impedance law **with force measurement** that gives exactly the "

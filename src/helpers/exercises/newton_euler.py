@@ -56,7 +56,9 @@ MAX_TAU_OPS = 220                        # a symbolic tau_i (2 joints) longer th
 MIN_GRAVITY_EFFECT = 0.05                # |tau(g0) - tau(0)| at the state, N m or N: gravity must matter
 MIN_VELOCITY_EFFECT = 0.05               # |tau(qd) - tau(0)| at the state: the Coriolis and centrifugal terms must matter
 SAMPLE_SEED = 20240612
-RTOL, ATOL = 1e-3, 1e-3                  # numbers: 4 significant digits, and 1e-3 absolute for a zero entry
+#: numbers: 4 significant digits (check.tolerance); a zero entry of a vector is 0 at the size of its
+#: other entries (vector_answer's default zero tolerance)
+RTOL, ATOL = 1e-3, None
 
 
 @dataclass(frozen=True)

@@ -440,7 +440,7 @@ def statement(params: Params) -> str:
         f"$\\boldsymbol p_t = {row(params.p_t, 1)}$ m and moves with $\\dot{{\\boldsymbol p}}_t = {row(params.pd_t, 1)}$ m/s. "
         f"Gains: $k = {num(params.k, 1)}$ s$^{{-1}}$, $\\beta = {num(params.beta, 0)}$.",
         "",
-        "Compute, at this instant:",
+        "Compute, at this instant (give 4 significant digits):",
         "",
         "1. the end-effector position $\\boldsymbol p(\\boldsymbol q)$ [m] and the gradient $\\nabla H(\\boldsymbol q)$;",
         f"2. the task Jacobian ${J_name}(\\boldsymbol q)$;",

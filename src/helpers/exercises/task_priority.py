@@ -315,9 +315,10 @@ def title_of(params: Params) -> str:
 # ---------------------------------------------------------------------------------------------------
 # Answers and their typical mistakes (each computed by the library)
 # ---------------------------------------------------------------------------------------------------
-def _vector_or_number(name, label, value, unit, note=""):
+def _vector_or_number(name, label, value, unit, note="", scale=None):
     value = np.ravel(value)
-    return number_answer(name, label, value[0], unit, note=note) if value.size == 1 else vector_answer(name, label, value, unit, note=note)
+    return (number_answer(name, label, value[0], unit, note=note, scale=scale) if value.size == 1
+            else vector_answer(name, label, value, unit, note=note, scale=scale))
 
 
 def answers_of(params: Params, s: Solution) -> list:
@@ -381,8 +382,10 @@ def answers_of(params: Params, s: Solution) -> list:
     residual_label = (r"\boldsymbol r_2 = \dot{\boldsymbol x}_2 - \boldsymbol J_2\dot{\boldsymbol q}" if point
                       else r"r_2 = \dot x_2 - \boldsymbol J_2\dot{\boldsymbol q}")
     r2 = _snap(r.residual)
+    # r2 = xd2 - J2 qd is 0 when the secondary task is met: 0 at the size of what it is computed from
+    xd2_size = float(np.max(np.abs(np.ravel(xd2))))
     r2_ = with_mistakes(
-        _vector_or_number("r2", residual_label, r2, unit2),
+        _vector_or_number("r2", residual_label, r2, unit2, scale=xd2_size),
         ("r2_sign", "The sign is flipped: the residual is ẋ₂ − J₂q̇, what the secondary task asks minus what it gets.",
          -r2),
         ("r2_primary_only", "This is the secondary error of J₁#ẋ₁ alone, ẋ₂ − J₂J₁#ẋ₁: the null-space term "
@@ -392,7 +395,7 @@ def answers_of(params: Params, s: Solution) -> list:
     )
     norm = float(np.linalg.norm(r2))
     norm_ = with_mistakes(
-        number_answer("r2_norm", r"\|\boldsymbol r_2\|_2", norm, unit2, note="the Euclidean norm"),
+        number_answer("r2_norm", r"\|\boldsymbol r_2\|_2", norm, unit2, note="the Euclidean norm", scale=xd2_size),
         ("r2_norm_squared", "This is ‖r₂‖², the squared norm: take its square root.", norm**2),
         ("r2_norm_primary_only", "This is the norm of ẋ₂ − J₂J₁#ẋ₁, the secondary error before the null-space term.",
          float(np.linalg.norm(xd2 - J2 @ r.qd_1))),

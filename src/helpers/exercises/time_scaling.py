@@ -206,7 +206,9 @@ def _answers(params: Params, sol: Solution) -> tuple:
     labels = {0.0: r"\boldsymbol\tau(0)", 0.25: r"\boldsymbol\tau(T/4)", 0.5: r"\boldsymbol\tau(T/2)"}
     for k, (s, name) in enumerate(zip(SAMPLES, ("tau_0", "tau_quarter", "tau_half"))):
         a, g = np.array(sol.a[k]), np.array(sol.g[k])
-        answer = vector_answer(name, labels[s], sol.tau_nominal[k], unit, rtol=1e-3, atol=1e-3,
+        # tau(0) is 0 when the motion starts at rest where gravity does not load: 0 at the size of the torques
+        answer = vector_answer(name, labels[s], sol.tau_nominal[k], unit, rtol=1e-3,
+                               scale=float(np.max(np.abs(sol.tau_nominal))),
                                note=f"for the nominal duration T = {T:g} s")
         out.append(with_mistakes(
             answer,
@@ -242,7 +244,7 @@ def _answers(params: Params, sol: Solution) -> tuple:
         ("normalized", "this is s* = t*/T*, the normalized time: give the instant in seconds", sc.s_star)))
     a_star, g_star = (x[0] for x in ts.torque_terms(dyn, path, [sc.s_star]))
     out.append(with_mistakes(
-        vector_answer("tau_star", r"\boldsymbol\tau(t^*)", sc.tau_star, unit, rtol=1e-3, atol=1e-3,
+        vector_answer("tau_star", r"\boldsymbol\tau(t^*)", sc.tau_star, unit, rtol=1e-3,
                       note="both joints, on the scaled motion of duration T*"),
         ("nominal_duration", "this is τ at s* on the nominal motion (duration T): evaluate it at T*",
          ts.scaled_torque(a_star, g_star, params.T)),
