@@ -199,7 +199,11 @@ def format_value(a: Answer | dict) -> str:
 
 
 def tolerance_text(a: Answer) -> str:
-    return f"rtol {a.rtol:g}, atol {a.atol:g}"
+    """What the checker accepts: a number by its digits (``helpers.grading.check``), a formula by
+    its values at the stored points."""
+    if a.kind == "expression":
+        return f"at its points: rtol {a.rtol:g}, atol {a.atol:g}"
+    return f"4 significant digits (a 0 within {a.atol:g})"
 
 
 def _e(text: str) -> str:
