@@ -1,6 +1,6 @@
 """Every output an instructor gets keeps its bytes across a change of the code's layout (issue 26).
 
-The class set of exam seed 2025 with all eight families (each exam's pages, answers.json, figures and
+The class set of exam seed 2025 with all fifteen families (each exam's pages, answers.json, figures and
 the key), one variant written alone, and the Moodle bank of the same seed: their SHA-256 digests were
 stored in ``tests/data/output_digests.json`` by running this file with ``R2_WRITE_DIGESTS=1`` *before*
 the package was rearranged, and the commands must still write exactly those bytes. A change meant to
@@ -21,7 +21,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 DIGESTS = Path(__file__).with_name("data") / "output_digests.json"
-FAMILIES = "ex1,ex2,ex3,ex4,ex5,ex6,ex7,ex8"
+FAMILIES = "ex1,ex2,ex3,ex4,ex5,ex6,ex7,ex8,ex9,ex10,ex11,ex12,ex13,ex14,ex15"
 COMMANDS = {
     "exams": ["exams", "--seeds", "2025", "--families", FAMILIES, "--no-pdf", "--jobs", "1", "--out", "{out}"],
     "variant": ["variant", "ex5", "--seed", "7", "--out", "{out}"],

@@ -6,8 +6,8 @@ Each seed's exam is written by ``exam.write`` into its own folder ``DIR/<seed>/`
     key.json   every exam's answers.json document, in seed order, in one file (``key.schema.json``:
                format "r2-key", version 1, each exam under the answers schema of the same version)
     key.csv    one row per exam, exercise and answer: exam_seed, exercise, family, exercise_seed,
-               answer, kind, unit, value, rtol, atol, tolerance (what the value may be off by, for a
-               number: atol + rtol |value|), label
+               answer, kind, unit, value, rtol, atol, tolerance (what the checker accepts, as the
+               solution page says it: "4 significant digits (a 0 within atol)"), label
 
 The exams are generated in parallel by up to ``jobs`` worker processes (default: the cores this
 process may use), then printed to PDF by up to ``jobs`` Chromium instances, each printing its share
@@ -220,16 +220,6 @@ def key_value(a: dict) -> str:
     return a["expression"]
 
 
-def tolerance(a: dict) -> str:
-    """What the value may be off by, atol + rtol |value| (for a vector, per entry: the largest; for an
-    expression, at each sample point, so given as its rule)."""
-    if a["kind"] == "number":
-        return f"{a['atol'] + a['rtol'] * abs(a['value']):.3g}"
-    if a["kind"] == "vector":
-        return f"{max(a['atol'] + a['rtol'] * abs(x) for x in a['value']):.3g} (largest entry)"
-    return f"atol {a['atol']:g} + rtol {a['rtol']:g} |value| at each sample point"
-
-
 def key_rows(documents: Sequence[dict]) -> list[dict]:
     rows = []
     for document in documents:
@@ -238,7 +228,7 @@ def key_rows(documents: Sequence[dict]) -> list[dict]:
                 rows.append({"exam_seed": document["exam_seed"], "exercise": x["number"], "family": x["family"],
                              "exercise_seed": x["seed"], "answer": a["name"], "kind": a["kind"], "unit": a["unit"],
                              "value": key_value(a), "rtol": f"{a['rtol']:g}", "atol": f"{a['atol']:g}",
-                             "tolerance": tolerance(a), "label": a["label"]})
+                             "tolerance": E.tolerance_text(a), "label": a["label"]})
     return rows
 
 

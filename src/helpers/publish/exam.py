@@ -198,12 +198,13 @@ def format_value(a: Answer | dict) -> str:
     return expression
 
 
-def tolerance_text(a: Answer) -> str:
-    """What the checker accepts: a number by its digits (``helpers.grading.check``), a formula by
-    its values at the stored points."""
-    if a.kind == "expression":
-        return f"at its points: rtol {a.rtol:g}, atol {a.atol:g}"
-    return f"4 significant digits (a 0 within {a.atol:g})"
+def tolerance_text(a: Answer | dict) -> str:
+    """What the checker accepts (an ``Answer`` or its ``to_json`` dict): a number by its digits
+    (``helpers.grading.check``), a formula by its values at the stored points."""
+    kind, rtol, atol = (a["kind"], a["rtol"], a["atol"]) if isinstance(a, dict) else (a.kind, a.rtol, a.atol)
+    if kind == "expression":
+        return f"at its points: rtol {rtol:g}, atol {atol:g}"
+    return f"4 significant digits (a 0 within {atol:g})"
 
 
 def _e(text: str) -> str:
