@@ -22,7 +22,10 @@ def instance():
 def test_the_notebook_instance_is_the_variant(instance):
     params, sol, variant, setup = instance
     assert F.data(params, sol) == variant.data
-    assert setup.coefficients() == pytest.approx(F.dynamic_coefficients(params.values), rel=1e-12)
+    m, d, I, l = params.masses, params.com, params.inertia, params.lengths   # the textbook coefficients
+    textbook = (I[0] + m[0] * d[0] ** 2 + I[1] + m[1] * (l[0] ** 2 + d[1] ** 2), m[1] * l[0] * d[1], I[1] + m[1] * d[1] ** 2,
+                F.G0 * (m[0] * d[0] + m[1] * l[0]), F.G0 * m[1] * d[1])
+    assert setup.coefficients() == pytest.approx(textbook, rel=1e-12)
     assert setup.coefficients(params.percent) == pytest.approx(sol.coefficients_hat, rel=1e-12)
 
 

@@ -50,7 +50,7 @@ from scipy.integrate import trapezoid
 from helpers.control import adaptive as ad
 from helpers.control import adaptive_sim as sim
 from helpers.exercises.variant import Variant
-from helpers.exercises.wording import matrix, num, row
+from helpers.exercises.wording import matrix, num, row, verified_list
 from helpers.grading.answer import Check, expression_answer, number_answer, vector_answer
 from helpers.grading.mistakes import with_mistakes
 
@@ -734,8 +734,7 @@ def solution_text(params: Params, sol: Solution, checks=()) -> str:
                "persistently exciting and $\\hat{\\boldsymbol a} \\to \\boldsymbol a$ as $\\boldsymbol e \\to \\boldsymbol 0$.")
     lines += [f"**6.** rank $\\boldsymbol W$ = {ex.rank}. " + why, ""]
     if checks:
-        lines.append("**Verified** (independently of the derivation):\n\n" + "\n".join(
-            f"- {c.name}: {'passed' if c.passed else 'FAILED'}; {c.detail}" for c in checks) + "\n")
+        lines.append(verified_list(checks))
     return "\n".join(lines)
 
 

@@ -41,7 +41,7 @@ import numpy as np
 
 from helpers.estimation import calibration as cal
 from helpers.exercises.variant import Variant
-from helpers.exercises.wording import matrix, num, row
+from helpers.exercises.wording import matrix, num, row, verified_list
 from helpers.grading.answer import Check, number_answer, vector_answer
 from helpers.grading.mistakes import with_mistakes
 
@@ -482,8 +482,7 @@ def solution_text(params: Params, sol: Solution, checks=()) -> str:
                          "other angles to identify every parameter.")
     lines.append("")
     if checks:
-        lines.append("**Verified** (independently of the derivation):\n\n" + "\n".join(
-            f"- {c.name}: {'passed' if c.passed else 'FAILED'}; {c.detail}" for c in checks) + "\n")
+        lines.append(verified_list(checks))
     return "\n".join(lines)
 
 

@@ -36,12 +36,10 @@ import pinocchio as pin
 from helpers.control import computed_torque as ct
 from helpers.control import computed_torque_sim as cs
 from helpers.exercises.variant import Variant
-from helpers.exercises.wording import column, matrix, num, row
+from helpers.exercises.wording import column, matrix, num, row, verified_list
 from helpers.grading.answer import Check, vector_answer
 from helpers.grading.mistakes import with_mistakes
 from helpers.robots import two_link
-from helpers.robots.catalog import planar_2r
-from helpers.robots.pinocchio_model import PinocchioBuilder, crba_M
 from helpers.ui.drawing import planar_joint_positions
 
 KEY = "ex9"
@@ -151,28 +149,6 @@ class Solution:
     mistakes: dict
 
 
-def dynamic_coefficients(values: dict) -> tuple[float, ...]:
-    """a1 ... a5 of M = [[a1 + 2 a2 c2, a3 + a2 c2], [a3 + a2 c2, a3]], c = a2 s2 (-(2 qd1 qd2 + qd2^2), qd1^2),
-    g = (a4 c1 + a5 c12, a5 c12), read off the library's model at chosen configurations."""
-    mo = two_link.model()
-    a3 = mo.M_num((0.0, 0.0), values)[1, 1]
-    a2 = mo.M_num((0.0, 0.0), values)[0, 1] - a3
-    a1 = mo.M_num((0.0, math.pi / 2), values)[0, 0]
-    a4 = mo.g_num((0.0, math.pi / 2), values)[0]
-    a5 = mo.g_num((0.0, 0.0), values)[1]
-    return tuple(float(x) for x in (a1, a2, a3, a4, a5))
-
-
-def printed_model(a, q, qd) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """M, c, g of the statement's formulas with the coefficients a."""
-    a1, a2, a3, a4, a5 = a
-    c2, s2, c1, c12 = math.cos(q[1]), math.sin(q[1]), math.cos(q[0]), math.cos(q[0] + q[1])
-    M = np.array([[a1 + 2 * a2 * c2, a3 + a2 * c2], [a3 + a2 * c2, a3]])
-    c = a2 * s2 * np.array([-(2 * qd[0] * qd[1] + qd[1] ** 2), qd[0] ** 2])
-    g = np.array([a4 * c1 + a5 * c12, a5 * c12])
-    return M, c, g
-
-
 def terms(params: Params) -> ct.ModelTerms:
     """The true arm's M, c, g (the library's Lagrangian model with the statement's numbers)."""
     return ct.ModelTerms.of(two_link.model(), params.values)
@@ -210,7 +186,7 @@ def solve(params: Params) -> Solution:
                  np.array([ct.mistake_exponent_sign([params.t_star], params.e0[i], params.ed0[i], params.omega_n[i],
                                                     params.zeta[i])[0] for i in range(2)])),),
     }
-    return Solution(dynamic_coefficients(params.values), dynamic_coefficients(params.estimated_values), law, e_t,
+    return Solution(two_link.dynamic_coefficients(params.values), two_link.dynamic_coefficients(params.estimated_values), law, e_t,
                     e_ss, mistakes)
 
 
@@ -253,28 +229,14 @@ def reject(params: Params) -> str | None:
 # ---------------------------------------------------------------------------------------------------
 # Verification
 # ---------------------------------------------------------------------------------------------------
-def _pinocchio_values(params: Params) -> dict:
-    robot = planar_2r()
-    by_name = {"m1": params.masses[0], "m2": params.masses[1], "l1": params.lengths[0], "l2": params.lengths[1],
-               "d1": params.com[0], "d2": params.com[1], "I_1x": 0.0, "I_1z": params.inertia[0], "I_2x": 0.0,
-               "I_2z": params.inertia[1]}
-    return {s: by_name[s.name] for s in robot.params}
-
-
-def _builder() -> PinocchioBuilder:
-    robot = planar_2r()
-    return PinocchioBuilder(robot.table, robot.links, robot.params)
-
-
 def pinocchio_model(params: Params) -> pin.Model:
-    model = _builder().model(_pinocchio_values(params))
-    model.gravity.linear = np.array([0.0, -G0, 0.0])
-    return model
+    return two_link.pinocchio_model(params.masses, params.com, params.inertia, params.lengths, G0)
 
 
 def plant(params: Params) -> ct.ModelTerms:
     """The simulated arm: M, c, g from Pinocchio (``computed_torque_sim.pinocchio_terms``)."""
-    return cs.pinocchio_terms(_builder(), _pinocchio_values(params), (0.0, -G0, 0.0))
+    return cs.pinocchio_terms(two_link.pinocchio_builder(), two_link.pinocchio_values(params.masses, params.com, params.inertia, params.lengths),
+                             (0.0, -G0, 0.0))
 
 
 def exact_run(params: Params, sol: Solution) -> cs.ExactCheck:
@@ -299,17 +261,7 @@ def verify(params: Params, sol: Solution) -> list[Check]:
     out = []
     model = pinocchio_model(params)
     data = model.createData()
-    rng = np.random.default_rng(9)
-    worst = 0.0
-    for _ in range(5):
-        q, qd = rng.uniform(-math.pi, math.pi, 2), rng.uniform(-2, 2, 2)
-        M, c, g = printed_model(sol.coefficients, q, qd)
-        M_pin = crba_M(model, q, data)
-        h_pin = np.array(pin.rnea(model, data, q, qd, np.zeros(2)))
-        g_pin = np.array(pin.computeGeneralizedGravity(model, data, q))
-        scale = max(1.0, np.abs(M_pin).max(), np.abs(h_pin).max())
-        worst = max(worst, np.abs(M - M_pin).max() / scale, np.abs(c + g - h_pin).max() / scale,
-                    np.abs(g - g_pin).max() / scale)
+    worst = two_link.coefficient_model_error(model, sol.coefficients, np.random.default_rng(9))
     out.append(Check("printed model vs Pinocchio", bool(worst <= MODEL_BOUND),
                      f"M, c + g and g of the coefficients a1..a5 against CRBA, RNEA and the generalized gravity at 5 "
                      f"random states: max relative difference {worst:.1e} (bound {MODEL_BOUND:g})", float(worst), MODEL_BOUND))
@@ -495,8 +447,7 @@ def solution_text(params: Params, sol: Solution, checks=()) -> str:
         "",
     ]
     if checks:
-        lines.append("**Verified** (independently of the derivation):\n\n" + "\n".join(
-            f"- {c.name}: {'passed' if c.passed else 'FAILED'}; {c.detail}" for c in checks) + "\n")
+        lines.append(verified_list(checks))
     return "\n".join(lines)
 
 

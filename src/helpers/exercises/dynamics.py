@@ -39,7 +39,7 @@ import sympy as sp
 
 from helpers.exercises.serial_robot import (ALPHA_TEXT, ASSUMPTIONS, G0, dh_markdown, display_form, inertia_latex,
                                           latex_in, monomials, short_form)
-from helpers.exercises.wording import plain_text
+from helpers.exercises.wording import plain_text, verified_list
 from helpers.exercises.variant import Variant
 from helpers.grading.answer import Answer, Check, expression_answer, number_answer, worst_at_points
 from helpers.grading.mistakes import with_mistakes
@@ -639,6 +639,5 @@ def solution_text(params: Params, sol: Solution, checks=()) -> str:
         out.append("**Gravity.** $U = -\\sum_i m_i\\,\\boldsymbol g_0^T\\boldsymbol p_{ci}(\\boldsymbol q)$ and "
                    "$\\boldsymbol g(\\boldsymbol q) = (\\partial U/\\partial\\boldsymbol q)^T$:\n\n" + gs + "\n")
     if checks:
-        out.append("**Verified** (independently of the derivation):\n\n" + "\n".join(
-            f"- {c.name}: {'passed' if c.passed else 'FAILED'}; {c.detail}" for c in checks) + "\n")
+        out.append(verified_list(checks))
     return "\n".join(out)

@@ -35,7 +35,7 @@ from helpers.control.fault_sim import Fault, PDGravity, simulate_lsoda
 from helpers.control.residual import MomentumTerms, alpha, generalized_momentum, residual_from_momentum, residual_response
 from helpers.exercises.planar_pair import figure_points, latex_pair
 from helpers.exercises.variant import Variant
-from helpers.exercises.wording import plain_text
+from helpers.exercises.wording import plain_text, verified_list
 from helpers.grading.answer import (Answer, Check, expression_answer, number_answer, plain, vector_answer, worst_at_points)
 from helpers.grading.mistakes import with_mistakes
 from helpers.robots.lagrange import RobotModel
@@ -559,6 +559,5 @@ def solution_text(params: Params, sol: Solution, checks=()) -> str:
              f"The steady state is $r_{{{j}}}(\\infty) = a = {params.size:g}$ "
              f"{_unit(params.kinds[params.joint], 'force')}.\n"]
     if checks:
-        lines.append("**Verified** (independently of the derivation):\n\n" + "\n".join(
-            f"- {c.name}: {'passed' if c.passed else 'FAILED'}; {c.detail}" for c in checks) + "\n")
+        lines.append(verified_list(checks))
     return "\n".join(lines)

@@ -43,7 +43,7 @@ import numpy as np
 from helpers.control import gravity_learning as gl
 from helpers.control import gravity_learning_sim as gs
 from helpers.exercises.variant import Variant
-from helpers.exercises.wording import matrix, num, row
+from helpers.exercises.wording import matrix, num, row, verified_list
 from helpers.grading.answer import Check, number_answer, vector_answer
 from helpers.grading.mistakes import with_mistakes
 
@@ -540,8 +540,7 @@ def solution_text(params: Params, sol: Solution, checks=()) -> str:
         "",
     ]
     if checks:
-        lines.append("**Verified** (independently of the derivation):\n\n" + "\n".join(
-            f"- {c.name}: {'passed' if c.passed else 'FAILED'}; {c.detail}" for c in checks) + "\n")
+        lines.append(verified_list(checks))
     return "\n".join(lines)
 
 

@@ -51,7 +51,7 @@ import sympy as sp
 
 from helpers.estimation import identification as idn
 from helpers.exercises.variant import Variant
-from helpers.exercises.wording import num, plain_text
+from helpers.exercises.wording import num, plain_text, verified_list
 from helpers.grading.answer import Check, number_answer, vector_answer
 from helpers.grading.mistakes import with_mistakes
 
@@ -704,8 +704,7 @@ def solution_text(params: Params, sol: Solution, checks=()) -> str:
         "",
     ]
     if checks:
-        lines.append("**Verified** (independently of the derivation):\n\n" + "\n".join(
-            f"- {c.name}: {'passed' if c.passed else 'FAILED'}; {c.detail}" for c in checks) + "\n")
+        lines.append(verified_list(checks))
     return "\n".join(lines)
 
 

@@ -42,13 +42,12 @@ import pinocchio as pin
 from helpers.control import impedance as imp
 from helpers.control.impedance_sim import Gains, fitted_double_root, simulate_contact
 from helpers.grading.check import reads_as_right
-from helpers.exercises.wording import column, matrix, num, row
+from helpers.exercises.wording import column, matrix, num, row, verified_list
 from helpers.exercises.variant import Variant
 from helpers.grading.answer import Check, number_answer, vector_answer
 from helpers.grading.mistakes import with_mistakes
 from helpers.robots import two_link
-from helpers.robots.catalog import planar_2r
-from helpers.robots.pinocchio_model import PinocchioBuilder, crba_M
+from helpers.robots.pinocchio_model import crba_M
 from helpers.ui.drawing import planar_joint_positions
 
 KEY = "ex8"
@@ -197,28 +196,6 @@ class Solution:
     mistakes: dict
 
 
-def dynamic_coefficients(params: Params) -> tuple[float, ...]:
-    """a1 ... a5 of M = [[a1 + 2 a2 c2, a3 + a2 c2], [a3 + a2 c2, a3]], c = a2 s2 (-(2 qd1 qd2 + qd2^2), qd1^2),
-    g = (a4 c1 + a5 c12, a5 c12), read off the library's model at chosen configurations."""
-    mo, values = two_link.model(), params.values
-    a3 = mo.M_num((0.0, 0.0), values)[1, 1]
-    a2 = mo.M_num((0.0, 0.0), values)[0, 1] - a3
-    a1 = mo.M_num((0.0, math.pi / 2), values)[0, 0]
-    a4 = mo.g_num((0.0, math.pi / 2), values)[0]
-    a5 = mo.g_num((0.0, 0.0), values)[1]
-    return tuple(float(x) for x in (a1, a2, a3, a4, a5))
-
-
-def printed_model(a, q, qd) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """M, c, g of the statement's formulas with the coefficients a."""
-    a1, a2, a3, a4, a5 = a
-    c2, s2, c1, c12 = math.cos(q[1]), math.sin(q[1]), math.cos(q[0]), math.cos(q[0] + q[1])
-    M = np.array([[a1 + 2 * a2 * c2, a3 + a2 * c2], [a3 + a2 * c2, a3]])
-    c = a2 * s2 * np.array([-(2 * qd[0] * qd[1] + qd[1] ** 2), qd[0] ** 2])
-    g = np.array([a4 * c1 + a5 * c12, a5 * c12])
-    return M, c, g
-
-
 def solve(params: Params) -> Solution:
     mo, values, L = two_link.model(), params.values, params.lengths
     q, qd = np.array(params.q), np.array(params.qd)
@@ -275,7 +252,7 @@ def solve(params: Params) -> Solution:
                  ("sign", "this is the force the end effector exerts on the wall: the one asked is the wall's on "
                   "the end effector", 0.0 - F_ss)),
     }
-    return Solution(dynamic_coefficients(params), state, Lambda, imp.torque_with_force(state, F, M_d, D_d, K_d),
+    return Solution(two_link.dynamic_coefficients(params.values), state, Lambda, imp.torque_with_force(state, F, M_d, D_d, K_d),
                     imp.torque_without_force(state, D_d, K_d), imp.damping_ratio(m_n, d_n, k_n, params.k_e),
                     imp.critical_damping(m_n, k_n, params.k_e), imp.natural_frequency(m_n, k_n, params.k_e),
                     x_ss, F_ss, mistakes)
@@ -284,17 +261,6 @@ def solve(params: Params) -> Solution:
 # ---------------------------------------------------------------------------------------------------
 # Verification
 # ---------------------------------------------------------------------------------------------------
-def _pinocchio(params: Params) -> pin.Model:
-    robot = planar_2r()
-    builder = PinocchioBuilder(robot.table, robot.links, robot.params)
-    by_name = {"m1": params.masses[0], "m2": params.masses[1], "l1": params.lengths[0], "l2": params.lengths[1],
-               "d1": params.com[0], "d2": params.com[1], "I_1x": 0.0, "I_1z": params.inertia[0], "I_2x": 0.0,
-               "I_2z": params.inertia[1]}
-    model = builder.model({s: by_name[s.name] for s in robot.params})
-    model.gravity.linear = np.array([0.0, -params.g0, 0.0])
-    return model
-
-
 def _geometry(q, lengths) -> np.ndarray:
     return planar_joint_positions(q, lengths)[-1]
 
@@ -310,19 +276,9 @@ def _fd_Jdot_qd(q, qd, lengths, h=FD_STEP) -> np.ndarray:
 
 def verify(params: Params, sol: Solution) -> list[Check]:
     checks = []
-    model = _pinocchio(params)
+    model = two_link.pinocchio_model(params.masses, params.com, params.inertia, params.lengths, params.g0)
     data = model.createData()
-    rng = np.random.default_rng(8)
-    worst = 0.0
-    for _ in range(5):
-        q, qd = rng.uniform(-math.pi, math.pi, 2), rng.uniform(-2, 2, 2)
-        M, c, g = printed_model(sol.coefficients, q, qd)
-        M_pin = crba_M(model, q, data)
-        h_pin = np.array(pin.rnea(model, data, q, qd, np.zeros(2)))
-        g_pin = np.array(pin.computeGeneralizedGravity(model, data, q))
-        scale = max(1.0, np.abs(M_pin).max(), np.abs(h_pin).max())
-        worst = max(worst, np.abs(M - M_pin).max() / scale, np.abs(c + g - h_pin).max() / scale,
-                    np.abs(g - g_pin).max() / scale)
+    worst = two_link.coefficient_model_error(model, sol.coefficients, np.random.default_rng(8))
     checks.append(Check("printed model vs Pinocchio", bool(worst <= MODEL_BOUND),
                         f"M, c + g and g of the coefficients a1..a5 against CRBA, RNEA and the generalized gravity "
                         f"at 5 random states: max relative difference {worst:.1e} (bound {MODEL_BOUND:g})", float(worst), MODEL_BOUND))
@@ -573,8 +529,7 @@ def solution_text(params: Params, sol: Solution, checks=()) -> str:
         "",
     ]
     if checks:
-        lines.append("**Verified** (independently of the derivation):\n\n" + "\n".join(
-            f"- {c.name}: {'passed' if c.passed else 'FAILED'}; {c.detail}" for c in checks) + "\n")
+        lines.append(verified_list(checks))
     return "\n".join(lines)
 
 

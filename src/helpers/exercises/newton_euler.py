@@ -34,7 +34,7 @@ import numpy as np
 import sympy as sp
 
 from helpers.exercises.serial_robot import ALPHA_TEXT, G0, dh_markdown, display_form, inertia_latex, latex_in
-from helpers.exercises.wording import num, plain_text, row
+from helpers.exercises.wording import num, plain_text, row, verified_list
 from helpers.exercises.variant import Variant
 from helpers.grading.answer import Answer, Check, expression_answer, number_answer, vector_answer
 from helpers.grading.mistakes import with_mistakes
@@ -553,6 +553,5 @@ def solution_text(params: Params, sol: Solution, checks=()) -> str:
     out.append("**Joint torques:** " + ", ".join(f"$\\tau_{{{i + 1}}} = {num(res.tau[i])}$ {_unit(params.kinds[i])}"
                                                  for i in range(n)) + ".\n")
     if checks:
-        out.append("**Verified** (independently of the recursion):\n\n" + "\n".join(
-            f"- {c.name}: {'passed' if c.passed else 'FAILED'}; {c.detail}" for c in checks) + "\n")
+        out.append(verified_list(checks, of="the recursion"))
     return "\n".join(out)

@@ -32,7 +32,7 @@ import pinocchio as pin
 
 from helpers.control import time_scaling as ts
 from helpers.exercises.planar_pair import figure_points, latex_pair
-from helpers.exercises.wording import num, plain_text, row
+from helpers.exercises.wording import num, plain_text, row, verified_list
 from helpers.exercises.variant import Variant
 from helpers.grading.answer import Check, number_answer, vector_answer
 from helpers.grading.mistakes import with_mistakes
@@ -480,6 +480,5 @@ def solution_text(params: Params, sol: Solution, checks=()) -> str:
         f"$\\boldsymbol\\tau(t^*) = {row(sc.tau_star)}$.\n",
     ]
     if checks:
-        lines.append("**Verified** (independently of the closed form):\n\n" + "\n".join(
-            f"- {c.name}: {'passed' if c.passed else 'FAILED'}; {c.detail}" for c in checks) + "\n")
+        lines.append(verified_list(checks, of="the closed form"))
     return "\n".join(lines)

@@ -75,3 +75,10 @@ def wrap_plain(text: str, width: int = 88) -> str:
 def plain_text(expr) -> str:
     """An expression as plain text for the statement data (``^`` for powers)."""
     return str(sp.sympify(expr)).replace("**", "^")
+
+
+def verified_list(checks, of: str = "the derivation") -> str:
+    """The solution's record of the independent checks, one line each: "**Verified** (independently of
+    ``of``):" then "- name: passed; detail"."""
+    return (f"**Verified** (independently of {of}):\n\n"
+            + "\n".join(f"- {c.name}: {'passed' if c.passed else 'FAILED'}; {c.detail}" for c in checks) + "\n")

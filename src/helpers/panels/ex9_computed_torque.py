@@ -61,11 +61,7 @@ class Setup:
         """a1 ... a5 (the statement's model) of the arm, or of the controller's model with the link's mass
         off by ``percent``: read off the library's lambdified model (no sympy)."""
         values = cs.perturbed_values(self.values, {f"m{self.link}": percent}) if percent else self.values
-        mo = two_link.model()
-        M0, M90 = mo.M_num((0.0, 0.0), values), mo.M_num((0.0, math.pi / 2), values)
-        a3 = M0[1, 1]
-        return (float(M90[0, 0]), float(M0[0, 1] - a3), float(a3), float(mo.g_num((0.0, math.pi / 2), values)[0]),
-                float(mo.g_num((0.0, 0.0), values)[1]))
+        return two_link.dynamic_coefficients(values)
 
 
 def rk4_run(a, a_hat, q_0, A, Omega, K_P, K_D, q_start, qd_start, horizon=HORIZON, step=RK4_STEP):

@@ -17,7 +17,15 @@ The model M(q) qdd + c(q, qd) + g(q) = tau is ``RobotModel.from_dh`` of the cata
 g0 along -y0 (a vertical plane; g0 = 0 for a horizontal one). Its parameters, in the order of
 ``MODEL_PARAMS``: I_1z, I_2z, d1, d2, g0, l1, m1, m2 (sorted by name).
 
-Every function is derived once with sympy and lambdified; numeric calls never run sympy.
+Its five dynamic coefficients, the form the exercises print (``dynamic_coefficients``, ``coefficient_model``):
+
+    M = [[a1 + 2 a2 c2, a3 + a2 c2], [a3 + a2 c2, a3]],   c = a2 s2 (-(2 qd1 qd2 + qd2^2), qd1^2),
+    g = (a4 c1 + a5 c12, a5 c12),
+    a1 = I_1z + m1 d1^2 + I_2z + m2 (l1^2 + d2^2),  a2 = m2 l1 d2,  a3 = I_2z + m2 d2^2,
+    a4 = g0 (m1 d1 + m2 l1),  a5 = g0 m2 d2.
+
+Every function is derived once with sympy and lambdified; numeric calls never run sympy. The same arm
+in Pinocchio (``pinocchio_model``) is the independent side of the checks.
 """
 from __future__ import annotations
 
@@ -31,6 +39,7 @@ from helpers.robots import checks
 from helpers.robots.catalog import planar_2r
 from helpers.robots.lagrange import RobotModel
 from helpers.robots.moving_frames import velocity_symbols
+from helpers.robots.pinocchio_model import PinocchioBuilder, crba_M
 from helpers.robots.planar import planar_dh_position
 
 G0 = sp.Symbol("g0", nonnegative=True)
@@ -111,3 +120,66 @@ def parameter_values(m, d, I, lengths, g0: float) -> dict:
     g0 = checks.nonnegative(g0, "g0")
     by_name = {"d1": d[0], "d2": d[1], "g0": g0, "I_1z": I[0], "I_2z": I[1], "l1": l1, "m1": m[0], "m2": m[1]}
     return {s: float(by_name[s.name]) for s in model().params}
+
+
+def dynamic_coefficients(values: dict) -> tuple[float, ...]:
+    """a1 ... a5 of the module docstring, read off ``model()`` with ``values`` at chosen configurations:
+    a3 = M22(0), a2 = M12(0) - a3, a1 = M11(q2 = pi/2), a4 = g1(q1 = 0, q2 = pi/2), a5 = g2(0)."""
+    mo = model()
+    a3 = mo.M_num((0.0, 0.0), values)[1, 1]
+    a2 = mo.M_num((0.0, 0.0), values)[0, 1] - a3
+    a1 = mo.M_num((0.0, math.pi / 2), values)[0, 0]
+    a4 = mo.g_num((0.0, math.pi / 2), values)[0]
+    a5 = mo.g_num((0.0, 0.0), values)[1]
+    return tuple(float(x) for x in (a1, a2, a3, a4, a5))
+
+
+def coefficient_model(a, q, qd) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """M(q), c(q, qd), g(q) of the module docstring's formulas with the coefficients a = (a1, ..., a5)."""
+    a1, a2, a3, a4, a5 = a
+    c2, s2, c1, c12 = math.cos(q[1]), math.sin(q[1]), math.cos(q[0]), math.cos(q[0] + q[1])
+    M = np.array([[a1 + 2 * a2 * c2, a3 + a2 * c2], [a3 + a2 * c2, a3]])
+    c = a2 * s2 * np.array([-(2 * qd[0] * qd[1] + qd[1] ** 2), qd[0] ** 2])
+    g = np.array([a4 * c1 + a5 * c12, a5 * c12])
+    return M, c, g
+
+
+def pinocchio_builder() -> PinocchioBuilder:
+    """The catalog's 2R as a Pinocchio model builder (``pinocchio_values`` gives its numbers)."""
+    robot = planar_2r()
+    return PinocchioBuilder(robot.table, robot.links, robot.params)
+
+
+def pinocchio_values(m, d, I, lengths) -> dict:
+    """The catalog's parameters from the link masses m, CoM distances d, inertias I about the normal to
+    the plane and the lengths (the inertias about x_i, which do not act in the plane, are 0)."""
+    by_name = {"m1": m[0], "m2": m[1], "l1": lengths[0], "l2": lengths[1], "d1": d[0], "d2": d[1],
+               "I_1x": 0.0, "I_1z": I[0], "I_2x": 0.0, "I_2z": I[1]}
+    return {s: by_name[s.name] for s in planar_2r().params}
+
+
+def pinocchio_model(m, d, I, lengths, g0: float):
+    """The same arm in Pinocchio, with gravity g0 along -y0."""
+    model = pinocchio_builder().model(pinocchio_values(m, d, I, lengths))
+    model.gravity.linear = np.array([0.0, -g0, 0.0])
+    return model
+
+
+def coefficient_model_error(model, a, rng: np.random.Generator, samples: int = 5) -> float:
+    """max over ``samples`` random states (q in [-pi, pi], qd in [-2, 2]) of the differences of
+    ``coefficient_model(a)``'s M, c + g and g from Pinocchio's CRBA, RNEA (qdd = 0) and generalized
+    gravity on ``model``, each relative to max(1, |M_pin|, |h_pin|)."""
+    import pinocchio as pin
+
+    data = model.createData()
+    worst = 0.0
+    for _ in range(samples):
+        q, qd = rng.uniform(-math.pi, math.pi, 2), rng.uniform(-2, 2, 2)
+        M, c, g = coefficient_model(a, q, qd)
+        M_pin = crba_M(model, q, data)
+        h_pin = np.array(pin.rnea(model, data, q, qd, np.zeros(2)))
+        g_pin = np.array(pin.computeGeneralizedGravity(model, data, q))
+        scale = max(1.0, np.abs(M_pin).max(), np.abs(h_pin).max())
+        worst = max(worst, np.abs(M - M_pin).max() / scale, np.abs(c + g - h_pin).max() / scale,
+                    np.abs(g - g_pin).max() / scale)
+    return worst
