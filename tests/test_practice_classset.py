@@ -186,11 +186,15 @@ def test_key_csv_has_one_row_per_exam_exercise_and_answer(class_set):
         assert int(r["exercise_seed"]) == x["seed"] and r["family"] == x["family"] and r["unit"] == a["unit"]
         if a["kind"] == "number":
             assert float(r["value"]) == a["value"]
-            assert math.isclose(float(r["tolerance"]), a["atol"] + a["rtol"] * abs(a["value"]), rel_tol=1e-2)
         elif a["kind"] == "vector":
             assert json.loads(r["value"]) == a["value"]
         else:
             assert r["value"] == a["expression"]
+        # the tolerance column says what the checker accepts, as the solution page does
+        if a["kind"] == "expression":
+            assert r["tolerance"] == f"at its points: rtol {a['rtol']:g}, atol {a['atol']:g}"
+        else:
+            assert r["tolerance"] == f"4 significant digits (a 0 within {a['atol']:g})"
 
 
 def test_the_same_set_with_one_worker_or_two_is_the_same_bytes_and_can_be_rewritten(class_set, tmp_path):
