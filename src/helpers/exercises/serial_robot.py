@@ -51,13 +51,16 @@ def display_form(expr, q) -> sp.Expr:
     return sp.Add(*(monomial * short_form(sp.Add(*parts)) for monomial, parts in ordered))
 
 
+#: Where the centre of mass of a link lies on its axis (``serial_chain``'s ^ir_ci, in words).
+COM_ON_AXIS = ("at distance $d_{ci}$ from a point of it: for a link along $z_{i-1}$, from $O_{i-1}$ towards $O_i$ "
+               "for a revolute joint with $d_i \\neq 0$, else behind $O_i$; for a link along $x_i$, from the foot "
+               "$O_i - a_i\\boldsymbol x_i$ of the common normal")
 ASSUMPTIONS = {
-    "cylinder": "each link is a body of revolution about its axis ($x_i$ when $a_i \\neq 0$, otherwise "
-                "$z_{i-1}$): its centre of mass $c_i$ lies on that axis, at distance $d_{ci}$ from the joint, "
-                "and its principal axes of inertia are along frame $i$, two of the moments being equal",
-    "principal": "the centre of mass $c_i$ of each link lies on the link's axis ($x_i$ when $a_i \\neq 0$, "
-                 "otherwise $z_{i-1}$), at distance $d_{ci}$ from the joint, and the principal axes of "
-                 "inertia are along frame $i$",
+    "cylinder": ("each link is a body of revolution about its axis ($x_i$ when $a_i \\neq 0$, otherwise $z_{i-1}$): its "
+                 f"centre of mass $c_i$ lies on that axis, {COM_ON_AXIS}, and its principal axes of inertia are along "
+                 "frame $i$, two of the moments being equal"),
+    "principal": ("the centre of mass $c_i$ of each link lies on the link's axis ($x_i$ when $a_i \\neq 0$, otherwise "
+                  f"$z_{{i-1}}$), {COM_ON_AXIS}, and the principal axes of inertia are along frame $i$"),
     "generic": "the links are generic rigid bodies: the centre of mass and the inertia tensor are arbitrary",
 }
 

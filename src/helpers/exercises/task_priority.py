@@ -482,7 +482,10 @@ def statement(params: Params) -> str:
         "and its Euclidean norm $\\|\\boldsymbol r_2\\|_2$;",
         "5. the rank of $\\boldsymbol J_2\\boldsymbol P_1$, and whether $\\boldsymbol q$ is an **algorithmic singularity** "
         "($\\boldsymbol J_1$ and $\\boldsymbol J_2$ of full row rank, but $\\operatorname{rank}(\\boldsymbol J_2\\boldsymbol P_1) "
-        "< \\min(m_2,\\ n - 2)$): answer 1 if it is, 0 if it is not.",
+        "< \\min(m_2,\\ n - 2)$): answer 1 if it is, 0 if it is not. This definition, and not the rank of the stacked "
+        "Jacobian $(\\boldsymbol J_1; \\boldsymbol J_2)$ below $m_1 + m_2$, is the one asked: when $m_1 + m_2 > n$ the stacked "
+        "Jacobian is never of rank $m_1 + m_2$, while $\\boldsymbol J_2\\boldsymbol P_1$ still tells whether the secondary task "
+        "keeps every direction the null space of $\\boldsymbol J_1$ leaves it.",
     ]
     return "\n".join(lines) + "\n"
 
@@ -540,7 +543,11 @@ def solution_text(params: Params, s: Solution) -> str:
         "",
         "**Check.** $\\boldsymbol J_1\\dot{\\boldsymbol q} = \\dot{\\boldsymbol x}_1$ (the second term lies in the null space of "
         "$\\boldsymbol J_1$); a least-squares solution over a basis of that null space gives the same $\\dot{\\boldsymbol q}$ and "
-        f"residual; in a closed-loop simulation over {T_FINAL:g} s the primary error follows $\\boldsymbol e_1(0)\\,e^{{-kt}}$.",
+        f"residual. In a closed-loop simulation over {T_FINAL:g} s the primary error follows $\\boldsymbol e_1(0)\\,e^{{-kt}}$; "
+        f"the simulated law is this one with the inverse of $\\boldsymbol J_2\\boldsymbol P_1$ damped "
+        f"($\\boldsymbol A^T(\\boldsymbol A\\boldsymbol A^T + \\lambda^2\\boldsymbol I)^{{-1}}$, $\\lambda = {SIM_DAMPING:g}$), so that "
+        "the run stays bounded where it passes near an algorithmic singularity: the damping changes only the secondary term, "
+        "which lies in the null space of $\\boldsymbol J_1$, so the primary error is the statement law's.",
     ]
     return "\n".join(lines) + "\n"
 
