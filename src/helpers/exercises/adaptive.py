@@ -45,6 +45,8 @@ from functools import lru_cache
 
 import numpy as np
 import sympy as sp
+
+from helpers.ui.latex import LINE_WIDTH, tex_width
 from scipy.integrate import trapezoid
 
 from helpers.control import adaptive as ad
@@ -100,6 +102,31 @@ RATE_UNITS = {"kg m^2": "kg m^2/s", "N m": "N m/s", "N m s": "N m", "kg": "kg/s"
 def g_row(v) -> str:
     """A tuple of the statement's short decimals, each as typed (no padding, no rounding)."""
     return "(" + ",\\ ".join(f"{float(x):g}" for x in np.ravel(v)) + ")"
+
+
+def wide_matrix(lhs: str, name: str, A) -> str:
+    """``lhs = A`` in the statement's symbols (``tex``) when it fits the text column, else its entries one
+    under the other (``name_{ik} = ...``, each broken between whole terms): what ``ui.latex.entries_latex``
+    does, with this family's names of the symbols."""
+    whole = f"{lhs} = {tex(A)}"
+    if tex_width(whole) <= LINE_WIDTH:
+        return whole
+    A = sp.Matrix(A)
+    rows = []
+    for i in range(A.shape[0]):
+        for k in range(A.shape[1]):
+            lines, line = [], ""
+            for term in sp.Add.make_args(sp.expand(A[i, k])):   # an entry wider than the column: a line per few terms
+                piece = tex(term)
+                piece = piece if piece.startswith("-") or not line else "+ " + piece
+                if line and tex_width(f"{name}_{{11}} = {line} {piece}") > LINE_WIDTH:
+                    lines.append(line)
+                    line = r"\quad " + piece
+                else:
+                    line = f"{line} {piece}".strip()
+            lines.append(line)
+            rows.append(rf"{name}_{{{i + 1}{k + 1}}} &= " + r" \\ &".join(lines))
+    return r"\begin{aligned} " + r" \\ ".join(rows) + r" \end{aligned}"
 
 
 def tex(expr) -> str:
@@ -699,7 +726,7 @@ def solution_text(params: Params, sol: Solution, checks=()) -> str:
                   "**2.** $\\boldsymbol C$ from the Christoffel symbols $c_{ijk} = \\tfrac12(\\partial_k M_{ij} + \\partial_j M_{ik} "
                   "- \\partial_i M_{jk})$, and $\\boldsymbol Y$ collects the coefficients of each $a_l$ in "
                   "$\\boldsymbol M\\ddot{\\boldsymbol q}_r + \\boldsymbol C\\dot{\\boldsymbol q}_r + \\boldsymbol g$:", "",
-                  f"$$ \\boldsymbol Y = {tex(mo.Y)}, $$", "",
+                  "$$ " + wide_matrix(r"\boldsymbol Y", "Y", mo.Y) + ", $$", "",
                   f"at the instant (with $\\dot{{\\boldsymbol q}}_r$, $\\ddot{{\\boldsymbol q}}_r$ of 3.) "
                   f"$$ \\boldsymbol Y = {matrix(st.Y)}. $$", ""]
     lines += [f"**3.** $\\boldsymbol e = {row(st.e)}$, $\\dot{{\\boldsymbol e}} = {row(st.ed)}$, "

@@ -558,14 +558,17 @@ def statement(params: Params, sol: Solution) -> str:
         "",
         r"$$ \boldsymbol Y(\boldsymbol q, \dot{\boldsymbol q}, \ddot{\boldsymbol q})\,\boldsymbol a = \boldsymbol\tau, $$",
         "",
-        f"with the columns of $\\boldsymbol Y$ (entries: {joints}) and the coefficients",
+        f"with the columns $\\boldsymbol y_j$ of $\\boldsymbol Y$ (entries: {joints}) and the coefficients",
         "",
         "| coefficient | meaning | unit | column of $\\boldsymbol Y$ |",
         "|---|---|---|---|",
     ]
     for j in range(reg.p):
-        col = "$" + (r"\begin{pmatrix} " + r" \\ ".join(cols[j]) + r" \end{pmatrix}" if params.n == 2 else cols[j][0]) + "$"
-        lines.append(f"| $a_{j + 1}$ | ${meanings[j]}$ | {unit[j].replace('^2', '²')} | {col} |")
+        lines.append(f"| $a_{j + 1}$ | ${meanings[j]}$ | {unit[j].replace('^2', '²')} | $\\boldsymbol y_{{{j + 1}}}$ |")
+    # the columns below the table, one entry a line: in a table cell a long entry is cut on paper and on a phone
+    entries = [rf"y_{{{i + 1},{j + 1}}} &= {cols[j][i]}" for j in range(reg.p) for i in range(params.n)]
+    lines += ["", "where, entry by entry (row $i$ is joint $i$'s equation),", "",
+              r"$$ \begin{aligned} " + r" \\ ".join(entries) + r" \end{aligned} $$"]
     noise = ("The torques are **noise-free** (exact up to the printed rounding)." if params.sigma == 0 else
              f"The torques carry white Gaussian measurement noise of standard deviation $\\sigma = {params.sigma:g}$ N m "
              "(already in the printed values).")
