@@ -9,7 +9,7 @@ file). For each field of each page (book/practice/*.html of the built book):
   - the stored correct answer typed (and Enter pressed) gives "correct"; so do the other input forms
     of issue 18 (a vector in [ ] with spaces, with semicolons, a matrix row by row in [[..], [..]] and
     in rows separated by ';', the unit after the value, an implicit-product formula with the other
-    spellings of its names) and a 3-significant-digit answer; a decimal comma gets "use a decimal
+    spellings of its names) and a 4-significant-digit answer; a decimal comma gets "use a decimal
     point"; each stored mistake's value (numbers and vectors) gets its message, and the sign flipped,
     a matrix typed column by column get theirs;
   - perturbed answers (a coefficient changed, a term dropped; for a number or vector, a value outside
@@ -182,9 +182,10 @@ def far_at_a_point(candidate: sp.Expr, symbols, a: Answer) -> bool:
     return False
 
 
-def three_digits(x: float, scale: float) -> str:
-    """``x`` rounded to the place of the third significant digit of ``scale``, with a decimal point."""
-    place = math.floor(math.log10(scale)) - 2 if scale > 0 else -2
+def four_digits(x: float) -> str:
+    """``x`` rounded to its own 4th significant digit, with a decimal point, as every statement asks (the
+    digits rule is per entry: ``helpers.grading.check``)."""
+    place = math.floor(math.log10(abs(x))) - 3 if x != 0 else -4
     return f"{x:.{max(1, -place)}f}"
 
 
@@ -224,14 +225,14 @@ def other_spellings(variables) -> dict[str, str]:
 
 
 def form_cases(a: Answer) -> list[tuple[str, str | None, str | None]]:
-    """(text, verdict, mistake) of issue 18's input forms, 3 digits, a decimal comma, the mistakes."""
+    """(text, verdict, mistake) of issue 18's input forms, 4 significant digits, a decimal comma, the mistakes."""
     cases: list[tuple[str, str | None, str | None]] = []
     comma = lambda t: re.sub(r"(\d)\.(\d)", r"\1,\2", t)  # noqa: E731
     if a.kind == "number":
         v = float(a.value)
         if a.unit:
             cases.append((f"{v!r} {a.unit}", "correct", ""))
-        cases.append((three_digits(v, abs(v)), "correct", ""))
+        cases.append((four_digits(v), "correct", ""))
         if re.search(r"\d\.\d", repr(v)):
             cases.append((comma(repr(v)), "cannot read", "decimal_comma"))
         for m in a.mistakes:
@@ -241,11 +242,10 @@ def form_cases(a: Answer) -> list[tuple[str, str | None, str | None]]:
     elif a.kind == "vector":
         value = [float(x) for x in a.value]
         entries = [repr(x) for x in value]
-        scale = max(abs(x) for x in value)
         cases.append(("[" + " ".join(entries) + "]", "correct", ""))
         if len(a.shape) != 2:  # for a matrix ";" ends a row: its forms are below
             cases.append(("; ".join(entries) + (f" {a.unit}" if a.unit else ""), "correct", ""))
-        cases.append((", ".join(three_digits(x, scale) for x in value), "correct", ""))
+        cases.append((", ".join(four_digits(x) for x in value), "correct", ""))
         if any(re.search(r"\d\.\d", e) for e in entries):
             cases.append((", ".join(comma(e) for e in entries), "cannot read", "decimal_comma"))
         if len(a.shape) == 2:
@@ -491,7 +491,8 @@ def synthetic_fields() -> list[tuple[Answer, list[tuple[str, str, str]]]]:
                  ("-2.25", "not correct", "half"), ("4.5", "not correct", "sign"), ("-4,5", "cannot read", "decimal_comma"),
                  ("-4.5 m", "not correct", "unit"), ("-4.6", "not correct", ""), ("-4.7 N", "not correct", "")]),
         (qd, [("[0.1659 0.3372 -1.0973 0.4254]", "correct", ""), ("0.1659; 0.3372; -1.0973; 0.4254", "correct", ""),
-              ("(0.166, 0.337, -1.10, 0.425) rad/s", "correct", ""),
+              ("(0.1659, 0.3372, -1.097, 0.4254) rad/s", "correct", ""),
+              ("(0.166, 0.337, -1.10, 0.425) rad/s", "not correct", "digits"),
               ("0,1659, 0,3372, -1,0973, 0,4254", "cannot read", "decimal_comma"),
               (", ".join(map(str, qd_h)), "not correct", "qd_H"),
               ("-0.1659 -0.3372 1.0973 -0.4254", "not correct", "sign"),
