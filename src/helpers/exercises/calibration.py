@@ -41,7 +41,7 @@ import numpy as np
 
 from helpers.estimation import calibration as cal
 from helpers.exercises.variant import Variant
-from helpers.exercises.wording import column, matrix, num, row, verified_list
+from helpers.exercises.wording import matrix, num, row, vector, verified_list
 from helpers.grading.answer import Check, number_answer, vector_answer
 from helpers.grading.mistakes import with_mistakes
 
@@ -412,9 +412,7 @@ def statement(params: Params, sol: Solution) -> str:
 
 
 def _vec(v, digits=5) -> str:
-    """A vector as a row, or as a column when it has more than 6 entries (a row would be wider than the
-    text column on paper and on a phone)."""
-    return row(v, digits) if np.size(v) <= 6 else column(v, digits)
+    return vector(v, digits)
 
 
 def solution_text(params: Params, sol: Solution, checks=()) -> str:

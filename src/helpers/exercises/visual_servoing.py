@@ -54,7 +54,7 @@ import numpy as np
 
 from helpers.control import visual_servoing as vs
 from helpers.exercises.variant import Variant
-from helpers.exercises.wording import matrix, num, row, verified_list
+from helpers.exercises.wording import matrix, num, row, vector, verified_list
 from helpers.grading.answer import Check, number_answer, vector_answer
 from helpers.grading.check import reads_as_right
 from helpers.grading.mistakes import with_mistakes
@@ -794,8 +794,8 @@ def solution_text(params, sol: Solution, checks=()) -> str:
         lines += [
             f"**1.** At $\\boldsymbol q$, ${{}}^w\\boldsymbol R_c = {matrix(params.arm.pose(params.q).R)}$, "
             f"$\\boldsymbol p = {row(params.arm.pose(params.q).p)}$ m; the points' depths are $Z = h - Z_w = {row(step.Z)}$ m "
-            f"and $\\boldsymbol s = {row(step.s, 5)}$, so $(x_{k}, y_{k}) = {row(sol.features, 5)}$. At $\\boldsymbol q_d$, "
-            f"$\\boldsymbol s_d = {row(step.s_d, 5)}$ and $\\boldsymbol e = {row(step.e, 5)}$.",
+            f"and $\\boldsymbol s = {vector(step.s, 5)}$, so $(x_{k}, y_{k}) = {row(sol.features, 5)}$. At $\\boldsymbol q_d$, "
+            f"$\\boldsymbol s_d = {vector(step.s_d, 5)}$ and $\\boldsymbol e = {vector(step.e, 5)}$.",
             "",
             f"**2.** $\\boldsymbol L_{k} = {matrix(sol.L_point)}$.",
             "",
@@ -817,8 +817,8 @@ def solution_text(params, sol: Solution, checks=()) -> str:
         f_x, f_y, u0, v0 = params.intrinsics
         lines += [
             f"**1.** $x_{k} = (u - u_0)/f_x = ({u:g} - {u0:g})/{f_x:g} = {num(x, 5)}$, $y_{k} = (v - v_0)/f_y = "
-            f"({v:g} - {v0:g})/{f_y:g} = {num(y, 5)}$. All the features: $\\boldsymbol s = {row(step.s, 5)}$, "
-            f"$\\boldsymbol s_d = {row(step.s_d, 5)}$, $\\boldsymbol e = {row(step.e, 5)}$.",
+            f"({v:g} - {v0:g})/{f_y:g} = {num(y, 5)}$. All the features: $\\boldsymbol s = {vector(step.s, 5)}$, "
+            f"$\\boldsymbol s_d = {vector(step.s_d, 5)}$, $\\boldsymbol e = {vector(step.e, 5)}$.",
             "",
             f"**2.** With $Z_{k} = {params.depths[params.point]:g}$ m: $\\boldsymbol L_{k} = {matrix(sol.L_point)}$.",
             "",

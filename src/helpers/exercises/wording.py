@@ -20,6 +20,12 @@ def row(v, digits: int = 4) -> str:
     return "(" + ",\\ ".join(num(x, digits) for x in np.ravel(v)) + ")"
 
 
+def vector(v, digits: int = 4, most: int = 6) -> str:
+    """A vector as a row (``row``), or as a column (``column``) when it has more than ``most`` entries: a
+    row of more would be wider than the text column on paper and on a phone."""
+    return row(v, digits) if np.size(v) <= most else column(v, digits)
+
+
 def column(v, digits: int = 4) -> str:
     """A vector as a LaTeX column."""
     return r"\begin{pmatrix} " + r" \\ ".join(num(x, digits) for x in np.ravel(v)) + r" \end{pmatrix}"
