@@ -27,54 +27,42 @@ ROOT = Path(__file__).resolve().parents[1]
 UPDATES = 50
 
 
-def _ex1_panel():
-    from helpers.panels.ex1_moving_frames import build_panel
-    return build_panel()
-
-
-def _ex2_task():
-    from helpers.exams.june2024.ex2 import exam_task
-    return exam_task()
-
-
-def _ex8_panel():
-    from helpers.panels import ex8_impedance as impedance_panel
-
-    return impedance_panel.build_panel()
+def _build(module: str, builder: str = "build_panel"):
+    """A factory that imports helpers.panels.<module> when called and builds its panel."""
+    def factory():
+        import importlib
+        return getattr(importlib.import_module(f"helpers.panels.{module}"), builder)()
+    return factory
 
 
 def panels():
     """(name, factory) for every slider panel of the book, as the notebooks build them."""
-    from helpers.panels import ex3_elastic_pd as ex3_panel
-    from helpers.panels import ex4_fault_residual as ex4_fault
+    from helpers.exams.june2024.ex2 import exam_task
     from helpers.panels.ex2_pointing import nominal_panel, second_case_panel
-    from helpers.panels import ex7_task_priority as task_priority_panel
 
     task = {}
 
     def ex2(builder):
-        return lambda: builder(task.setdefault("t", _ex2_task()))
+        return lambda: builder(task.setdefault("t", exam_task()))
 
     return [
-        ("Ex1 3R M(q)", _ex1_panel),
+        ("Ex1 3R M(q)", _build("ex1_moving_frames")),
         ("Ex2 nominal", ex2(nominal_panel)),
         ("Ex2 second case", ex2(second_case_panel)),
-        ("Ex3 motor PD", ex3_panel.build_panel),
-        ("Ex4 fault residual", ex4_fault.build_panel),
-        ("Ex8 impedance contact", _ex8_panel),
-        ("Ex6 time scaling", _ex6_panel),
-        ("Ex5 Newton-Euler", lambda: __import__("helpers.panels.ex5_newton_euler", fromlist=["x"]).build_panel()),
-        ("Ex7 task priority", task_priority_panel.build_panel),
-        ("Ex9 computed torque", lambda: __import__("helpers.panels.ex9_computed_torque", fromlist=["x"]).build_panel()),
-        ("Ex11 gravity learning", lambda: __import__("helpers.panels.ex11_gravity_learning", fromlist=["x"]).build_panel()),
-        ("Ex12 calibration", lambda: __import__("helpers.panels.ex12_calibration", fromlist=["x"]).build_panel()),
-        ("Ex14 hybrid force/velocity", lambda: __import__("helpers.panels.ex14_hybrid", fromlist=["x"]).build_panel()),
+        ("Ex3 motor PD", _build("ex3_elastic_pd")),
+        ("Ex4 fault residual", _build("ex4_fault_residual")),
+        ("Ex5 Newton-Euler", _build("ex5_newton_euler")),
+        ("Ex6 time scaling", _build("ex6_time_scaling")),
+        ("Ex7 task priority", _build("ex7_task_priority")),
+        ("Ex8 impedance contact", _build("ex8_impedance")),
+        ("Ex9 computed torque", _build("ex9_computed_torque")),
+        ("Ex10 adaptive", _build("ex10_adaptive")),
+        ("Ex11 gravity learning", _build("ex11_gravity_learning")),
+        ("Ex12 calibration", _build("ex12_calibration")),
+        ("Ex13 identification", _build("ex13_identification")),
+        ("Ex14 hybrid force/velocity", _build("ex14_hybrid")),
+        ("Ex15 visual servoing", _build("ex15_visual_servoing")),
     ]
-
-
-def _ex6_panel():
-    from helpers.panels.ex6_time_scaling import build_panel
-    return build_panel()
 
 
 def new_values(control, n: int) -> list:
@@ -150,9 +138,13 @@ def bench_panel(name, factory, updates: int) -> dict:
     return figures
 
 
-def run(updates: int = UPDATES) -> dict:
+def run(updates: int = UPDATES, only: str = "") -> dict:
+    """Every panel, or those whose name starts with one of the comma-separated prefixes of only."""
     figures = {}
+    prefixes = tuple(p.strip() + " " for p in only.split(",") if p.strip())
     for name, factory in panels():
+        if prefixes and not name.startswith(prefixes):
+            continue
         try:
             figures.update(bench_panel(name, factory, updates))
         except Exception as exc:  # a panel that cannot be built is reported, not fatal
@@ -178,8 +170,9 @@ def summary(figures: dict) -> str:
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--updates", type=int, default=UPDATES)
+    parser.add_argument("--panels", default="", help="only these panels, e.g. Ex10,Ex13")
     args = parser.parse_args(argv)
-    print(summary(run(args.updates)))
+    print(summary(run(args.updates, args.panels)))
 
 
 if __name__ == "__main__":

@@ -9,8 +9,6 @@
 """
 import io
 import math
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -53,10 +51,9 @@ def assert_same_picture(panel: Panel):
 
 
 def ex1_panel():
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
-    from bench_sliders import _ex1_panel
+    from helpers.panels.ex1_moving_frames import build_panel
 
-    return _ex1_panel()
+    return build_panel()
 
 
 def ex2_nominal_panel():

@@ -120,8 +120,9 @@ def _update(a: dict, r: Result) -> None:
     for j, (line, g_line) in enumerate(zip(a["u"], a["g"])):
         line.set_data(r.k, r.u[:, j])
         g_line.set_ydata([r.g_d[j]] * 2)
-    # on a 1-2-5 ladder, so that the limits (and the kept picture of the axes) change only now and then
-    lim = stepped(min(1.2 * max(float(np.abs(r.u).max()), float(np.abs(r.g_d).max()), 1e-3 * r.u_max), 1.2 * r.u_max))
+    # fixed at the bound |u_k| <= gbar for every slider value: one kept picture of the axes serves every move,
+    # and a move of q_d shows g(q_d) moving against a still scale
+    lim = stepped(1.2 * r.u_max)
     a["axes"][1].set_ylim(-lim, lim)
 
 

@@ -19,7 +19,7 @@ import numpy as np
 import sympy as sp
 
 from helpers.estimation import identification as idn
-from helpers.ui.panel import Panel, persistent_draw
+from helpers.ui.panel import Panel, persistent_draw, stepped
 
 SEED = 0
 WINDOW = 10.0                       # [s] the samples are spread over [0, WINDOW]
@@ -168,11 +168,9 @@ def _build(fig, r: Result) -> dict:
 
 
 def _limits(r: Result, i: int) -> tuple[float, float]:
-    values = np.concatenate([r.tau_true[:, i], r.tau[:, i]])
-    lo, hi = float(values.min()), float(values.max())
-    pad = 0.1 * max(hi - lo, 1.0)
-    step = 5.0
-    return step * math.floor((lo - pad) / step), step * math.ceil((hi + pad) / step)
+    """Symmetric limits on a 1-2-5 ladder (``stepped``), so that the kept picture of the axes serves many moves."""
+    lim = stepped(1.1 * max(float(np.abs(r.tau_true[:, i]).max()), float(np.abs(r.tau[:, i]).max()), 1e-3))
+    return -lim, lim
 
 
 def _update(a: dict, r: Result) -> None:

@@ -20,12 +20,12 @@ import ipywidgets as widgets
 import numpy as np
 
 from helpers.robots import camera as cam
-from helpers.ui.panel import Panel, persistent_draw
+from helpers.ui.panel import Panel, persistent_draw, stepped
 
 SEED = 1515
 TAU = 8.0                # lambda t_final
 STEPS = 32
-LAM_RANGE = (0.2, 3.0, 0.1)
+LAM_RANGE = (0.5, 3.0, 0.1)   # the variants draw lambda in [0.5, 2]; t_f = 8/lambda stays within 5, 10, 20 s
 FACTOR_RANGE = (0.3, 3.0, 0.1)
 ANGLE_RANGE = (-180.0, 180.0, 5.0)    # deg
 DEPTHS = ("true Z(t)", "goal Z_d", "goal matrix")   # L(s, k Z), L(s, k Z_d), L(s_d, k Z_d)
@@ -191,7 +191,8 @@ def _update(a: dict, r: Response) -> None:
     a["starts"].set_data(r.uv[0, :, 0], r.uv[0, :, 1])
     a["ratio"].set_data(r.t, np.maximum(r.ratio, 1e-12))
     a["expo"].set_data(r.t, np.exp(-r.lam * r.t))
-    a["axes"][1].set_xlim(0.0, float(r.t[-1]))
+    # t_f = 8 / lambda on a 1-2-5 ladder: the kept picture of the axes serves many moves of the gain
+    a["axes"][1].set_xlim(0.0, stepped(float(r.t[-1])))
 
 
 draw = persistent_draw(_build, _update)
