@@ -17,6 +17,7 @@ from helpers.exercises import adaptive as F
 from helpers.exercises.variant import Family, UnverifiedVariant, run
 from helpers.grading.check import check
 from practice_variants import generate_timed
+from grading_truth import TRUTH_SEEDS, assert_one_grading_truth
 
 SEEDS = range(50)
 CHECKS = {"regressor identity (symbolic)", "Y a vs the energies' model", "coefficients a vs the energies' model",
@@ -337,3 +338,8 @@ def test_figure_draws_the_reference(variants):
         ax = fig.axes[0]
         assert len(ax.lines) == 2 * len(v.data["instant"]["q"]) and ax.get_legend() is not None
         assert v.draw_figure.alt == v.data["figure_alt"] and "q_d(t)" in v.data["figure_alt"]
+
+
+def test_page_grade_and_moodle_accept_the_same_answers(variants):
+    """Issue 29 on the first 20 seeds: one grading truth for every typed number (tests/grading_truth.py)."""
+    assert_one_grading_truth([variants[seed] for seed in list(SEEDS)[:TRUTH_SEEDS]])

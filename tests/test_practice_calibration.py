@@ -16,6 +16,7 @@ from helpers.exercises import calibration as F
 from helpers.exercises.variant import Family, UnverifiedVariant, run
 from helpers.grading.check import check
 from practice_variants import generate_timed
+from grading_truth import TRUTH_SEEDS, assert_one_grading_truth
 
 SEEDS = range(50)
 ANSWERS = {"Phi1", "Dp1", "Dphi", "phi", "rank"}
@@ -251,3 +252,8 @@ def test_figure_draws_the_arms_and_the_measurements(variants):
     ax = fig.axes[0]
     assert ax.get_legend() is not None and len(ax.lines) >= 3 * len(v.data["configurations"])
     assert "measured" in v.data["figure_alt"] and v.draw_figure.alt == v.data["figure_alt"]
+
+
+def test_page_grade_and_moodle_accept_the_same_answers(variants):
+    """Issue 29 on the first 20 seeds: one grading truth for every typed number (tests/grading_truth.py)."""
+    assert_one_grading_truth([variants[seed] for seed in list(SEEDS)[:TRUTH_SEEDS]])

@@ -17,6 +17,7 @@ from helpers.exercises.variant import Family, UnverifiedVariant, run
 from helpers.robots.moving_frames import moving_frames
 from helpers.robots.pinocchio_model import PinocchioBuilder, coefficient_count, link_velocities
 from helpers.ui.latex import same
+from grading_truth import TRUTH_SEEDS, assert_one_grading_truth
 
 SEEDS = range(50)
 CHECKS = {"M(q) vs Pinocchio CRBA", "Y rho vs M_CRBA qdd", "rank certificate of Y",
@@ -249,3 +250,8 @@ def test_the_figure_caption_says_what_is_drawn(variants):
         alt = v.data["figure_alt"]
         assert v.data["joints"] in alt and "x_i (red) and z_i (blue)" in alt and "at q = (" in alt
         assert v.data["joints"] in v.title or f"{v.data['n']}R" in v.title
+
+
+def test_page_grade_and_moodle_accept_the_same_answers(variants):
+    """Issue 29 on the first 20 seeds: one grading truth for every typed number (tests/grading_truth.py)."""
+    assert_one_grading_truth([variants[seed] for seed in list(SEEDS)[:TRUTH_SEEDS]])

@@ -24,6 +24,7 @@ from helpers.exercises import generate
 from helpers.exercises.variant import run
 from helpers.robots.elastic import planar_2r_elastic
 from helpers.exercises import family
+from grading_truth import TRUTH_SEEDS, assert_one_grading_truth
 
 FAMILY = family("ex3")
 
@@ -256,3 +257,8 @@ def test_statement_names_the_norm_the_infimum_and_the_rates(variants):
             assert "spectral norm" in v.statement and "infimum" in v.statement
             assert "k > k_{\\min}" in v.statement
         assert "`q1dot`" in v.statement and "`qd1`" in v.statement  # the dot name, and qd1 said to be read
+
+
+def test_page_grade_and_moodle_accept_the_same_answers(variants):
+    """Issue 29 on the first 20 seeds: one grading truth for every typed number (tests/grading_truth.py)."""
+    assert_one_grading_truth([variants[seed] for seed in list(SEEDS)[:TRUTH_SEEDS]])

@@ -19,6 +19,7 @@ from helpers.exercises.variant import Family, UnverifiedVariant, run
 from helpers.robots import pr_robot
 from helpers.ui.latex import same
 from practice_variants import cannot_be_told_apart
+from grading_truth import TRUTH_SEEDS, assert_one_grading_truth
 
 SEEDS = range(50)
 
@@ -223,3 +224,8 @@ def test_declared_mistakes_are_stored_or_coincide_and_have_the_wrong_formulas_va
                                 "sign_quadratic": [2 * x["g"] - x["alpha"] for x in at]}, seen, seed)
     assert {"no_gain", "from_zero", "step_for_ramp", "back_to_zero", "both", "c_plus_g", "sign_quadratic"} <= set(seen)
     assert min(seen[n] for n in ("no_gain", "back_to_zero", "both")) == 50, seen
+
+
+def test_page_grade_and_moodle_accept_the_same_answers(variants):
+    """Issue 29 on the first 20 seeds: one grading truth for every typed number (tests/grading_truth.py)."""
+    assert_one_grading_truth([variants[seed] for seed in list(SEEDS)[:TRUTH_SEEDS]])

@@ -24,6 +24,7 @@ from helpers.exercises import gravity_learning as F
 from helpers.exercises.variant import Family, UnverifiedVariant, run
 from helpers.grading.check import check
 from practice_variants import generate_timed
+from grading_truth import TRUTH_SEEDS, assert_one_grading_truth
 
 SEEDS = range(50)
 ANSWERS = {"alpha", "n_equilibria", "q_bar", "q_1", "u_1", "q_2", "u_2", "u_inf", "rho"}
@@ -305,3 +306,8 @@ def test_figure_draws_the_arm_at_the_set_point(variants):
         ax = fig.axes[0]
         assert len(ax.lines) >= 4 and ax.get_legend() is not None
         assert "set point" in v.data["figure_alt"] and v.draw_figure.alt == v.data["figure_alt"]
+
+
+def test_page_grade_and_moodle_accept_the_same_answers(variants):
+    """Issue 29 on the first 20 seeds: one grading truth for every typed number (tests/grading_truth.py)."""
+    assert_one_grading_truth([variants[seed] for seed in list(SEEDS)[:TRUTH_SEEDS]])

@@ -17,6 +17,7 @@ from helpers.exercises import hybrid as F
 from helpers.exercises.variant import Family, UnverifiedVariant, run
 from helpers.grading.check import check
 from practice_variants import generate_timed
+from grading_truth import TRUTH_SEEDS, assert_one_grading_truth
 
 SEEDS = range(50)
 ANSWERS = {"t", "n", "J_t", "qd", "tau", "f_ss"}
@@ -263,3 +264,8 @@ def test_figure_draws_the_arm_the_surface_and_the_frames(variants):
         assert len(ax.patches) >= 1 and ax.get_legend() is not None
         assert {"$t$", "$n$", "$t'$", "$n'$"} <= {t.get_text() for t in ax.texts}
         assert "t (along the surface)" in v.data["figure_alt"] and v.draw_figure.alt == v.data["figure_alt"]
+
+
+def test_page_grade_and_moodle_accept_the_same_answers(variants):
+    """Issue 29 on the first 20 seeds: one grading truth for every typed number (tests/grading_truth.py)."""
+    assert_one_grading_truth([variants[seed] for seed in list(SEEDS)[:TRUTH_SEEDS]])

@@ -18,6 +18,7 @@ from helpers.exercises import identification as F
 from helpers.exercises.variant import Family, UnverifiedVariant, run
 from helpers.grading.check import check
 from practice_variants import generate_timed
+from grading_truth import TRUTH_SEEDS, assert_one_grading_truth
 
 SEEDS = range(50)
 ANSWERS = {"size", "rank_A", "a_hat", "kappa", "tau_star", "rank_B", "a_hat_B"}
@@ -308,3 +309,8 @@ def test_figure_draws_both_trajectories_and_their_samples(variants):
         assert len(fig.axes) == v.data["joints"] and fig.axes[0].get_legend() is not None
         assert len(fig.axes[0].lines) == 4
         assert "trajectory A" in v.data["figure_alt"] and v.draw_figure.alt == v.data["figure_alt"]
+
+
+def test_page_grade_and_moodle_accept_the_same_answers(variants):
+    """Issue 29 on the first 20 seeds: one grading truth for every typed number (tests/grading_truth.py)."""
+    assert_one_grading_truth([variants[seed] for seed in list(SEEDS)[:TRUTH_SEEDS]])

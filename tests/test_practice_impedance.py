@@ -15,6 +15,7 @@ from helpers.grading.check import check
 from helpers.exercises import impedance as F
 from helpers.exercises.variant import Family, UnverifiedVariant, run
 from practice_variants import generate_timed
+from grading_truth import TRUTH_SEEDS, assert_one_grading_truth
 
 SEEDS = range(50)
 ANSWERS = {"Lambda", "tau_force", "tau_no_force", "zeta", "d_crit", "x_ss", "F_ss"}
@@ -227,3 +228,8 @@ def test_the_wall_force_is_printed_with_the_sign_of_x_e_and_the_figure_names_its
         note = v.statement.strip().splitlines()[-1]
         assert note.startswith("(The figure") and "critical normal damping $d_{d,n}$ of question 5" in note
     assert {-1, 1} <= signs
+
+
+def test_page_grade_and_moodle_accept_the_same_answers(variants):
+    """Issue 29 on the first 20 seeds: one grading truth for every typed number (tests/grading_truth.py)."""
+    assert_one_grading_truth([variants[seed] for seed in list(SEEDS)[:TRUTH_SEEDS]])

@@ -21,6 +21,7 @@ from helpers.robots.moving_frames import LinkInertia
 from helpers.robots.pinocchio_model import PinocchioBuilder
 
 from practice_variants import generate_timed
+from grading_truth import TRUTH_SEEDS, assert_one_grading_truth
 
 SEEDS = range(50)
 REASONS = (r"joints \d and \d turn about the same axis", r"joints \d and \d slide along parallel axes",
@@ -243,3 +244,8 @@ def test_the_statement_says_where_each_centre_of_mass_is_measured_from(variants)
         assert r"\tau_i = {}^i\boldsymbol n_i^T\,{}^i\boldsymbol z_{i-1}$ for a revolute joint" in v.statement
     assert {("R", True, False), ("R", False, False), ("P", False, True)} <= set(cases), cases
     assert any(r["theta"] == "pi/2" for v in variants.values() for r in v.data["dh"])
+
+
+def test_page_grade_and_moodle_accept_the_same_answers(variants):
+    """Issue 29 on the first 20 seeds: one grading truth for every typed number (tests/grading_truth.py)."""
+    assert_one_grading_truth([variants[seed] for seed in list(SEEDS)[:TRUTH_SEEDS]])

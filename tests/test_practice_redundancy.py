@@ -19,6 +19,7 @@ from practice_variants import cannot_be_told_apart, generate_timed
 from helpers.exercises import generate
 from helpers.exercises.variant import run
 from helpers.exercises import family
+from grading_truth import TRUTH_SEEDS, assert_one_grading_truth
 
 FAMILY = family("ex2")
 
@@ -204,3 +205,8 @@ def test_the_position_jacobian_is_a_matrix_answer(variants):
     for v in variants.values():
         J = next(a for a in v.answers if a.name == "J")
         assert J.shape == (() if v.data["task"] == "pointing" else (2, v.data["n"]))
+
+
+def test_page_grade_and_moodle_accept_the_same_answers(variants):
+    """Issue 29 on the first 20 seeds: one grading truth for every typed number (tests/grading_truth.py)."""
+    assert_one_grading_truth([variants[seed] for seed in list(SEEDS)[:TRUTH_SEEDS]])

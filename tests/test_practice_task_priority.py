@@ -14,6 +14,7 @@ from helpers.exercises import task_priority as F
 from helpers.exercises.variant import Family, UnverifiedVariant, run
 from helpers.ui.drawing import planar_joint_positions
 from practice_variants import generate_timed
+from grading_truth import TRUTH_SEEDS, assert_one_grading_truth
 
 SEEDS = range(50)
 NAMES = {"J1", "J2", "xd1", "xd2", "qd", "r2", "r2_norm", "rank_J2P1", "singular"}
@@ -169,3 +170,8 @@ def test_params_are_checked_and_the_figure_draws(variants):
         v.draw_figure(fig)
         assert len(fig.axes[0].lines) >= 4
         plt.close(fig)
+
+
+def test_page_grade_and_moodle_accept_the_same_answers(variants):
+    """Issue 29 on the first 20 seeds: one grading truth for every typed number (tests/grading_truth.py)."""
+    assert_one_grading_truth([variants[seed] for seed in list(SEEDS)[:TRUTH_SEEDS]])

@@ -17,6 +17,7 @@ from helpers.exercises import time_scaling as F
 from helpers.exercises.variant import Family, MAX_DRAWS, UnverifiedVariant, run
 from helpers.robots.pinocchio_model import PinocchioBuilder
 from practice_variants import generate_timed
+from grading_truth import TRUTH_SEEDS, assert_one_grading_truth
 
 SEEDS = range(50)
 NAMES = ["tau_0", "tau_quarter", "tau_half", "T_star", "joint", "t_star", "tau_star"]
@@ -257,3 +258,8 @@ def test_every_mistake_is_the_formula_its_message_states(variants):
                 assert got == pytest.approx(want, rel=1e-6, abs=1e-9), (seed, a.name, m.name, m.message)
                 seen.add((a.name, m.name))
     assert seen == set(expected), f"never stored over these seeds: {sorted(set(expected) - seen)}"
+
+
+def test_page_grade_and_moodle_accept_the_same_answers(variants):
+    """Issue 29 on the first 20 seeds: one grading truth for every typed number (tests/grading_truth.py)."""
+    assert_one_grading_truth([variants[seed] for seed in list(SEEDS)[:TRUTH_SEEDS]])

@@ -15,6 +15,7 @@ from helpers.exercises import visual_servoing as F
 from helpers.exercises.variant import Family, UnverifiedVariant, run
 from helpers.grading.check import check
 from practice_variants import generate_timed
+from grading_truth import TRUTH_SEEDS, assert_one_grading_truth
 
 SEEDS = range(50)
 CAMERA_ANSWERS = {"features", "L_point", "rank", "v_c", "v_c_est"}
@@ -318,3 +319,8 @@ def test_figure_draws_the_image(variants):
         fig = Figure()
         v.draw_figure(fig)
         assert fig.axes and v.draw_figure.alt == v.data["figure_alt"] and "image" in v.data["figure_alt"]
+
+
+def test_page_grade_and_moodle_accept_the_same_answers(variants):
+    """Issue 29 on the first 20 seeds: one grading truth for every typed number (tests/grading_truth.py)."""
+    assert_one_grading_truth([variants[seed] for seed in list(SEEDS)[:TRUTH_SEEDS]])

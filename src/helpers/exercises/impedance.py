@@ -362,7 +362,7 @@ def _verify_run(params: Params, sol: Solution) -> list[Check]:
 # Answers, data, title, statement, figure
 # ---------------------------------------------------------------------------------------------------
 def wall_force_text(params: Params) -> str:
-    """TeX of the normal force inside the wall, -k_e (p_n - x_e), with the sign of x_e written out:
+    r"""TeX of the normal force inside the wall, -k_e (p_n - x_e), with the sign of x_e written out:
     ``-k_e\,(p_x - 0.48)``, ``-k_e\,(p_x + 0.48)`` for x_e = -0.48, ``-k_e\,p_x`` for x_e = 0."""
     p = f"p_{{{AXIS_NAMES[params.axis][0]}}}"
     if params.x_e == 0:
