@@ -1,4 +1,5 @@
-"""The layer rule of src/helpers: robots <- control <- ui | grading <- exams <- exercises <- publish <- panels,
+"""The layer rule of src/helpers: robots <- control | estimation <- ui | grading <- exams <- statements <- exercises
+<- publish <- panels <- practice,
 no UI toolkit below ui, and grading above the robot library only.
 
 The contract is ``.importlinter`` at the root (run by ``make test-layers``). These tests run it on the
@@ -36,6 +37,8 @@ def test_the_package_keeps_its_layers():
     ("exercises/dynamics.py", "from helpers.publish import exam  # a family on what publishes it"),
     ("publish/exam.py", "from helpers.panels import ex5_newton_euler  # publishing on a notebook's panel"),
     ("exams/june2024/ex1.py", "from helpers.exercises import dynamics  # the exam's data on a family"),
+    ("statements/calibration.py", "from helpers.exercises import calibration  # the words on the family they word"),
+    ("statements/wording.py", "from helpers.publish import pages  # the words on what publishes them"),
 ])
 def test_an_upward_import_breaks_the_contract(tmp_path, module, line):
     shutil.copytree(ROOT / "src" / "helpers", tmp_path / "helpers", ignore=shutil.ignore_patterns("__pycache__"))

@@ -11,7 +11,7 @@ import sympy as sp
 
 from helpers.exams.june2024 import ex1
 from helpers.exercises import dynamics as D
-from helpers.exercises import serial_robot
+from helpers.statements import serial_robot
 from helpers.exercises import generate
 from helpers.exercises.variant import Family, UnverifiedVariant, run
 from helpers.robots.moving_frames import moving_frames

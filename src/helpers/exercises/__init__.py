@@ -1,14 +1,15 @@
 """The exercise families, one module per kind of exercise, and their registry.
 
-A family module only draws, rejects, words and wires: it defines ``KEY``, ``TITLE`` and the five
-functions of the pipeline (``helpers.exercises.variant``), and takes the mathematics it asks about from
-the library (``helpers.robots``, ``helpers.control``). What several families share is public here:
-``wording`` (numbers and tables in Markdown), ``serial_robot`` (a DH robot of the ex1 kind and its
-tables), ``planar_pair`` (the two-joint robots of a plane of ex4 and ex6). No family imports another
-family, and none takes a name starting with ``_`` from another module.
+A family module only draws, rejects, verifies and wires: it defines ``KEY``, ``TITLE`` and the five
+functions of the pipeline (``helpers.exercises.variant``), takes the mathematics it asks about from the
+library (``helpers.robots``, ``helpers.control``, ``helpers.estimation``), and its words (title,
+statement, worked solution, figure) from the module of the same name in ``helpers.statements``. Its
+``variant`` wires the answers (with their typical mistakes), the ``answers.json`` data and those words
+into a ``Variant``. No family imports another family, and none takes a name starting with ``_`` from
+another module.
 
-May import: the library, control, ui (LaTeX and drawings), grading (the answer model) and the exams'
-data (the June 2024 instances); nothing that publishes (``helpers.publish``) or a notebook's panel.
+May import: the library, control, estimation, ui, grading (the answer model), the statements and the
+exams' data (the June 2024 instances); nothing that publishes (``helpers.publish``) or a notebook's panel.
 """
 from __future__ import annotations
 

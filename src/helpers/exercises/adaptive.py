@@ -52,7 +52,7 @@ from scipy.integrate import trapezoid
 from helpers.control import adaptive as ad
 from helpers.control import adaptive_sim as sim
 from helpers.exercises.variant import Variant
-from helpers.exercises.wording import matrix, num, row, verified_list
+from helpers.statements.wording import matrix, num, row, verified_list
 from helpers.grading.answer import Check, expression_answer, number_answer, vector_answer
 from helpers.grading.mistakes import with_mistakes
 

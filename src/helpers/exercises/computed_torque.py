@@ -36,7 +36,7 @@ import pinocchio as pin
 from helpers.control import computed_torque as ct
 from helpers.control import computed_torque_sim as cs
 from helpers.exercises.variant import Variant
-from helpers.exercises.wording import column, matrix, num, row, verified_list
+from helpers.statements.wording import column, matrix, num, row, verified_list
 from helpers.grading.answer import Check, vector_answer
 from helpers.grading.mistakes import with_mistakes
 from helpers.robots import two_link

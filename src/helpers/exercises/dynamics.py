@@ -37,9 +37,9 @@ import numpy as np
 import pinocchio as pin
 import sympy as sp
 
-from helpers.exercises.serial_robot import (ALPHA_TEXT, ASSUMPTIONS, G0, dh_markdown, display_form, inertia_latex,
+from helpers.statements.serial_robot import (ALPHA_TEXT, ASSUMPTIONS, G0, dh_markdown, display_form, inertia_latex,
                                           latex_in, monomials, short_form)
-from helpers.exercises.wording import plain_text, verified_list
+from helpers.statements.wording import plain_text, verified_list
 from helpers.exercises.variant import Variant
 from helpers.grading.answer import Answer, Check, expression_answer, number_answer, worst_at_points
 from helpers.grading.mistakes import with_mistakes

@@ -32,7 +32,7 @@ from helpers.control.elastic_pd import (PDGains, V_dot_residual_polynomial, damp
                                         lyapunov_gravity, minimum_stiffness, slowest_rate)
 from helpers.control.elastic_sim import (ElasticSimulator, gravity_compensated_reference, gravity_equilibrium,
                                          gravity_gain_margin, simulate)
-from helpers.exercises.wording import diag, num, pi_row, row, wrap_plain
+from helpers.statements.wording import diag, num, pi_row, row, wrap_plain
 from helpers.exercises.variant import Variant
 from helpers.grading.answer import Check, expression_answer, number_answer, plain, vector_answer
 from helpers.grading.mistakes import with_mistakes

@@ -33,9 +33,9 @@ import sympy as sp
 
 from helpers.control.fault_sim import Fault, PDGravity, simulate_lsoda
 from helpers.control.residual import MomentumTerms, alpha, generalized_momentum, residual_from_momentum, residual_response
-from helpers.exercises.planar_pair import figure_points, latex_pair
+from helpers.statements.planar_pair import figure_points, latex_pair
 from helpers.exercises.variant import Variant
-from helpers.exercises.wording import plain_text, verified_list
+from helpers.statements.wording import plain_text, verified_list
 from helpers.grading.answer import (Answer, Check, expression_answer, number_answer, plain, vector_answer, worst_at_points)
 from helpers.grading.mistakes import with_mistakes
 from helpers.robots.lagrange import RobotModel

@@ -43,7 +43,7 @@ import numpy as np
 from helpers.control import gravity_learning as gl
 from helpers.control import gravity_learning_sim as gs
 from helpers.exercises.variant import Variant
-from helpers.exercises.wording import matrix, num, row, verified_list
+from helpers.statements.wording import matrix, num, row, verified_list
 from helpers.grading.answer import Check, number_answer, vector_answer
 from helpers.grading.mistakes import with_mistakes
 

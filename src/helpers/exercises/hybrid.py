@@ -45,7 +45,7 @@ import pinocchio as pin
 from helpers.control import hybrid as hy
 from helpers.control import hybrid_sim as hs
 from helpers.exercises.variant import Variant
-from helpers.exercises.wording import column, matrix, num, row, verified_list
+from helpers.statements.wording import column, matrix, num, row, verified_list
 from helpers.grading.answer import Check, number_answer, vector_answer
 from helpers.grading.check import reads_as_right
 from helpers.grading.mistakes import with_mistakes

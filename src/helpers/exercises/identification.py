@@ -51,7 +51,7 @@ import sympy as sp
 
 from helpers.estimation import identification as idn
 from helpers.exercises.variant import Variant
-from helpers.exercises.wording import num, plain_text, verified_list
+from helpers.statements.wording import num, plain_text, verified_list
 from helpers.grading.answer import Check, number_answer, vector_answer
 from helpers.grading.mistakes import with_mistakes
 

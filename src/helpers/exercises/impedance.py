@@ -42,7 +42,7 @@ import pinocchio as pin
 from helpers.control import impedance as imp
 from helpers.control.impedance_sim import Gains, fitted_double_root, simulate_contact
 from helpers.grading.check import reads_as_right
-from helpers.exercises.wording import column, matrix, num, row, verified_list
+from helpers.statements.wording import column, matrix, num, row, verified_list
 from helpers.exercises.variant import Variant
 from helpers.grading.answer import Check, number_answer, vector_answer
 from helpers.grading.mistakes import with_mistakes

@@ -33,8 +33,8 @@ from functools import lru_cache
 import numpy as np
 import sympy as sp
 
-from helpers.exercises.serial_robot import ALPHA_TEXT, G0, dh_markdown, display_form, inertia_latex, latex_in
-from helpers.exercises.wording import num, plain_text, row, verified_list
+from helpers.statements.serial_robot import ALPHA_TEXT, G0, dh_markdown, display_form, inertia_latex, latex_in
+from helpers.statements.wording import num, plain_text, row, verified_list
 from helpers.exercises.variant import Variant
 from helpers.grading.answer import Answer, Check, expression_answer, number_answer, vector_answer
 from helpers.grading.mistakes import with_mistakes

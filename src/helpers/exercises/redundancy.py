@@ -30,7 +30,7 @@ from helpers.control.pointing import PointingTask, qd_feedback, qd_projected_gra
 from helpers.control.pointing_sim import linear_target, simulate_pointing
 from helpers.control.position_sim import simulate_position
 from helpers.control.position_task import PositionTask, qd_position_feedback, qd_position_projected_gradient
-from helpers.exercises.wording import column, matrix, num, pi_multiple, pi_row, row
+from helpers.statements.wording import column, matrix, num, pi_multiple, pi_row, row
 from helpers.exercises.variant import Variant
 from helpers.grading.answer import Check, number_answer, vector_answer
 from helpers.grading.mistakes import with_mistakes

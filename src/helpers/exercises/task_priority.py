@@ -40,7 +40,7 @@ import numpy as np
 from scipy.linalg import null_space
 
 from helpers.control import task_priority as tp
-from helpers.exercises.wording import column, matrix, num, pi_multiple, pi_row, row
+from helpers.statements.wording import column, matrix, num, pi_multiple, pi_row, row
 from helpers.exercises.variant import Variant
 from helpers.grading.answer import Check, number_answer, vector_answer
 from helpers.grading.mistakes import with_mistakes

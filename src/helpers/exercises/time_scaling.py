@@ -31,8 +31,8 @@ import numpy as np
 import pinocchio as pin
 
 from helpers.control import time_scaling as ts
-from helpers.exercises.planar_pair import figure_points, latex_pair
-from helpers.exercises.wording import num, plain_text, row, verified_list
+from helpers.statements.planar_pair import figure_points, latex_pair
+from helpers.statements.wording import num, plain_text, row, verified_list
 from helpers.exercises.variant import Variant
 from helpers.grading.answer import Check, number_answer, vector_answer
 from helpers.grading.mistakes import with_mistakes

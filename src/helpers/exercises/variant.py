@@ -4,9 +4,10 @@ then display (PrairieLearn's ``server.py`` pattern: draw the parameters, then co
     params = family.draw(rng)            # statement data, SI units; redrawn while family.reject(params)
     solution = family.solve(params)      # the library's answer, symbolic and numeric
     checks = family.verify(params, solution)   # independent: Pinocchio, simulation, finite differences
-    variant = family.variant(seed, params, solution, checks)   # statement, solution text, answers
+    variant = family.variant(seed, params, solution, checks)   # answers and data, worded (``worded``)
 
-``run`` is that pipeline; a ``Variant`` holds the statement data, the statement and solution texts, the
+``run`` is that pipeline, and ``worded`` the last step: a family's ``variant`` hands its answers and
+``answers.json`` data with the words of its statements module (``helpers.statements``). A ``Variant`` holds the statement data, the statement and solution texts, the
 answers a student is asked (``helpers.grading.answer``) and the record of the checks. A variant whose
 check failed is never returned (``UnverifiedVariant``).
 """
@@ -70,6 +71,21 @@ class Family:
     @classmethod
     def of(cls, module) -> "Family":
         return cls(module.KEY, module.TITLE, module.draw, module.reject, module.solve, module.verify, module.variant)
+
+
+def worded(key: str, seed: int, words, params, solution, checks: Sequence[Check], data: dict,
+           answers: Sequence[Answer]) -> Variant:
+    """The ``Variant`` of a family's draw, solution and checks, in the words of its statements module
+    ``words`` (``helpers.statements.<family>``): ``title(params, solution)``, ``statement(params, solution)``,
+    ``solution_text(params, solution, checks)``, ``draw_figure(fig, params)`` and, when it has one,
+    ``figure_alt(params)``, the figure's text alternative. ``data`` and ``answers`` are the family's own."""
+    def figure(fig):
+        words.draw_figure(fig, params)
+
+    if hasattr(words, "figure_alt"):
+        figure.alt = words.figure_alt(params)
+    return Variant(key, seed, words.title(params, solution), data, words.statement(params, solution),
+                   words.solution_text(params, solution, checks), tuple(answers), tuple(checks), draw_figure=figure)
 
 
 class UnverifiedVariant(RuntimeError):

@@ -54,7 +54,7 @@ import numpy as np
 
 from helpers.control import visual_servoing as vs
 from helpers.exercises.variant import Variant
-from helpers.exercises.wording import matrix, num, row, vector, verified_list
+from helpers.statements.wording import matrix, num, row, vector, verified_list
 from helpers.grading.answer import Check, number_answer, vector_answer
 from helpers.grading.check import reads_as_right
 from helpers.grading.mistakes import with_mistakes
