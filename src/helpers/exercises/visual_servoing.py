@@ -63,6 +63,7 @@ from helpers.robots import camera as cam
 
 KEY = "ex15"
 TITLE = "Image-based visual servoing of point features"
+DRAWN_ESTIMATES = ("current_goal_Z", "desired")   # the estimates of question 5 a draw chooses among (control.visual_servoing's names)
 IMAGES = ((320.0, 240.0), (400.0, 300.0), (640.0, 360.0), (640.0, 480.0))   # principal points (u0, v0) [px]
 MARGIN = 0.05              # a point within 5 % of the image's border counts as outside
 MAX_CONDITION = 150.0      # cond(L) (free camera) or cond(L ^cJ) (arm) above this: too close to a singularity
@@ -167,7 +168,7 @@ def _draw_camera(rng) -> CameraParams:
     goal = cam.to_pixels(s_d, cam.Intrinsics(*K)).reshape(-1, 2)
     return CameraParams(K, pixels, depths, tuple((_r(u), _r(v)) for u, v in goal), tuple(_r(z, 3) for z in Z_d),
                         _r(rng.choice([0.5, 0.8, 1.0, 1.2, 1.5, 2.0]), 1), int(rng.integers(0, N)),
-                        int(rng.choice([2, N])), str(rng.choice(list(ESTIMATES))))
+                        int(rng.choice([2, N])), str(rng.choice(DRAWN_ESTIMATES)))
 
 
 def _draw_arm(rng) -> ArmParams:

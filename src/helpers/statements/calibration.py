@@ -13,11 +13,7 @@ from helpers.estimation import calibration as cal
 from helpers.statements.wording import matrix, num, row, vector, verified_list
 
 DIGITS_Q = 2                             # joint readings printed with 2 decimals [rad]
-
-
 DIGITS_Y = 4                             # measured positions printed with 4 decimals [m] (0.1 mm)
-
-
 SYMBOLS = {"a": "a", "dtheta": r"\delta\theta", "beta": r"\beta"}
 
 
