@@ -204,6 +204,16 @@ def test_critical_damping_and_frequency():
     assert math.isclose(hy.force_loop_frequency(0.25, 1e4, math.radians(60)), 25.0)
 
 
+def test_slowest_rate():
+    # critical k_d = 2 sqrt(k_f k_e): the double root -sqrt(k_f k_e) = -50, slower than k_v = 80
+    assert math.isclose(hy.slowest_rate(hy.HybridGains(80.0, 0.25, 100.0), 1e4), 50.0)
+    # at delta = 60 deg, k_f k_e cos^2 = 625: with k_d = 50 the double root -25 of s^2 + 50 s + 625
+    assert math.isclose(hy.slowest_rate(hy.HybridGains(80.0, 0.25, 50.0), 1e4, math.radians(60)), 25.0, rel_tol=1e-6)
+    # overdamped: the slower root of s^2 + 101 s + 100 is -1; a slower velocity loop k_v = 0.5 wins
+    assert math.isclose(hy.slowest_rate(hy.HybridGains(80.0, 0.01, 101.0), 1e4), 1.0)
+    assert math.isclose(hy.slowest_rate(hy.HybridGains(0.5, 0.01, 101.0), 1e4), 0.5)
+
+
 OBLIQUE = hy.Surface((0.4, -0.5), math.radians(25.0))
 Q = np.array([-0.5, -1.2])
 G = np.array([2.0, -0.7])
@@ -252,6 +262,8 @@ def test_mistakes_from_their_formulas():
     (lambda: hy.HybridGains(1.0, -0.1, 1.0), "k_f"),
     (lambda: hy.misaligned_steady_state(0.1, -1.0, math.pi / 2, GAINS), "delta"),
     (lambda: hy.critical_damping(0.25, 0.0), "k_e"),
+    (lambda: hy.slowest_rate(GAINS, -1.0), "k_e"),
+    (lambda: hy.slowest_rate((1.0, 1.0, 1.0), 1e4), "gains"),
     (lambda: hs.simulate_hybrid(L, VALUES, FLOOR, K_E, GAINS, 0.1, -1.0, Q, -0.5), "t_final"),
     (lambda: hs.simulate_hybrid(L, VALUES, FLOOR, K_E, GAINS, 0.1, 1.0, Q, 0.5), "f_n"),
     (lambda: hs.configuration_on_surface(L, hy.Surface((5.0, 0.0), 1.0)), "p"),

@@ -397,6 +397,19 @@ def force_loop_frequency(k_f: float, k_e: float, delta: float = 0.0) -> float:
     return math.sqrt(checks.positive(k_f, "k_f") * checks.positive(k_e, "k_e")) * math.cos(misalignment(delta))
 
 
+def slowest_rate(gains: HybridGains, k_e: float, delta: float = 0.0) -> float:
+    """The slowest decay rate [1/s] of the closed loop (5)-(6) against the surface of stiffness k_e, the frame
+    misaligned by delta: k_v along t' (u -> v_t), and along n the slower root of (7)-(8),
+
+        s^2 + k_d s + k_f k_e cos(delta)^2 = 0,     rate = min(k_v, min(-Re s)).
+    """
+    if not isinstance(gains, HybridGains):
+        raise ValueError(f"gains must be HybridGains, got {type(gains).__name__}")
+    k_e, d = checks.positive(k_e, "k_e"), misalignment(delta)
+    roots = np.roots([1.0, gains.k_d, gains.k_f * k_e * math.cos(d) ** 2])
+    return float(min(gains.k_v, np.min(-roots.real)))
+
+
 def aligned_force_response(t, f_n: float, k_f: float, k_e: float) -> np.ndarray:
     """f_n(t) = f_d (1 - (1 + w t) e^{-w t}), w = sqrt(k_f k_e): the critically damped loop (7) from the
     surface (x_n = 0) at rest, while in contact."""
