@@ -9,13 +9,10 @@ import sympy as sp
 
 from helpers.robots.serial_chain import Robot
 
-#: The gravity constant g0 of the statements (gravity -g0 along z_0 unless a family says otherwise).
-
-
+#: alpha_i in {-pi/2, 0, pi/2} (``serial_chain.ALPHA``'s keys -1, 0, 1) as the data files write it.
 ALPHA_TEXT = {-1: "-pi/2", 0: "0", 1: "pi/2"}
 
-
-#: The gravity constant g0 of the statements.
+#: The gravity constant g0 of the statements (gravity -g0 along z_0 unless a family says otherwise).
 G0 = sp.Symbol("g0", positive=True)
 
 
