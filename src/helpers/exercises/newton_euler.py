@@ -3,7 +3,7 @@
 A draw is a serial robot of 2 or 3 joints, revolute (R) or prismatic (P), in standard DH with
 alpha_i in {0, +pi/2, -pi/2} (planar when every alpha_i is 0 and every joint is revolute, else
 spatial), its links bodies of revolution about their axes (the ex1 family's ``cylinder`` links:
-``dynamics.robot``), under gravity g_0 along -z_0, -y_0 or -x_0, with numbers for every length,
+``robots.serial_chain.robot``), under gravity g_0 along -z_0, -y_0 or -x_0, with numbers for every length,
 mass and inertia, and a state (q, qd, qdd).
 
 Asked (``robots.newton_euler``, both recursions in its docstring):
@@ -50,7 +50,6 @@ from helpers.robots.serial_chain import Chain, Joint, Robot
 
 KEY = "ex5"
 TITLE = "Inverse dynamics by the recursive Newton-Euler algorithm"
-G0 = G0                                # the symbol g0 (positive)
 G0_VALUE = 9.81
 GRAVITIES = {"-z0": (0, 0, -1), "-y0": (0, -1, 0), "-x0": (-1, 0, 0)}
 TOLERANCE = 1e-9                         # relative agreement with Pinocchio and with the Lagrange model
@@ -65,7 +64,7 @@ RTOL, ATOL = 1e-3, None
 
 @dataclass(frozen=True)
 class Params:
-    """A draw: the joints (``dynamics.Joint``), gravity's direction, the numbers of the robot's symbols and the state."""
+    """A draw: the joints (``robots.serial_chain.Joint``), gravity's direction, the numbers of the robot's symbols and the state."""
 
     joints: tuple[Joint, ...]
     gravity: str
@@ -190,7 +189,7 @@ class Solution:
 
 @lru_cache(maxsize=64)
 def symbolic(joints: tuple[Joint, ...], gravity: str, mistake: str | None = None) -> sp.Matrix:
-    """tau(q, qd, qdd) of a two-joint robot, each entry in ``dynamics.display_form`` (cached per robot)."""
+    """tau(q, qd, qdd) of a two-joint robot, each entry in ``statements.serial_robot.display_form`` (cached per robot)."""
     R = serial_chain.robot(Chain(joints, "cylinder"))
     res = newton_euler_symbolic(R.table, list(R.links), G0 * sp.Matrix(GRAVITIES[gravity]), mistake=mistake)
     return res.tau.applyfunc(lambda e: display_form(e, R.table.q))
