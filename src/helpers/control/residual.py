@@ -47,6 +47,30 @@ def alpha(model: RobotModel) -> sp.Matrix:
     )
 
 
+def short_form(expr) -> sp.Expr:
+    """An equivalent, shorter form of a trigonometric polynomial, for display and answers: sin^2 x = 1 - cos^2 x
+    (``fu.TR5``), then cos a cos b - sin a sin b = cos(a + b) and sin a cos b + cos a sin b = sin(a + b)
+    (``fu.TR10i``), grouped by the sines and cosines: m1 + m2, not m1 + m2 (s2^2 + c2^2)."""
+    from sympy.simplify.fu import TR5, TR10i
+
+    expr = TR10i(sp.expand(TR5(sp.expand(expr))))
+    return sp.factor_terms(sp.collect(expr, sorted(expr.atoms(sp.sin, sp.cos), key=sp.default_sort_key)))
+
+
+_SHORT_TERMS: dict[int, tuple] = {}
+
+
+def short_terms(model: RobotModel) -> dict[str, sp.Matrix]:
+    """M, c, g, the momentum p = M qd and alpha (``generalized_momentum``, ``alpha``) of ``model``, each entry in
+    ``short_form``; once per model (kept while the model lives, as the library's models are built once)."""
+    key = id(model)
+    if key not in _SHORT_TERMS or _SHORT_TERMS[key][0] is not model:
+        _SHORT_TERMS[key] = (model, {name: sp.Matrix(value).applyfunc(short_form) for name, value in
+                                     (("M", model.M), ("c", model.c), ("g", model.g), ("p", generalized_momentum(model)),
+                                      ("alpha", alpha(model)))})
+    return _SHORT_TERMS[key][1]
+
+
 def residual_rate(model: RobotModel) -> tuple[sp.Matrix, dict[str, tuple[sp.Symbol, ...]]]:
     """rdot of (15) along the model, with diagonal K = diag(k_i): K (u - alpha - r - pdot), where
 

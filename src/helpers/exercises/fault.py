@@ -25,17 +25,18 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from functools import lru_cache
 
 import numpy as np
 import pinocchio as pin
 import sympy as sp
 
 from helpers.control.fault_sim import Fault, PDGravity, simulate_lsoda
-from helpers.control.residual import MomentumTerms, alpha, generalized_momentum, residual_from_momentum, residual_response
-from helpers.statements.planar_pair import figure_points, latex_pair
-from helpers.exercises.variant import Variant
-from helpers.statements.wording import plain_text, verified_list
+from helpers.control.residual import (MomentumTerms, alpha, generalized_momentum, residual_from_momentum, residual_response,
+                                     short_terms)
+from helpers.exercises.variant import Variant, worded
+from helpers.statements import fault as words
+from helpers.statements.fault import unit_of
+from helpers.statements.wording import plain_text
 from helpers.grading.answer import (Answer, Check, expression_answer, number_answer, plain, vector_answer, worst_at_points)
 from helpers.grading.mistakes import with_mistakes
 from helpers.robots.lagrange import RobotModel
@@ -155,10 +156,6 @@ class Solution:
     answers: tuple[Answer, ...] = ()
 
 
-def _unit(kind: str, what: str) -> str:
-    return {"force": {"R": "N m", "P": "N"}, "momentum": {"R": "N m s", "P": "N s"}}[what][kind]
-
-
 def _mass_unit(a: str, b: str) -> str:
     return {"RR": "kg m^2", "RP": "kg m", "PR": "kg m", "PP": "kg"}[a + b]
 
@@ -169,26 +166,9 @@ def _time_points(params: Params, rng: np.random.Generator) -> tuple[dict, ...]:
     return tuple({T_SYMBOL.name: round(float(params.onset + span * x), 6)} for x in sorted(rng.uniform(0.05, 1.0, 5)))
 
 
-def _short(expr) -> sp.Expr:
-    """A short equivalent form for display and answers: sin^2 -> 1 - cos^2 (TR5), then sums of products of
-    cosines and sines to cosines and sines of sums (TR10i), grouped: m1 + m2, not m1 + m2 (s2^2 + c2^2)."""
-    from sympy.simplify.fu import TR5, TR10i
-
-    expr = TR10i(sp.expand(TR5(sp.expand(expr))))
-    return sp.factor_terms(sp.collect(expr, sorted(expr.atoms(sp.sin, sp.cos), key=sp.default_sort_key)))
-
-
-@lru_cache(maxsize=None)
-def short_model(kinds: str, gravity: str | None) -> dict[str, sp.Matrix]:
-    """M, c, g, p and alpha of ``model`` in the short form of ``_short`` (once per robot and plane)."""
-    mo = model(kinds, gravity)
-    return {name: sp.Matrix(value).applyfunc(_short) for name, value in
-            (("M", mo.M), ("c", mo.c), ("g", mo.g), ("p", generalized_momentum(mo)), ("alpha", alpha(mo)))}
-
-
 def _answers(params: Params, sol: Solution) -> tuple[Answer, ...]:
-    """The asked quantities, the expressions in the short form of ``short_model``."""
-    short = short_model(params.kinds, params.gravity)
+    """The asked quantities, the expressions in their short form (``residual.short_terms``)."""
+    short = short_terms(sol.model)
     rng = np.random.default_rng(SAMPLE_SEED)
     kinds, j = params.kinds, params.joint
     out = []
@@ -205,7 +185,7 @@ def _answers(params: Params, sol: Solution) -> tuple[Answer, ...]:
             variables = (sorted(set().union(*(sp.sympify(short[x][i]).free_symbols for x in ("alpha", "c", "g"))),
                                 key=lambda s: s.name) if name == "alpha" else None)
             answer = expression_answer(f"{name}{i + 1}", label % (i + 1), short[name][i], rng,
-                                       unit=_unit(kinds[i], what), variables=variables)
+                                       unit=unit_of(kinds[i], what), variables=variables)
             if name == "alpha":
                 answer = _with_fitting_mistakes(answer, alpha_mistakes(params, i))
             out.append(answer)
@@ -214,14 +194,14 @@ def _answers(params: Params, sol: Solution) -> tuple[Answer, ...]:
     f = sp.lambdify([T_SYMBOL], r_t, modules="math")
     interval = (f"t0 <= t <= t0 + T = {params.onset + params.rise:g} s" if params.shape == "ramp" else "t >= t0")
     out.append(with_mistakes(
-        Answer(f"r{j + 1}_t", rf"r_{{{j + 1}}}(t)", "expression", _unit(kinds[j], "force"), expression=plain(r_t),
+        Answer(f"r{j + 1}_t", rf"r_{{{j + 1}}}(t)", "expression", unit_of(kinds[j], "force"), expression=plain(r_t),
                variables=(T_SYMBOL.name,), points=points,
                values=tuple(round(float(f(p[T_SYMBOL.name])), 12) for p in points), rtol=1e-6, atol=1e-9,
                note=f"for {interval} (t in seconds)"),
         *response_mistakes(params)))
     out.append(with_mistakes(
         number_answer(f"r{j + 1}_steady", rf"\lim_{{t\to\infty}} r_{{{j + 1}}}(t)", params.size,
-                      unit=_unit(kinds[j], "force")),
+                      unit=unit_of(kinds[j], "force")),
         ("back_to_zero", f"the residual does not return to zero: it follows the fault, r_{j + 1} \u2192 a while the "
          "fault lasts", 0.0)))
     out.append(with_mistakes(
@@ -398,13 +378,11 @@ def solve(params: Params) -> Solution:
 
 
 def variant(seed: int, params: Params, solution: Solution, checks) -> Variant:
-    return Variant(KEY, seed, variant_title(params), data(params), statement(params, solution),
-                   solution_text(params, solution, checks), solution.answers, tuple(checks),
-                   draw_figure=lambda fig: draw_figure(fig, params))
+    return worded(KEY, seed, words, params, solution, checks, data(params), solution.answers)
 
 
 # ---------------------------------------------------------------------------------------------------
-# Data, figure, the June 2024 instance
+# Data and the June 2024 instance (the words: helpers.statements.fault)
 # ---------------------------------------------------------------------------------------------------
 def data(params: Params) -> dict:
     S = structure(params.kinds)
@@ -413,7 +391,7 @@ def data(params: Params) -> dict:
     fault = {"shape": params.shape, "joint": params.joint + 1, "size": params.size, "onset": params.onset}
     if params.shape == "ramp":
         fault["rise"] = params.rise
-    return {"robot": params.kinds, "plane": "vertical" if params.gravity else "horizontal", "figure_alt": figure_alt(params),
+    return {"robot": params.kinds, "plane": "vertical" if params.gravity else "horizontal", "figure_alt": words.figure_alt(params),
             "gravity": params.gravity, "dh": rows,
             "links": [{"m": plain_text(L.m), "r_c": [plain_text(x) for x in L.r_c], "I_c": [[plain_text(x) for x in row] for row in L.I_c.tolist()]}
                       for L in S.links],
@@ -422,34 +400,6 @@ def data(params: Params) -> dict:
             "residual_gains": list(params.k), "fault": fault,
             "simulation": {"values": {s.name: v for s, v in zip(S.params, params.values)}, "g0": params.g0,
                            "rate": RATE, "t_final": params.t_final}}
-
-
-def variant_title(params: Params) -> str:
-    """What tells this variant apart: the robot, its plane, and the fault's shape and joint."""
-    plane = "vertical plane" if params.gravity else "horizontal plane"
-    return (f"Fault detection: {'an' if params.kinds[0] == 'R' else 'a'} {params.kinds} robot in a {plane}, "
-            f"a {params.shape} fault on joint {params.joint + 1}")
-
-
-def figure_alt(params: Params) -> str:
-    """What the figure shows, for its alt text and caption."""
-    q = ", ".join(f"{x:g} {'rad' if kind == 'R' else 'm'}" for x, kind in zip(params.q_d, params.kinds))
-    drawn = {"R": "a revolute joint as a circle", "P": "a prismatic joint sliding along a grey guide"}
-    joints = " and ".join(drawn[k] for k in dict.fromkeys(params.kinds))
-    gravity = (f"and an arrow g_0 for gravity (along {params.gravity}), pointing down" if params.gravity
-               else "in a horizontal plane (no gravity)")
-    return (f"The planar {params.kinds} robot at its set point q_d = ({q}), drawn in its plane: the links in blue, {joints}, "
-            f"{'joint 1 on a hatched base' if params.kinds[0] == 'R' else 'the guide of joint 1 fixed to the base'}, the centres of mass as red dots, the joint labels q_1 and q_2, "
-            f"{gravity}.")
-
-
-def draw_figure(fig, params: Params) -> None:
-    """The robot at q_d in its plane (``ui.drawing.draw_two_joint_robot``), gravity pointing down."""
-    from helpers.ui.drawing import draw_two_joint_robot
-
-    pts = figure_points(params)
-    ax = fig.add_subplot()
-    draw_two_joint_robot(ax, params.kinds, pts["base"], pts["joint2"], pts["tip"], pts["axes"], pts["coms"], pts["gravity"])
 
 
 def june2024_params() -> Params:
@@ -465,99 +415,3 @@ def june2024_params() -> Params:
     return Params("PR", "+z0", values, tuple(control.q_d), tuple(control.Kp), tuple(control.Kd), (10.0, 10.0),
                   "step", 0, 2.0, 0.0, 0.0, by_name[pr_robot.g0.name], q0=(0.0, 0.0))
 
-
-# ---------------------------------------------------------------------------------------------------
-# Statement and solution
-# ---------------------------------------------------------------------------------------------------
-
-
-def _displays(*quantities) -> str:
-    """Displayed formulas of (lhs, entry name, matrix) on one line when they fit the text column, else each
-    quantity (and, if need be, each entry) on its own (``helpers.ui.latex.displays``)."""
-    from helpers.ui.latex import LINE_WIDTH, displays, tex_width
-
-    q = (sp.Symbol("q1", real=True), sp.Symbol("q2", real=True))
-    whole = ",\\qquad ".join(f"{lhs} = {latex_pair(A)}" for lhs, _, A in quantities)
-    if tex_width(whole) <= LINE_WIDTH:
-        return f"$$ {whole} $$\n"
-    return "".join(f"$$ {tex} $$\n\n" for lhs, name, A in quantities for tex in displays(lhs, name, A, q))
-
-
-def _fault_text(params: Params) -> str:
-    j, unit = params.joint + 1, _unit(params.kinds[params.joint], "force")
-    if params.shape == "step":
-        return (f"a step of $a = {params.size:g}$ {unit} on joint {j} from $t_0 = {params.onset:g}$ s: "
-                f"$u_{{f{j}}}(t) = a$ for $t \\ge t_0$, zero before")
-    return (f"a ramp on joint {j} from $t_0 = {params.onset:g}$ s reaching $a = {params.size:g}$ {unit} after "
-            f"$T = {params.rise:g}$ s: $u_{{f{j}}}(t) = a \\min\\left((t - t_0)/T, 1\\right)$ for $t \\ge t_0$, zero before")
-
-
-def _start_text(params: Params) -> str:
-    if params.q0 is None:
-        return "It is at rest at the set point $\\boldsymbol q_d$"
-    return f"It starts at rest at $\\boldsymbol q = ({params.q0[0]:g}, {params.q0[1]:g})$"
-
-
-def statement(params: Params, sol: Solution) -> str:
-    S = structure(params.kinds)
-    q = S.table.q
-    table = [r"| $i$ | joint | $\alpha_i$ | $a_i$ | $d_i$ | $\theta_i$ |", "|:-:|:-:|:-:|:-:|:-:|:-:|"]
-    for i, row in enumerate(S.table.rows, start=1):
-        table.append(f"| {i} | {'revolute' if row.joint == 'R' else 'prismatic'} | ${sp.latex(row.alpha)}$ | "
-                     f"${latex_pair(row.a)}$ | ${latex_pair(row.d)}$ | ${latex_pair(row.theta)}$ |")
-    plane = "xy" if S.plane == (0, 1) else "xz"
-    if params.gravity:
-        where = (f"in a vertical plane (the ${plane[0]}_0 {plane[1]}_0$ plane of frame 0): gravity acts along "
-                 f"${params.gravity[0]}\\boldsymbol {params.gravity[1]}_0$ with acceleration $g_0$")
-    else:
-        where = f"in a horizontal plane (the ${plane[0]}_0 {plane[1]}_0$ plane of frame 0): no gravity acts"
-    j = params.joint + 1
-    diag = lambda v: r"\mathrm{diag}(" + ", ".join(f"{x:g}" for x in v) + ")"  # noqa: E731
-    asked = [r"Derive the model $\boldsymbol M(\boldsymbol q)\ddot{\boldsymbol q} + \boldsymbol c(\boldsymbol q, \dot{\boldsymbol q}) "
-             r"+ \boldsymbol g(\boldsymbol q) = \boldsymbol u - \boldsymbol u_f$: give $\boldsymbol M$, $\boldsymbol c$ and $\boldsymbol g$.",
-             r"Give the generalized momentum $\boldsymbol p = \boldsymbol M(\boldsymbol q)\dot{\boldsymbol q}$ and the terms "
-             r"$\alpha_i$ of $\dot{\boldsymbol p} = \boldsymbol u - \boldsymbol u_f - \boldsymbol\alpha(\boldsymbol q, \dot{\boldsymbol q})$.",
-             (f"Give the time response $r_{{{j}}}(t)$ of the residual of joint {j} "
-              + ("for $t \\ge t_0$" if params.shape == "step" else "for $t_0 \\le t \\le t_0 + T$")
-              + f" (with the numbers above, $t$ in seconds) and its steady-state value (give 4 significant digits)."),
-             "Which residuals respond to this fault (1 for a residual that departs from zero, 0 for one that stays at zero)?"]
-    return (f"A planar {params.kinds} robot moves {where}. Its Denavit-Hartenberg table (standard convention, joint "
-            f"variables $q_1, q_2$):\n\n" + "\n".join(table) + "\n\n"
-            f"Links: {S.assumptions}.\n\n"
-            f"{_start_text(params)} under PD control with gravity compensation "
-            f"$\\boldsymbol u = K_P(\\boldsymbol q_d - \\boldsymbol q) - K_D\\dot{{\\boldsymbol q}} + \\boldsymbol g(\\boldsymbol q)$, "
-            f"$K_P = {diag(params.Kp)}$, $K_D = {diag(params.Kd)}$, $\\boldsymbol q_d = ({params.q_d[0]:g}, {params.q_d[1]:g})$. "
-            f"An actuator fault appears: {_fault_text(params)}. It is detected with the momentum residual\n\n"
-            r"$$ \boldsymbol r(t) = K\left(\int_0^t \left(\boldsymbol u - \boldsymbol\alpha(\boldsymbol q, \dot{\boldsymbol q}) - "
-            r"\boldsymbol r\right)d\tau - \left(\boldsymbol p(t) - \boldsymbol p(0)\right)\right),\qquad "
-            f"K = {diag(params.k)} $$\n\nAsked:\n\n" + "\n".join(f"{n}. {item}" for n, item in enumerate(asked, start=1)) + "\n")
-
-
-def solution_text(params: Params, sol: Solution, checks=()) -> str:
-    j, short = params.joint + 1, short_model(params.kinds, params.gravity)
-    M, c, g, p, al = (short[name] for name in ("M", "c", "g", "p", "alpha"))
-    k_symbol = sp.Symbol("k", positive=True)  # as in residual_response, shown as k_j
-    shown = sol.response_symbolic[0][2].xreplace({k_symbol: sp.Symbol(f"k_{j}", positive=True)})
-    lines = [f"**Model** (moving frames for $T$, $U = -\\sum_i m_i\\boldsymbol g_0^T\\boldsymbol p_{{ci}}$, "
-             f"$\\boldsymbol c$ from the Christoffel symbols):\n\n"
-             + _displays(("\\boldsymbol M(\\boldsymbol q)", "M", M), ("\\boldsymbol c", "c", c), ("\\boldsymbol g", "g", g)),
-             f"**Momentum.** $\\dot{{\\boldsymbol p}} = \\boldsymbol M\\ddot{{\\boldsymbol q}} + \\dot{{\\boldsymbol M}}\\dot{{\\boldsymbol q}}$ "
-             f"and $\\dot{{\\boldsymbol M}}\\dot{{\\boldsymbol q}} - \\boldsymbol c = \\left(\\tfrac12\\dot{{\\boldsymbol q}}^T"
-             f"(\\partial\\boldsymbol M/\\partial q_i)\\dot{{\\boldsymbol q}}\\right)_i$, so that "
-             f"$\\alpha_i = -\\tfrac12\\dot{{\\boldsymbol q}}^T(\\partial\\boldsymbol M/\\partial q_i)\\dot{{\\boldsymbol q}} + g_i$:\n\n"
-             + _displays(("\\boldsymbol p", "p", p), ("\\boldsymbol\\alpha", "\\alpha", al)),
-             f"**Residual.** Differentiating, $\\dot{{\\boldsymbol r}} = K(\\boldsymbol u - \\boldsymbol\\alpha - \\boldsymbol r - "
-             f"\\dot{{\\boldsymbol p}}) = K(\\boldsymbol u_f - \\boldsymbol r)$: each $r_i$ is $u_{{fi}}$ through a first-order filter "
-             f"of time constant $1/k_i$. With the fault on joint {j} only, $r_{{{j}}}$ responds and $r_{{{3 - j}}}$ stays at zero "
-             f"(responds: {tuple(1 if i == params.joint else 0 for i in range(2))}). From "
-             f"$r_{{{j}}}(t) = k_{{{j}}}\\int_{{t_0}}^t e^{{-k_{{{j}}}(t - s)}}u_{{f{j}}}(s)\\,ds$:\n\n"
-             f"$$ r_{{{j}}}(t) = {sp.latex(shown)} "
-             + (r"\quad (t \ge t_0)" if params.shape == "step" else r"\quad (t_0 \le t \le t_0 + T)") + " $$\n\n"
-             f"and with $a = {params.size:g}$, $k_{{{j}}} = {params.k[params.joint]:g}$, $t_0 = {params.onset:g}$"
-             + (f", $T = {params.rise:g}$" if params.shape == "ramp" else "")
-             + f": $r_{{{j}}}(t) = {sp.latex(sol.response[0][2])}$. "
-             f"The steady state is $r_{{{j}}}(\\infty) = a = {params.size:g}$ "
-             f"{_unit(params.kinds[params.joint], 'force')}.\n"]
-    if checks:
-        lines.append(verified_list(checks))
-    return "\n".join(lines)

@@ -15,10 +15,11 @@ import numpy as np
 import sympy as sp
 
 from helpers.control import time_scaling as ts
-from helpers.exercises import fault
+from helpers.control.residual import short_terms
 from helpers.robots import planar_pair as pair
 from helpers.exercises import time_scaling as F
 from helpers.robots import checks
+from helpers.statements.time_scaling import units_of
 from helpers.ui.panel import Panel, persistent_draw
 
 #: m1, m2, l1, l2, d_c1, d_c2, I_c1, I_c2 (kg, m, kg m^2): rods of the links' masses and lengths.
@@ -51,7 +52,7 @@ def derivation(params: F.Params = EXAMPLE) -> dict:
     T = sp.Symbol("T", positive=True)
     scaled = model.c.subs({qd: qd / T for qd in model.qd}, simultaneous=True)
     residue = (scaled - model.c / T**2).applyfunc(sp.expand)
-    short = fault.short_model(params.kinds, params.gravity)
+    short = short_terms(model)
     return {"M": short["M"], "c": short["c"], "g": short["g"], "c_scales_as_1/T^2": residue == sp.zeros(2, 1)}
 
 
@@ -108,7 +109,7 @@ COLORS = ("#1f4e79", "#b03a2e")
 def _build(fig, result: PanelResult) -> dict:
     axes = tuple(fig.subplots(2, 1, sharex=True))
     lines, marks = [], []
-    units = F.units_of(EXAMPLE.kinds)
+    units = units_of(EXAMPLE.kinds)
     for i, (ax, color) in enumerate(zip(axes, COLORS)):
         lines.append(ax.plot([], [], color=color, label=f"$\\tau_{i + 1}(t)$")[0])
         for sign in (1, -1):
