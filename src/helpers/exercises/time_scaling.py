@@ -1,6 +1,6 @@
 """Family ex6: uniform time scaling of a rest-to-rest trajectory under joint torque bounds.
 
-A draw is a 2-DOF robot of a plane, RR or RP (the DH tables and links of ``families.fault``:
+A draw is a 2-DOF robot of a plane, RR or RP (the DH tables and links of ``robots.planar_pair``:
 ``structure``, ``model``), in a vertical plane (gravity along -y_0) or a horizontal one, moving
 rest to rest from q_start to q_end in a nominal duration T along a cubic or quintic timing law,
 with torque (force) bounds |tau_i(t)| <= tau_max,i for every t in [0, T]. The mathematics is
