@@ -10,7 +10,10 @@
 - ``helpers.grading``: the answer model (answers, tolerances, mistakes) and the checker of typed
   answers, beside ui and above the robot library only;
 - ``helpers.exams``: exams as data: ``helpers.exams.june2024``, the exam of June 12, 2024;
-- ``helpers.exercises``: the generated exercise families, one module per kind, and their registry;
+- ``helpers.statements``: what a reader sees of each family (title, statement, worked solution, figure),
+  one module per family, named as the family's module;
+- ``helpers.exercises``: the generated exercise families (draw, reject, solve, verify, answers and data),
+  one module per kind, and their registry;
 - ``helpers.publish``: exams, class sets, keys, grading, the Moodle bank, the practice pages, PDFs, and the
   command line (``python -m helpers.practice``, whose name ``helpers.practice`` keeps);
 - ``helpers.panels``: each notebook's slider panel, in a module named after the notebook.
