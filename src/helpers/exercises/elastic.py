@@ -385,17 +385,20 @@ def verify(params: Params, solution: Solution) -> list[Check]:
     return checks
 
 
-def variant(seed: int, params: Params, solution: Solution, checks) -> Variant:
-    n = params.n
-    robot = model(n, params.gravity)[0]
-    rng = np.random.default_rng([seed, 3])
-    data = {
-        "n": n, "gravity": params.gravity, "g0": G0 if params.gravity else 0.0, "law": params.law,
+def data(params: Params, solution: Solution) -> dict:
+    return {
+        "n": params.n, "gravity": params.gravity, "g0": G0 if params.gravity else 0.0, "law": params.law,
         "link_lengths": list(params.l), "com_distances": list(params.d), "masses": list(params.m),
         "inertias": list(params.I), "K": list(params.K), "B_m": list(params.B_m), "K_P": list(params.K_P),
         "K_D": list(params.K_D), "q_d": [round(x, 12) for x in params.q_d],
+        "figure_alt": figure_of(params, solution).alt,
     }
-    state = list(robot.state)
+
+
+def _answers(params: Params, solution: Solution, seed: int) -> list:
+    """The answers; the expression answers' sample points are drawn from the variant's own seed."""
+    rng = np.random.default_rng([seed, 3])
+    state = list(model(params.n, params.gravity)[0].state)
     answers = [
         vector_answer("q_e", r"\boldsymbol q_e", solution.q_e, "rad"),
         vector_answer("theta_e", r"\boldsymbol\theta_e", solution.theta_e, "rad"),
@@ -417,11 +420,13 @@ def variant(seed: int, params: Params, solution: Solution, checks) -> Variant:
             number_answer("k_min", r"k_{\min}", solution.k_min, "N m/rad",
                           note="the infimum: the condition holds for every k > k_min"),
         ]
-    answers = [with_mistakes(a, *solution.wrong.get(a.name, ())) for a in answers]
-    figure = figure_of(params, solution)
-    data["figure_alt"] = figure.alt
-    return Variant(KEY, seed, variant_title(params), data, statement(params), solution_text(params, solution),
-                   tuple(answers), tuple(checks), draw_figure=figure)
+    return [with_mistakes(a, *solution.wrong.get(a.name, ())) for a in answers]
+
+
+def variant(seed: int, params: Params, solution: Solution, checks) -> Variant:
+    return Variant(KEY, seed, variant_title(params), data(params, solution), statement(params),
+                   solution_text(params, solution), tuple(_answers(params, solution, seed)), tuple(checks),
+                   draw_figure=figure_of(params, solution))
 
 
 # ---------------------------------------------------------------------------------------------------

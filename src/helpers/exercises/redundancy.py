@@ -301,9 +301,8 @@ def verify(params: Params, solution: Solution) -> list[Check]:
     return checks
 
 
-def variant(seed: int, params: Params, solution: Solution, checks) -> Variant:
-    pointing = params.task == "pointing"
-    data = {
+def data(params: Params, solution: Solution) -> dict:
+    d = {
         "n": params.n,
         "link_lengths": [round(x, 12) for x in params.lengths],
         "q": [round(x, 12) for x in params.q],
@@ -315,11 +314,17 @@ def variant(seed: int, params: Params, solution: Solution, checks) -> Variant:
         "k": round(params.k, 12),
         "beta": round(params.beta, 12),
     }
-    if pointing:
-        data["error_wrapped"] = params.wrap
+    if params.task == "pointing":
+        d["error_wrapped"] = params.wrap
+    d["figure_alt"] = figure_of(params).alt
+    return d
+
+
+def _answers(params: Params, solution: Solution) -> list:
+    pointing = params.task == "pointing"
     J_label = r"\boldsymbol J_r(\boldsymbol q)" if pointing else r"\boldsymbol J_p(\boldsymbol q)"
     wrong = mistakes(params, solution)
-    answers = [
+    return [
         vector_answer("p", r"\boldsymbol p(\boldsymbol q)", solution.p, "m"),
         vector_answer("grad_H", r"\nabla H(\boldsymbol q)", solution.grad_H, "1/rad"),
         with_mistakes(vector_answer("J", J_label, solution.J, "" if pointing else "m", matrix=not pointing,
@@ -333,9 +338,12 @@ def variant(seed: int, params: Params, solution: Solution, checks) -> Variant:
         with_mistakes(vector_answer("qd", r"\dot{\boldsymbol q}", solution.qd, "rad/s",
                                     note="the command with feedback gain k"), *wrong["qd"]),
     ]
-    data["figure_alt"] = figure_of(params).alt
-    return Variant(KEY, seed, variant_title(params), data, statement(params), solution_text(params, solution),
-                   tuple(answers), tuple(checks), draw_figure=figure_of(params))
+
+
+def variant(seed: int, params: Params, solution: Solution, checks) -> Variant:
+    return Variant(KEY, seed, variant_title(params), data(params, solution), statement(params),
+                   solution_text(params, solution), tuple(_answers(params, solution)), tuple(checks),
+                   draw_figure=figure_of(params))
 
 
 # ---------------------------------------------------------------------------------------------------

@@ -278,10 +278,9 @@ def verify(params: Params, s: Solution) -> list[Check]:
     return checks
 
 
-def variant(seed: int, params: Params, s: Solution, checks) -> Variant:
-    n, point = params.n, params.secondary == "point"
-    data = {
-        "n": n,
+def data(params: Params, s: Solution) -> dict:
+    return {
+        "n": params.n,
         "link_lengths": [round(x, 12) for x in params.lengths],
         "q": [round(x, 12) for x in params.q],
         "primary": "end-effector position p(q) in the base frame",
@@ -296,9 +295,11 @@ def variant(seed: int, params: Params, s: Solution, checks) -> Variant:
         "residual_norm": "Euclidean",
         "figure_alt": figure_alt(params),
     }
-    answers = answers_of(params, s)
-    return Variant(KEY, seed, title_of(params), data, statement(params), solution_text(params, s),
-                   tuple(answers), tuple(checks), draw_figure=figure_of(params))
+
+
+def variant(seed: int, params: Params, s: Solution, checks) -> Variant:
+    return Variant(KEY, seed, title_of(params), data(params, s), statement(params), solution_text(params, s),
+                   tuple(answers_of(params, s)), tuple(checks), draw_figure=figure_of(params))
 
 
 def secondary_name(params: Params) -> str:
