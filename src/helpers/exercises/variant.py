@@ -13,6 +13,7 @@ check failed is never returned (``UnverifiedVariant``).
 """
 from __future__ import annotations
 
+import inspect
 import json
 from dataclasses import asdict, dataclass, field
 from typing import Any, Callable, Sequence
@@ -78,14 +79,21 @@ def worded(key: str, seed: int, words, params, solution, checks: Sequence[Check]
     """The ``Variant`` of a family's draw, solution and checks, in the words of its statements module
     ``words`` (``helpers.statements.<family>``): ``title(params, solution)``, ``statement(params, solution)``,
     ``solution_text(params, solution, checks)``, ``draw_figure(fig, params)`` and, when it has one,
-    ``figure_alt(params)``, the figure's text alternative. ``data`` and ``answers`` are the family's own."""
+    ``figure_alt(params)``, the figure's text alternative. A figure that shows the solution (ex3's arm at
+    rest at q_e) takes it too, as a parameter named ``sol``: ``draw_figure(fig, params, sol)``,
+    ``figure_alt(params, sol)``. ``data`` and ``answers`` are the family's own."""
     def figure(fig):
-        words.draw_figure(fig, params)
+        words.draw_figure(fig, params, *_solution_for(words.draw_figure, solution))
 
     if hasattr(words, "figure_alt"):
-        figure.alt = words.figure_alt(params)
+        figure.alt = words.figure_alt(params, *_solution_for(words.figure_alt, solution))
     return Variant(key, seed, words.title(params, solution), data, words.statement(params, solution),
                    words.solution_text(params, solution, checks), tuple(answers), tuple(checks), draw_figure=figure)
+
+
+def _solution_for(word, solution) -> tuple:
+    """``(solution,)`` for a word function of the figure that takes the solution (a parameter ``sol``), else ``()``."""
+    return (solution,) if "sol" in inspect.signature(word).parameters else ()
 
 
 class UnverifiedVariant(RuntimeError):
