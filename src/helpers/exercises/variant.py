@@ -13,7 +13,6 @@ check failed is never returned (``UnverifiedVariant``).
 """
 from __future__ import annotations
 
-import inspect
 import json
 from dataclasses import asdict, dataclass, field
 from typing import Any, Callable, Sequence
@@ -77,23 +76,17 @@ class Family:
 def worded(key: str, seed: int, words, params, solution, checks: Sequence[Check], data: dict,
            answers: Sequence[Answer]) -> Variant:
     """The ``Variant`` of a family's draw, solution and checks, in the words of its statements module
-    ``words`` (``helpers.statements.<family>``): ``title(params, solution)``, ``statement(params, solution)``,
-    ``solution_text(params, solution, checks)``, ``draw_figure(fig, params)`` and, when it has one,
-    ``figure_alt(params)``, the figure's text alternative. A figure that shows the solution (ex3's arm at
-    rest at q_e) takes it too, as a parameter named ``sol``: ``draw_figure(fig, params, sol)``,
-    ``figure_alt(params, sol)``. ``data`` and ``answers`` are the family's own."""
+    ``words`` (``helpers.statements.<family>``): ``title(params, sol)``, ``statement(params, sol)``,
+    ``solution_text(params, sol, checks)``, ``draw_figure(fig, params, sol)`` and, when it has one,
+    ``figure_alt(params, sol)``, the figure's text alternative (a figure may show the solution, as ex3's arm
+    at rest at q_e). ``data`` and ``answers`` are the family's own."""
     def figure(fig):
-        words.draw_figure(fig, params, *_solution_for(words.draw_figure, solution))
+        words.draw_figure(fig, params, solution)
 
     if hasattr(words, "figure_alt"):
-        figure.alt = words.figure_alt(params, *_solution_for(words.figure_alt, solution))
+        figure.alt = words.figure_alt(params, solution)
     return Variant(key, seed, words.title(params, solution), data, words.statement(params, solution),
                    words.solution_text(params, solution, checks), tuple(answers), tuple(checks), draw_figure=figure)
-
-
-def _solution_for(word, solution) -> tuple:
-    """``(solution,)`` for a word function of the figure that takes the solution (a parameter ``sol``), else ``()``."""
-    return (solution,) if "sol" in inspect.signature(word).parameters else ()
 
 
 class UnverifiedVariant(RuntimeError):

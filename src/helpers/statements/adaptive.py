@@ -253,14 +253,14 @@ def solution_text(params, sol, checks=()) -> str:
     return "\n".join(lines)
 
 
-def figure_alt(params) -> str:
+def figure_alt(params, sol=None) -> str:
     what = ("constant lines at the set point" if params.set_point else
             f"the sum of {len(params.omegas)} sinusoids, one curve per joint")
     return (f"The run's reference q_d(t) over 0 to {params.t_final:g} s: {what}; the start q(0) = "
             f"({', '.join(f'{float(x):g}' for x in np.round(params.q0, 6))}) marked at t = 0.")
 
 
-def draw_figure(fig, params) -> None:
+def draw_figure(fig, params, sol=None) -> None:
     ax = fig.add_subplot()
     t = np.linspace(0.0, params.t_final, 301)
     qd = np.array([params.reference.at(tk)[0] for tk in t])

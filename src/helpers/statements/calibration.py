@@ -40,7 +40,7 @@ def title(params, sol=None) -> str:
     return f"Calibration of a planar {params.n}R arm: {params.m} configurations, {what}, {noise}"
 
 
-def figure_alt(params) -> str:
+def figure_alt(params, sol=None) -> str:
     return (f"The nominal {params.n}R arm (links {', '.join(f'{a:g}' for a in params.a_nom)} m) drawn faintly at "
             f"each of the {params.m} measured configurations, with the measured end-effector positions as crosses "
             "and the nominal model's positions as circles, joined by the residual segments Δp.")
@@ -190,7 +190,7 @@ def _tex_combination(name: str) -> str:
     return out
 
 
-def draw_figure(fig, params) -> None:
+def draw_figure(fig, params, sol=None) -> None:
     """The nominal arm at every configuration, the measured and the nominal end-effector positions."""
     from helpers.ui.drawing import draw_base
 

@@ -20,7 +20,7 @@ def title(params, sol=None) -> str:
             f"m{params.link} off by {sign}{abs(params.percent):g} %")
 
 
-def figure_alt(params) -> str:
+def figure_alt(params, sol=None) -> str:
     return (f"The 2R arm (links {params.lengths[0]:g} m and {params.lengths[1]:g} m) in a vertical plane with gravity "
             f"along minus y0: solid at the instant of question 2, q = ({params.q[0]:g}, {params.q[1]:g}) rad; dashed at "
             f"its reference q_d = ({params.q_d[0]:g}, {params.q_d[1]:g}) rad; dotted at the regulation set point of "
@@ -124,7 +124,7 @@ def solution_text(params, sol, checks=()) -> str:
     return "\n".join(lines)
 
 
-def draw_figure(fig, params) -> None:
+def draw_figure(fig, params, sol=None) -> None:
     """The arm at the instant of question 2 (solid), at its reference (dashed) and at the set point (dotted)."""
     from helpers.ui.drawing import draw_base, draw_planar_arm
 

@@ -26,7 +26,7 @@ def title(params, sol) -> str:
     return f"Dynamics of {'an' if kinds[0] == 'R' else 'a'} {kinds} robot by moving frames ({inertia}{asked})"
 
 
-def figure_alt(params) -> str:
+def figure_alt(params, sol=None) -> str:
     """What the figure shows, for its alt text and caption."""
     values, q = figure_values(params)
     R = robot(params)
@@ -57,7 +57,7 @@ def figure_values(params) -> tuple[list[float], np.ndarray]:
 FIGURE_AXIS = 0.16
 
 
-def draw_figure(fig, params) -> None:
+def draw_figure(fig, params, sol=None) -> None:
     """The arm with its DH frames (``ui.arm3d``), at a configuration that shows every joint."""
     from helpers.ui.arm3d import draw_dh_arm, frames_function
 

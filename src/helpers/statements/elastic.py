@@ -30,10 +30,6 @@ def figure_alt(params, sol) -> str:
             + (", with an arrow for gravity g0 pointing down." if params.gravity else ", in a horizontal plane (no gravity)."))
 
 
-def _plural(n: int) -> str:
-    return "link" if n == 1 else "links"
-
-
 def statement(params, sol=None) -> str:
     n, g = params.n, params.gravity
     link_eq = (r"\boldsymbol M(\boldsymbol q)\ddot{\boldsymbol q} + \boldsymbol c(\boldsymbol q, \dot{\boldsymbol q})"
@@ -106,10 +102,6 @@ def _variables_text(n: int) -> str:
     return (f"the variables {qs} (link positions), {thetas} (motor positions), {qdots} (the rates "
             f"$\\dot q_i$, also typed `dq1` or `qd1`; not to be confused with $q_{{d,i}}$) and {thetadots} "
             "(the rates $\\dot\\theta_i$)")
-
-
-def _variable_names(n: int) -> list[str]:
-    return [f"{name}{i}" for name in ("q", "theta", "qd", "thetadot") for i in range(1, n + 1)]
 
 
 def solution_text(params, sol, checks=()) -> str:

@@ -28,7 +28,7 @@ def title(params, sol=None) -> str:
             f"a {params.shape} fault on joint {params.joint + 1}")
 
 
-def figure_alt(params) -> str:
+def figure_alt(params, sol=None) -> str:
     """What the figure shows, for its alt text and caption."""
     q = ", ".join(f"{x:g} {'rad' if kind == 'R' else 'm'}" for x, kind in zip(params.q_d, params.kinds))
     drawn = {"R": "a revolute joint as a circle", "P": "a prismatic joint sliding along a grey guide"}
@@ -40,7 +40,7 @@ def figure_alt(params) -> str:
             f"{gravity}.")
 
 
-def draw_figure(fig, params) -> None:
+def draw_figure(fig, params, sol=None) -> None:
     """The robot at q_d in its plane (``ui.drawing.draw_two_joint_robot``), gravity pointing down."""
     from helpers.ui.drawing import draw_two_joint_robot
 

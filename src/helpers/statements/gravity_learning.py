@@ -20,7 +20,7 @@ def title(params, sol=None) -> str:
             f"γ = {params.gamma:g}")
 
 
-def figure_alt(params) -> str:
+def figure_alt(params, sol=None) -> str:
     robot = "pendulum" if params.n == 1 else "2R arm"
     return (f"The {robot} in a vertical plane, gravity pointing down along minus y0, drawn at the set point "
             f"q_d = ({', '.join(f'{x:g}' for x in params.q_d)}) rad in blue and, faint, at the initial "
@@ -160,7 +160,7 @@ def solution_text(params, sol, checks=()) -> str:
     return "\n".join(lines)
 
 
-def draw_figure(fig, params) -> None:
+def draw_figure(fig, params, sol=None) -> None:
     """The arm at q_d and, faint, at q_0, with the gravity arrow."""
     from helpers.ui.drawing import draw_base, draw_planar_arm
 

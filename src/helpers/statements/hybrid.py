@@ -36,7 +36,7 @@ def title(params, sol=None) -> str:
             f"{params.v_t:g} m/s, push {-params.f_n:g} N, {plane}")
 
 
-def figure_alt(params) -> str:
+def figure_alt(params, sol=None) -> str:
     plane = "a vertical plane with gravity along minus y0" if params.g0 else "a horizontal plane"
     return (f"The 2R arm (links {params.lengths[0]:g} m and {params.lengths[1]:g} m) in {plane}, at "
             f"q = ({params.q[0]:g}, {params.q[1]:g}) rad with its end effector on the surface, {surface_text(params, tex=False)}, "
@@ -172,7 +172,7 @@ def solution_text(params, sol, checks=()) -> str:
     return "\n".join(lines)
 
 
-def draw_figure(fig, params) -> None:
+def draw_figure(fig, params, sol=None) -> None:
     """The arm at q on the surface (the wall hatched beyond it), t and n at the contact, the controller's t', n' dashed."""
     from matplotlib.patches import Polygon
 

@@ -302,14 +302,14 @@ def solution_text(params, sol, checks=()) -> str:
     return "\n".join(lines)
 
 
-def figure_alt(params) -> str:
+def figure_alt(params, sol=None) -> str:
     joints = "the joint angle" if params.n == 1 else "the two joint angles"
     return (f"{joints.capitalize()} of the {KIND_TEXT[params.kind]} against time: trajectory A (solid, sines) with its "
             f"{params.A.N} sample instants marked by dots, and trajectory B (dashed, {failure_text(params)}) with its "
             f"{params.B.N} sample instants marked by crosses.")
 
 
-def draw_figure(fig, params) -> None:
+def draw_figure(fig, params, sol=None) -> None:
     """q_i(t) of trajectories A and B, their sample instants marked."""
     axes = fig.subplots(params.n, 1, sharex=True, squeeze=False)[:, 0]
     T = max(params.A.t[-1], params.B.t[-1]) * 1.05

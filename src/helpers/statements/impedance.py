@@ -37,7 +37,7 @@ def title(params, sol=None) -> str:
     return f"Impedance control of a 2R arm in contact: wall {wall_text(params, tex=False)} m, {plane}"
 
 
-def figure_alt(params) -> str:
+def figure_alt(params, sol=None) -> str:
     plane = "a vertical plane with gravity along minus y0" if params.g0 else "a horizontal plane"
     return (f"The 2R arm (links {params.lengths[0]:g} m and {params.lengths[1]:g} m) in {plane}, at rest with its end "
             f"effector on the surface of the wall {wall_text(params, tex=False)} m, drawn as a hatched region, at "
@@ -150,7 +150,7 @@ def solution_text(params, sol, checks=()) -> str:
     return "\n".join(lines)
 
 
-def draw_figure(fig, params) -> None:
+def draw_figure(fig, params, sol=None) -> None:
     """The arm at q0 on the wall's surface, the wall hatched, p_d and the normal force direction."""
     from matplotlib.patches import Rectangle
 

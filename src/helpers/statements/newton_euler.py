@@ -32,13 +32,13 @@ def title(params, sol=None) -> str:
     return f"Newton-Euler: {shape} {params.kinds} arm, gravity {params.gravity}{asked}"
 
 
-def figure_alt(params) -> str:
+def figure_alt(params, sol=None) -> str:
     return (f"The {params.kinds} arm drawn in 3D at q = ({', '.join(f'{x:g}' for x in params.q)}), with the origins "
             f"O_0 to O_{params.n} of its DH frames joined by the links, each frame's axes x (red), y (green), z (blue), "
             f"and an arrow for gravity along {params.gravity}")
 
 
-def draw_figure(fig, params) -> None:
+def draw_figure(fig, params, sol=None) -> None:
     """The arm at q with its DH frames (``ui.arm3d``) and a gravity arrow."""
     from helpers.ui.arm3d import draw_dh_arm, frames_function
 

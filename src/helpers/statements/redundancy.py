@@ -23,7 +23,7 @@ def title(params, sol=None) -> str:
     return f"Redundancy: the end effector of a planar {params.n}R arm on a moving target"
 
 
-def figure_alt(params) -> str:
+def figure_alt(params, sol=None) -> str:
     """The figure's text alternative (read by the exam writer, and stored in answers.json)."""
     what = ("its last link pointing along alpha and the line of sight to the target" if params.task == "pointing"
             else "the error from its end effector to the target")
@@ -153,7 +153,7 @@ def solution_text(params, sol, checks=()) -> str:
     return "\n".join(lines) + "\n"
 
 
-def draw_figure(fig, params) -> None:
+def draw_figure(fig, params, sol=None) -> None:
     """The arm at q with its joint labels, the target p_t with its velocity, and (pointing) the ray and line of sight."""
     from helpers.ui.drawing import draw_base, draw_planar_arm
 

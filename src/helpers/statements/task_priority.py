@@ -35,7 +35,7 @@ def title(params, sol=None) -> str:
     return f"Task priority, {params.n}R arm: the end-effector position, then {secondary_name(params)}"
 
 
-def figure_alt(params) -> str:
+def figure_alt(params, sol=None) -> str:
     q = ", ".join(f"{x:.3f}" for x in params.q)
     second = (f"the point of joint {params.frame + 1} marked with a square and its target x_2d = "
               f"({params.x2_d[0]:g}, {params.x2_d[1]:g}) m with a diamond" if params.secondary == "point" else
@@ -161,11 +161,11 @@ def solution_text(params, sol, checks=()) -> str:
     return "\n".join(lines) + "\n"
 
 
-def draw_figure(fig, params, ax=None) -> None:
+def draw_figure(fig, params, sol=None) -> None:
     """The arm at q with joint labels, the primary reference p_d and its velocity, the secondary target."""
     from helpers.ui.drawing import draw_base, draw_planar_arm
 
-    ax = ax or fig.add_subplot()
+    ax = fig.add_subplot()
     q = np.array(params.q)
     pts = planar_joint_positions(q, params.lengths)
     p_d, pd_d = np.array(params.p_d), np.array(params.pd_d)

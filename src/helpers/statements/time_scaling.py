@@ -31,14 +31,14 @@ def title(params, sol=None) -> str:
     return f"Minimum time scaling under torque bounds: {params.kinds}, {params.law}, {plane}"
 
 
-def figure_alt(params) -> str:
+def figure_alt(params, sol=None) -> str:
     where = "in a vertical plane, gravity pointing down" if params.gravity else "in a horizontal plane, no gravity"
     return (f"The {params.kinds} robot {where}, drawn at its start configuration q = ({params.q_start[0]:g}, "
             f"{params.q_start[1]:g}) in full and, faded, at its end configuration q = ({params.q_end[0]:g}, "
             f"{params.q_end[1]:g}), with the centres of mass as red dots")
 
 
-def draw_figure(fig, params) -> None:
+def draw_figure(fig, params, sol=None) -> None:
     """The robot at q_start (full) and q_end (faded), in its plane (``ui.drawing.draw_two_joint_robot``)."""
     from helpers.ui.drawing import draw_two_joint_robot
 

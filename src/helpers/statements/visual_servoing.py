@@ -237,7 +237,7 @@ def arm_pixels(params, q) -> np.ndarray:
     return cam.to_pixels(s, params.K)
 
 
-def draw_figure(fig, params) -> None:
+def draw_figure(fig, params, sol=None) -> None:
     if on_arm(params):
         from helpers.ui.drawing import draw_base, draw_planar_arm
 
@@ -260,7 +260,7 @@ def draw_figure(fig, params) -> None:
     draw_image(ax, params.K, params.pixels, params.goal_pixels)
 
 
-def figure_alt(params) -> str:
+def figure_alt(params, sol=None) -> str:
     if on_arm(params):
         return (f"Left: the planar {params.arm.n}R arm from above at q (solid) and at q_d (faded) with the "
                 f"{params.N} world point(s) marked as squares; right: the downward camera's "
