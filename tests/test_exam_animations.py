@@ -5,7 +5,6 @@ from html import unescape
 
 import matplotlib
 import numpy as np
-import pytest
 
 matplotlib.use("Agg")
 

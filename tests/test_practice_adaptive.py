@@ -166,7 +166,7 @@ def test_every_mistake_recomputed_from_its_message(variants):
     """Each mistake's value from the formula its message states, typed here (hand regressors)."""
     seen = Counter()
     for v in variants.values():
-        d, ans = v.data, answers_of(v)
+        d = v.data
         kind = d["kind"]
         x, Lam, K, Gam = instant(d)
         q, qd = x["q"], x["qd"]

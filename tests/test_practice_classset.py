@@ -37,7 +37,7 @@ from helpers.publish import exam as E
 from helpers import exercises as families
 from helpers.publish import grade as G
 from helpers.publish import moodle as M
-from helpers.grading.check import check, parse
+from helpers.grading.check import check
 from helpers.grading.answer import plain, vector_answer
 from helpers.grading.mistakes import with_mistakes
 

@@ -133,7 +133,7 @@ def test_answers_from_the_data_alone(variants):
 def test_every_mistake_from_its_message_formula_and_the_checker_names_it(variants):
     names = Counter()
     for v in variants.values():
-        d, ans = v.data, by_name(v)
+        d = v.data
         a, i = coefficients(d), d["instant"]
         w, z = np.array(d["gains"]["omega_n"]), np.array(d["gains"]["zeta"])
         K_P, K_D = w**2, 2 * z * w

@@ -138,7 +138,7 @@ def test_answers_from_the_data_alone(variants):
     """Every number asked, re-solved from the stored data with the formulas by hand (no library call)."""
     for v in variants.values():
         d, a = v.data, values(v)
-        K, gamma, q_d, q_0 = np.array(d["K_P"]), d["gamma"], np.array(d["q_d"]), np.array(d["q_0"])
+        K, gamma, q_d = np.array(d["K_P"]), d["gamma"], np.array(d["q_d"])
         alpha = alpha_by_hand(d)
         assert a["alpha"][0] == pytest.approx(alpha, rel=1e-10)
         assert a["rho"][0] == pytest.approx(alpha / (gamma * K.min() - alpha), rel=1e-10)

@@ -1,7 +1,6 @@
 """The practice notebook's panel (helpers.panels.practice), its callbacks run without a kernel."""
 from __future__ import annotations
 
-import math
 
 import pytest
 

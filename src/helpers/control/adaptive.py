@@ -404,7 +404,7 @@ def V_dot_residual(kind: str, method: str = "polynomial", update_sign: int = 1) 
     if update_sign not in (1, -1):
         raise ValueError(f"update_sign must be +1 or -1, got {update_sign!r}")
     mo, cl = model(kind), closed_loop_symbols(kind)
-    q, qd = sp.Matrix(mo.q), sp.Matrix(mo.qd)
+    qd = sp.Matrix(mo.qd)
     rhs = cl.tau - mo.C * qd - mo.g - mo.F * qd  # = M qdd
     V = cl.V
     dV_dqd = sp.Matrix([sp.diff(V, v) for v in mo.qd])

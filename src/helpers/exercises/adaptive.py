@@ -169,7 +169,7 @@ def _physical(kind: str, rng: np.random.Generator) -> dict:
 def draw(rng: np.random.Generator) -> Params:
     kind = str(rng.choice(ad.KINDS))
     mo = ad.model(kind)
-    n, p = mo.n, mo.p
+    n = mo.n
     values = _physical(kind, rng)
     a = mo.a_num(values)
     prismatic = np.array([kind == "PR" and i == 0 for i in range(n)])

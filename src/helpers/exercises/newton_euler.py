@@ -294,7 +294,7 @@ def verify(params: Params, sol: Solution) -> list[Check]:
     R = robot(params)
     builder = PinocchioBuilder(R.table, list(R.links), R.params)
     model = lagrange_model(params.joints, params.gravity)
-    res, n = sol.result, params.n
+    res = sol.result
     ref = rnea_vectors(builder, params.values, params.q, params.qd, params.qdd, params.g_vector)
     scale = max(1.0, float(np.abs(ref["tau"]).max()))
     err_pin = float(np.abs(res.tau - ref["tau"]).max()) / scale

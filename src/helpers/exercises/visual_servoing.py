@@ -490,7 +490,7 @@ def _verify_camera(params: CameraParams, sol: Solution) -> list[Check]:
     checks = []
     P, k, lam = world_points(params), params.point, params.lam
     s, s_d = _features(params)
-    Z, Z_d = np.array(params.depths), np.array(params.goal_depths)
+    Z_d = np.array(params.goal_depths)
     e = s - s_d
     L_fd = fd_interaction(_identity(), P)
     err = max(float(np.abs(sol.L_point - _point_rows(L_fd, k)).max()), vs.check_interaction_matrix(_identity(), P))

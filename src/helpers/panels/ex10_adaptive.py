@@ -183,7 +183,7 @@ def _build(fig, r: AdaptiveResponse) -> dict:
     (e_line,) = ax_e.plot([], [], color="#1f4e79", lw=1.8, label="$e(t) = q_d - q$")
     ax_e.axhline(0.0, color="0.5", lw=0.8)
     colors = ("#b03a2e", "#117a65", "#7d3c98")
-    a_lines, a_true = [], []
+    a_lines = []
     for l in range(r.pendulum.a.size):
         (line,) = ax_a.plot([], [], color=colors[l], lw=1.8, label=f"$\\hat a_{l + 1}/a_{l + 1}$")
         a_lines.append(line)

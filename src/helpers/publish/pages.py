@@ -204,7 +204,7 @@ def answer_field(v: Variant, a: Answer) -> str:
         f'<span class="r2-sr-only"> (answer {html.escape(a.name)})</span></label>',
         f'<input id="{fid}" class="r2-answer-input" type="text" autocomplete="off" autocapitalize="off" '
         f'spellcheck="false" aria-describedby="{fid}-hint {fid}-feedback">',
-        f'<button type="button" class="r2-answer-check">Check</button>',
+        '<button type="button" class="r2-answer-check">Check</button>',
         f'<div id="{fid}-hint" class="r2-answer-hint">{html.escape(answer_hint(a))}</div>',
         f'<div id="{fid}-feedback" class="r2-answer-feedback" role="status" aria-live="polite"></div>',
         "</div>",

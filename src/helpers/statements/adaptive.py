@@ -201,7 +201,7 @@ def statement(params, sol) -> str:
 
 
 def solution_text(params, sol, checks=()) -> str:
-    kind, n, p = params.kind, params.n, params.p
+    kind, p = params.kind, params.p
     st = sol.step
     mo = ad.model(kind)
     lines = []

@@ -115,7 +115,6 @@ def _vec(v, digits=5) -> str:
 def solution_text(params, sol, checks=()) -> str:
     setup, step, idf = params.setup, sol.step, sol.result.identifiability
     est = sol.result.calibration
-    n = params.n
     names = ", ".join(tex_name(x) for x in setup.names)
     cols = [r"\frac{\partial\boldsymbol p}{\partial a_i} = \begin{pmatrix}\cos\theta_{1..i}\\ \sin\theta_{1..i}\end{pmatrix}",
             r"\frac{\partial\boldsymbol p}{\partial\delta\theta_i} = \sum_{j\ge i} a_j\begin{pmatrix}-\sin\theta_{1..j}\\ "

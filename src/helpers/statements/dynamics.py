@@ -137,7 +137,7 @@ def statement(params, sol) -> str:
 
 
 def solution_text(params, sol, checks=()) -> str:
-    q, qd, n = sol.q, sol.qd, params.n
+    q, n = sol.q, params.n
     out = ["**Moving frames.** With ${}^0\\boldsymbol\\omega_0 = {}^0\\boldsymbol v_0 = \\boldsymbol 0$ and, for link $i$ "
            "($\\sigma_i = 1$ for a prismatic joint),\n\n"
            "$$ {}^i\\boldsymbol\\omega_i = {}^{i-1}R_i^T\\left({}^{i-1}\\boldsymbol\\omega_{i-1} + (1-\\sigma_i)\\dot q_i\\boldsymbol z\\right),\\quad "

@@ -105,7 +105,7 @@ def _variables_text(n: int) -> str:
 
 
 def solution_text(params, sol, checks=()) -> str:
-    n, g = params.n, params.gravity
+    g = params.gravity
     lines = ["**Equilibria.** At rest $\\boldsymbol c(\\boldsymbol q, \\boldsymbol 0) = \\boldsymbol 0$, and the closed loop gives",
              "",
              ("$$ \\boldsymbol g(\\boldsymbol q) + \\boldsymbol K(\\boldsymbol q - \\boldsymbol\\theta) = \\boldsymbol 0, \\qquad "

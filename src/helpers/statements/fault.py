@@ -78,7 +78,6 @@ def _start_text(params) -> str:
 
 def statement(params, sol) -> str:
     S = structure(params.kinds)
-    q = S.table.q
     table = [r"| $i$ | joint | $\alpha_i$ | $a_i$ | $d_i$ | $\theta_i$ |", "|:-:|:-:|:-:|:-:|:-:|:-:|"]
     for i, row in enumerate(S.table.rows, start=1):
         table.append(f"| {i} | {'revolute' if row.joint == 'R' else 'prismatic'} | ${sp.latex(row.alpha)}$ | "
@@ -97,7 +96,7 @@ def statement(params, sol) -> str:
              r"$\alpha_i$ of $\dot{\boldsymbol p} = \boldsymbol u - \boldsymbol u_f - \boldsymbol\alpha(\boldsymbol q, \dot{\boldsymbol q})$.",
              (f"Give the time response $r_{{{j}}}(t)$ of the residual of joint {j} "
               + ("for $t \\ge t_0$" if params.shape == "step" else "for $t_0 \\le t \\le t_0 + T$")
-              + f" (with the numbers above, $t$ in seconds) and its steady-state value (give 4 significant digits)."),
+              + " (with the numbers above, $t$ in seconds) and its steady-state value (give 4 significant digits)."),
              "Which residuals respond to this fault (1 for a residual that departs from zero, 0 for one that stays at zero)?"]
     return (f"A planar {params.kinds} robot moves {where}. Its Denavit-Hartenberg table (standard convention, joint "
             f"variables $q_1, q_2$):\n\n" + "\n".join(table) + "\n\n"
@@ -116,13 +115,13 @@ def solution_text(params, sol, checks=()) -> str:
     M, c, g, p, al = (short[name] for name in ("M", "c", "g", "p", "alpha"))
     k_symbol = sp.Symbol("k", positive=True)  # as in residual_response, shown as k_j
     shown = sol.response_symbolic[0][2].xreplace({k_symbol: sp.Symbol(f"k_{j}", positive=True)})
-    lines = [f"**Model** (moving frames for $T$, $U = -\\sum_i m_i\\boldsymbol g_0^T\\boldsymbol p_{{ci}}$, "
-             f"$\\boldsymbol c$ from the Christoffel symbols):\n\n"
+    lines = ["**Model** (moving frames for $T$, $U = -\\sum_i m_i\\boldsymbol g_0^T\\boldsymbol p_{ci}$, "
+             "$\\boldsymbol c$ from the Christoffel symbols):\n\n"
              + _displays(("\\boldsymbol M(\\boldsymbol q)", "M", M), ("\\boldsymbol c", "c", c), ("\\boldsymbol g", "g", g)),
-             f"**Momentum.** $\\dot{{\\boldsymbol p}} = \\boldsymbol M\\ddot{{\\boldsymbol q}} + \\dot{{\\boldsymbol M}}\\dot{{\\boldsymbol q}}$ "
-             f"and $\\dot{{\\boldsymbol M}}\\dot{{\\boldsymbol q}} - \\boldsymbol c = \\left(\\tfrac12\\dot{{\\boldsymbol q}}^T"
-             f"(\\partial\\boldsymbol M/\\partial q_i)\\dot{{\\boldsymbol q}}\\right)_i$, so that "
-             f"$\\alpha_i = -\\tfrac12\\dot{{\\boldsymbol q}}^T(\\partial\\boldsymbol M/\\partial q_i)\\dot{{\\boldsymbol q}} + g_i$:\n\n"
+             "**Momentum.** $\\dot{\\boldsymbol p} = \\boldsymbol M\\ddot{\\boldsymbol q} + \\dot{\\boldsymbol M}\\dot{\\boldsymbol q}$ "
+             "and $\\dot{\\boldsymbol M}\\dot{\\boldsymbol q} - \\boldsymbol c = \\left(\\tfrac12\\dot{\\boldsymbol q}^T"
+             "(\\partial\\boldsymbol M/\\partial q_i)\\dot{\\boldsymbol q}\\right)_i$, so that "
+             "$\\alpha_i = -\\tfrac12\\dot{\\boldsymbol q}^T(\\partial\\boldsymbol M/\\partial q_i)\\dot{\\boldsymbol q} + g_i$:\n\n"
              + _displays(("\\boldsymbol p", "p", p), ("\\boldsymbol\\alpha", "\\alpha", al)),
              f"**Residual.** Differentiating, $\\dot{{\\boldsymbol r}} = K(\\boldsymbol u - \\boldsymbol\\alpha - \\boldsymbol r - "
              f"\\dot{{\\boldsymbol p}}) = K(\\boldsymbol u_f - \\boldsymbol r)$: each $r_i$ is $u_{{fi}}$ through a first-order filter "

@@ -64,7 +64,7 @@ def statement(params, sol=None) -> str:
         f"and the arm is initially at rest at ${q}_0 = {vec(params.q_0)}$ rad.",
         "",
         "Norms: $\\|\\cdot\\|$ is the Euclidean norm of a vector and the induced 2-norm (largest singular value) of a "
-        f"matrix. Angles are real numbers, not taken modulo $2\\pi$ (a configuration and the same one with a joint "
+        "matrix. Angles are real numbers, not taken modulo $2\\pi$ (a configuration and the same one with a joint "
         "angle increased by $2\\pi$ are different equilibria of a PD law).",
         "",
         "Asked (SI units, angles in rad; give 4 significant digits):",
@@ -122,7 +122,7 @@ def solution_text(params, sol, checks=()) -> str:
                  "N m/rad.")
     holds = lib.unique_equilibrium
     verdict = (f"holds: ${qd}$ is the only equilibrium (and it is globally asymptotically stable)" if holds else
-               f"fails, and here other equilibria exist" if sol.n_equilibria > 1 else
+               "fails, and here other equilibria exist" if sol.n_equilibria > 1 else
                f"fails, yet ${qd}$ is the only equilibrium (the condition is sufficient, not necessary)")
     lines = [
         f"**Gravity.** $U = g_0\\sum_k c_k\\sin\\sigma_k$ with $\\sigma_k = q_1 + \\dots + q_k$ and "

@@ -118,7 +118,7 @@ def solution_text(params, sol, checks=()) -> str:
         first = ("$\\boldsymbol p_b - \\boldsymbol p_a$ gives the line's direction; its normal is $\\pm$ that direction turned by "
                  "$90^\\circ$, and $\\boldsymbol n$ is the one with $\\boldsymbol n\\cdot(\\boldsymbol 0 - \\boldsymbol p_a) > 0$ (toward the base)")
     else:
-        first = (f"the line's direction is $\\pm(\\cos\\beta, \\sin\\beta)$; its normal is $\\pm(-\\sin\\beta, \\cos\\beta)$, and "
+        first = ("the line's direction is $\\pm(\\cos\\beta, \\sin\\beta)$; its normal is $\\pm(-\\sin\\beta, \\cos\\beta)$, and "
                  "$\\boldsymbol n$ is the one with $\\boldsymbol n\\cdot(\\boldsymbol 0 - \\boldsymbol o) > 0$ (toward the base)")
     constraints = hy.constraints(2)
     lines = [

@@ -191,7 +191,7 @@ def statement(params, sol) -> str:
         f"$\\boldsymbol q^* = {_vec(params.x_star[0])}$ rad, $\\dot{{\\boldsymbol q}}^* = {_vec(params.x_star[1])}$ rad/s, "
         f"$\\ddot{{\\boldsymbol q}}^* = {_vec(params.x_star[2])}$ rad/s²;",
         "6. the rank of the stacked regressor $\\bar{\\boldsymbol Y}_B$ of trajectory B;",
-        f"7. the least-squares estimate from B of **minimum norm**, $\\hat{{\\boldsymbol a}}_B = \\bar{{\\boldsymbol Y}}_B^{{\\#}}"
+        "7. the least-squares estimate from B of **minimum norm**, $\\hat{\\boldsymbol a}_B = \\bar{\\boldsymbol Y}_B^{\\#}"
         "\\bar{\\boldsymbol\\tau}_B$ (the pseudoinverse);",
         "8. (in words, not graded) which coefficients, or which combination of them, trajectory B cannot identify, and why.",
     ]
@@ -261,7 +261,6 @@ def _cause_text(d: idn.NullDirection) -> str:
 
 
 def solution_text(params, sol, checks=()) -> str:
-    reg = params.reg
     iA, iB = sol.info_A, sol.info_B
     rows, p = sol.Y_A.shape
     lines = [

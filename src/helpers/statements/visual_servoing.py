@@ -96,7 +96,7 @@ def _statement_camera(params) -> str:
 
 
 def _statement_arm(params) -> str:
-    n, k, arm = params.arm.n, params.point + 1, params.arm
+    n, k = params.arm.n, params.point + 1
     lengths = ", ".join(f"l_{i + 1} = {l:g}" for i, l in enumerate(params.lengths))
     table = ["| point | $X_w$ [m] | $Y_w$ [m] | $Z_w$ [m] |", "|---|---|---|---|"]
     for i, (X, Y, Zw) in enumerate(params.points):
