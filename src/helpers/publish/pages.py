@@ -28,7 +28,7 @@ from helpers.grading.check import shorthand_examples, spellings
 from helpers.exercises import MODULES
 from helpers.exercises import generate
 from helpers.exercises.variant import Variant
-from helpers.grading.answer import Answer
+from helpers.grading.answer import DIGITS, Answer
 
 ROOT = Path(__file__).resolve().parents[3]
 PRACTICE_DIR = ROOT / "book" / "practice"
@@ -154,7 +154,7 @@ def variable_hint(variable: str) -> str:
 def answer_hint(a: Answer) -> str:
     """What to type, under the field (plain text): every accepted form and spelling of this answer."""
     unit = f"; the unit may follow ({a.unit})" if a.unit else ""
-    digits = "at least 3 significant digits (0.434, not 0.43); a decimal point, not a comma"
+    digits = f"at least {DIGITS} significant digits (0.4343, not 0.434); a decimal point, not a comma"
     if a.kind == "number" and float(a.value).is_integer() and a.rtol == 0 and a.atol < 1:
         hint = f"a whole number{unit}"
     elif a.kind == "number":
@@ -285,7 +285,8 @@ def index_page(variants: Sequence[Variant], modules: Mapping[str, str] | None = 
         "**How to type an answer.**",
         "",
         "- A number: `0.25`, `-1.5e-3`, `pi/4`, `sqrt(2)/2`, with its unit after it if you like (`-4.5 N`). "
-        "Give at least 3 significant digits: a value rounded to the digits you type is right.",
+        f"Give at least {DIGITS} significant digits, for each entry of a vector: a value rounded to the digits you "
+        "type is right.",
         "- A vector: in `( )` or `[ ]` or bare, its entries separated by commas, semicolons or spaces, "
         "`0.1, -0.2, 0.3`. A matrix row by row: `[[a, b], [c, d]]` or `a b; c d`. Use a decimal point, "
         "not a comma.",

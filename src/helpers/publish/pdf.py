@@ -62,6 +62,9 @@ def _typeset(page, path: Path, problems: list[str], timeout_ms: int = TYPESET_TI
     page.wait_for_function("() => window.MathJax && MathJax.startup && MathJax.startup.promise",
                            timeout=timeout_ms)
     page.evaluate("() => MathJax.startup.promise")
+    # MathJax's web fonts load as the glyphs are first used: measuring or printing before they are in would
+    # print (and fit) with whatever had arrived, which made two prints of one page differ on a busy machine
+    page.evaluate("() => document.fonts.ready.then(() => document.fonts.status)")
     state = page.evaluate("""() => ({
         errors: [...document.querySelectorAll('mjx-merror')].map(e => e.textContent).slice(0, 5),
         raw: /\\\\\\(|\\\\\\[/.test(document.body.innerText),
