@@ -95,8 +95,8 @@ book-pdf: $(STAMP) figures vendor $(CHROMIUM)
 # built book in Chromium, the live panels.
 test: test-layers test-helpers test-notebooks test-book test-practice test-book-pdf test-browser test-live
 
-# pytest-xdist: the helpers and browser suites in two worker processes, for CI's two cores (a browser
-# worker drives its own Chromium and serves the book itself; the helpers suite hands out whole files,
+# pytest-xdist: the helpers, browser and live suites in two worker processes, for CI's two cores (a browser
+# worker drives its own Chromium and serves the book itself, a live one starts its own JupyterLab; the helpers suite hands out whole files,
 # --dist loadfile, so that a module's fixture, fifty verified variants say, is built once). XDIST= runs
 # them in one process, as before.
 XDIST ?= -n 2
@@ -129,7 +129,7 @@ test-browser: $(STAMP) $(CHROMIUM) test-book
 
 # JupyterLab on 127.0.0.1: every exercise notebook run, each panel's sliders moved by keyboard (tests/live).
 test-live: $(STAMP) $(CHROMIUM)
-	$(BIN)/python -m pytest -q -rs -p no:cacheprovider tests/live
+	$(BIN)/python -m pytest -q -rs -p no:cacheprovider $(XDIST) tests/live
 
 # Re-execute every notebook in place, storing outputs and widget state (commit the result).
 execute: $(STAMP)

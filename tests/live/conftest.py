@@ -7,6 +7,9 @@ a test run never rewrites the committed notebooks and their stored outputs. Its 
 runtime and workspace folders are temporary too, so a developer's own JupyterLab settings do not
 change the test. Every Python process of the server (kernels included) records any attempt to reach
 another host (netaudit/sitecustomize.py); ``Lab.new_external_requests()`` reads them.
+Session fixtures are per process: under pytest-xdist (``make test-live`` runs ``-n 2``) each worker starts
+a JupyterLab of its own, on its own port and folder, and drives a Chromium of its own; the moves and
+keydown timings of every worker are merged here for the summary and _build/live-timing.json.
 """
 from __future__ import annotations
 
@@ -163,12 +166,31 @@ def keydown_timing(timings) -> dict:
             "moves": [{"notebook": t[0], "panel": t[1], "slider": t[2], **t[-1]} for t in timings]}
 
 
-def pytest_terminal_summary(terminalreporter):
-    import json
+PARTS: list[dict] = []  # the workers' moves and timings, as they finish (pytest-xdist: `make test-live` runs -n 2)
 
+
+def pytest_sessionfinish(session):
+    workeroutput = getattr(session.config, "workeroutput", None)
+    if workeroutput is not None:  # a pytest-xdist worker: its record goes to the controller
+        from test_live_panels import MOVES, TIMINGS
+
+        workeroutput["live"] = json.dumps({"moves": MOVES, "timings": TIMINGS})
+
+
+def pytest_testnodedown(node, error):
+    part = getattr(node, "workeroutput", {}).get("live")
+    if part:
+        PARTS.append(json.loads(part))
+
+
+def pytest_terminal_summary(terminalreporter, config):
+    if hasattr(config, "workeroutput"):
+        return
     from test_live_panels import MOVES, TIMINGS
     from webtest import ROOT
 
+    MOVES = MOVES + [m for part in PARTS for m in part["moves"]]
+    TIMINGS = TIMINGS + [t for part in PARTS for t in part["timings"]]
     if TIMINGS:  # recorded, not asserted: benchmarks/bench_lab.py reads the file
         out = keydown_timing(TIMINGS)
         path = ROOT / "_build" / "live-timing.json"
