@@ -175,9 +175,6 @@ def print_book(build: Path, out: Path, notebooks, check_formulas: bool = True) -
         page.evaluate(f"({FIT_TABLES_JS})({round(100 * MIN_MATH_SCALE)})")
         page.evaluate(f"({FIT_DISPLAYS_JS})({round(100 * MIN_MATH_SCALE)})")  # as the exam pages do, down to 85 %
         boxes = formula_boxes(page) if check_formulas else []
-        # MathJax's hidden MathML copy of every formula is for a screen reader reading the HTML; the PDF is
-        # untagged, and Chromium's print time grows with the nodes times the pages (a third of the nodes)
-        page.evaluate("() => document.querySelectorAll('mjx-assistive-mml').forEach(e => e.remove())")
         save_pdf(page, out, page_numbers=True)
     return {"page": target, "pdf": out, "formulas": boxes}
 
