@@ -3,7 +3,8 @@
 Each page is opened on a 390 px phone, and first measured there as test_widths measures every page
 (it fits its column) and given test_book_pages' checks of a served page (math typeset, no raw TeX,
 images described, one search field, no console error; test_book_pages leaves these pages to this
-file). For each field of each page (book/practice/*.html of the built book):
+file). For each field of each page (book/practice/*.html of the built book), the first three pages of each
+family typed into in full (``TYPED``; on the others the first field is answered by keyboard alone):
   - the field's data is the Python Answer (regenerated from its family and seed) without the correct
     expression's text (issue 18, item 6);
   - the stored correct answer typed (and Enter pressed) gives "correct"; so do the other input forms
@@ -23,7 +24,8 @@ What is the template's rather than the variant's is checked on the first page of
 is answered right, a reload in a 1300 px window restores what was typed and its verdict (localStorage),
 and that load fits its column and passes the served checks with axe-core; the Practice index counts the
 exercise solved, until its button clears it. (On all 80 pages these cost about 7 s a page, two page
-loads of the three and axe-core: about 8 of CI's minutes.)
+loads of the three and axe-core: about 8 of CI's minutes; with 150 pages, typing only into the first three of
+each family saves about 2 s a page.)
 The stored mistakes of expression answers hold only values at points (no formula to type): they are
 tested on a synthesized page, a practice page served with extra fields of this file's own answers
 (their mistakes built from known wrong formulas), typed like the others. A page opened from file://
@@ -290,6 +292,14 @@ def test_every_practice_page_is_checked():
 # The first page of each family (ex1-101.html, ...): the part of the check that is the template's, not
 # the variant's, is made on these only (see the module docstring).
 FIRST_OF_FAMILY = {p.rsplit("/", 1)[-1] for p in one_practice_page_per_family([f"book/practice/{n}" for n in PAGES])}
+#: The pages whose every field is typed into (the first TYPED_PER_FAMILY of each family). Every page is loaded,
+#: measured and checked as served, and its fields' data compared with the Python answers; the verdicts of
+#: the page's checker on every family's numbers, vectors and mistakes, for 20 seeds each, are compared
+#: with Python's under node (tests/grading_truth.py), so typing into the other pages' fields, which run the
+#: same script on the same kinds of data, added about 2 s a page and nothing of their own.
+TYPED_PER_FAMILY = 3
+TYPED = {name for family in sorted({n.split("-")[0] for n in PAGES})
+         for name in sorted((n for n in PAGES if n.split("-")[0] == family), key=lambda n: int(n.split("-")[1].split(".")[0]))[:TYPED_PER_FAMILY]}
 
 
 @pytest.mark.skipif(not PAGES, reason=f"no practice pages in {PRACTICE}: build the book (make book)")
@@ -323,13 +333,15 @@ def test_practice_page(browser, book_server, failures_dir, name):
             assert canonical(data) == canonical(page_answer_json(stored)), f"{name} {stored.name}: not the Python answer"
             a = stored
             assert field["labels"] == 1, f"{a.name}: no label"
+            if name not in TYPED:
+                continue
             cases = [(correct_text(a), "correct", "")] + [(t, "not correct", None) for t in perturbed_texts(a)]
             cases += form_cases(a)
             cases += [(t, "cannot read", None) for t in malformed_texts(a)]
             if i == 0:
                 cases += [(t, None, None) for t in HOSTILE]
             planned += [(i, a, *case) for case in cases]
-        mismatches = run_cases(page, planned, name)
+        mismatches = run_cases(page, planned, name) if planned else []
         # the page's verdicts, messages and mistake names are exactly Python's
         assert not mismatches, "\n".join(mismatches)
         # the keyboard alone: Tab to the button, Space checks
